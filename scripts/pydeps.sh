@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Pinned pure-Python PyPI packages that Debian lacks, installed for /usr/bin/python3 into
+# <workspace>/.deps/python (no system site-packages touched). The catkin env hook of
+# skater_description puts that folder on PYTHONPATH, so rosrun, roslaunch and rostest find it.
+set -euo pipefail
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+ws=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+req="$ws/scripts/requirements.txt"
+dest="$ws/.deps/python"
+stamp="$dest/.requirements.sha256"
+want=$(sha256sum "$req" | cut -d' ' -f1)
+if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then exit 0; fi
+echo "pydeps: installing $(grep -vc '^\s*#' "$req") pinned packages into $dest"
+rm -rf "$dest"; mkdir -p "$dest"
+/usr/bin/python3 -m pip install --quiet --disable-pip-version-check --no-deps --no-compile \
+  --target "$dest" -r "$req"
+echo "$want" > "$stamp"

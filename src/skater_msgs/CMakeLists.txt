@@ -1,0 +1,20 @@
+cmake_minimum_required(VERSION 3.10)
+project(skater_msgs)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+
+add_message_files(FILES InertiaCoefficients.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
+
+if(CATKIN_ENABLE_TESTING)
+  # C++ and Python message generation, checked by a round trip through the serializers.
+  catkin_add_gtest(test_msgs_cpp test/test_msgs.cpp)
+  if(TARGET test_msgs_cpp)
+    add_dependencies(test_msgs_cpp ${PROJECT_NAME}_generate_messages_cpp)
+    target_include_directories(test_msgs_cpp PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_msgs_cpp ${catkin_LIBRARIES})
+  endif()
+  catkin_add_nosetests(test/test_msgs.py DEPENDENCIES ${PROJECT_NAME}_generate_messages_py)
+endif()

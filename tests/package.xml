@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>skater_tests</name>
+  <version>0.1.0</version>
+  <description>System-level rostest suites of the skater workspace.</description>
+  <maintainer email="skater@example.org">skater team</maintainer>
+  <license>BSD</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>skater_description</test_depend>
+  <test_depend>skater_msgs</test_depend>
+</package>
