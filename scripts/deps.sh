@@ -7,7 +7,7 @@ export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 PKGS=(
   # build
   catkin python3-catkin-pkg python3-catkin catkin-lint cmake g++ make libgtest-dev googletest
-  libeigen3-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools liburdf-dev
+  libeigen3-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools liburdf-dev libyaml-cpp-dev
   # ROS core
   ros-core-dev libroscpp-dev python3-rospy rosbash python3-roslaunch python3-rostopic
   python3-rosnode python3-rosunit librostest-dev python3-rostest ros-message-generation

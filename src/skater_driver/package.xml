@@ -2,8 +2,13 @@
 <package format="3">
   <name>skater_driver</name>
   <version>0.1.0</version>
-  <description>The monitor: 2500 Hz sliding-mode joint loops over SocketCAN to the interface box (roscpp).</description>
+  <description>The monitor: 2500 Hz sliding-mode joint loops over CAN to the interface box (ROS-free core library, roscpp node, monitor CLI).</description>
   <maintainer email="skater@example.org">skater team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>liburdfdom-dev</build_depend>
+  <depend>eigen</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
+  <exec_depend>skater_description</exec_depend>
 </package>

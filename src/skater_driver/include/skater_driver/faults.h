@@ -1,0 +1,92 @@
+// The driver's safety checks, evaluated once per cycle in the real-time loop. Every fault latches,
+// the loop zeroes the motors in the same cycle, and only an explicit reset clears it, and only
+// once its cause is gone (issue #6 "Safety").
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace skater_driver
+{
+/// Fault bits (latched and "cause present" words use the same bits).
+namespace fault
+{
+constexpr uint32_t kMissingFrames = 1U << 0;  ///< no valid sensor frame for more than N cycles
+constexpr uint32_t kSequence = 1U << 1;       ///< sensor seq echo mismatched for more than M cycles
+constexpr uint32_t kPotRange = 1U << 2;       ///< pot counts outside the calibrated range (wire break)
+constexpr uint32_t kTracking = 1U << 3;       ///< |q_d - q| above the bound
+constexpr uint32_t kCommandLimit = 1U << 4;   ///< commanded angle beyond limits - margin
+constexpr uint32_t kMeasuredLimit = 1U << 5;  ///< measured angle beyond limits - margin
+constexpr uint32_t kBoxFault = 1U << 6;       ///< the box reports a latched fault / emergency
+constexpr uint32_t kBusOff = 1U << 7;         ///< CAN bus-off / transport failure
+constexpr uint32_t kEstop = 1U << 8;          ///< software emergency stop
+constexpr uint32_t kCount = 9;
+}  // namespace fault
+
+/// Name of one fault bit ("missing_frames", ...); "" for an unknown bit.
+const char* faultName(uint32_t bit);
+/// Comma-separated names of all set bits, "none" if zero. Allocates (not for the RT loop).
+std::string faultNames(uint32_t bits);
+
+/// Thresholds of the detectors.
+struct SafetyConfig
+{
+  int max_missed_frames = 5;        ///< kMissingFrames after more than this many cycles in a row
+  int max_sequence_errors = 3;      ///< kSequence after more than this many mismatches in a row
+  double tracking_error_max = 0.3;  ///< [rad]
+  double limit_margin = 0.02;       ///< [rad] inside the URDF limits
+  std::array<double, 2> lower{ { 0.848, 0.848 } };  ///< URDF limits [rad]
+  std::array<double, 2> upper{ { 5.370, 5.370 } };
+  /// Pot counts a healthy sensor can give, per arm: [min, max] (from the calibration + slack).
+  std::array<std::array<double, 2>, 2> pot_counts{ { { { 0.0, 4095.0 } }, { { 0.0, 4095.0 } } } };
+};
+
+/// Inputs of one cycle.
+struct SafetyInput
+{
+  bool frame_received = false;  ///< a valid sensor frame arrived this cycle
+  bool sequence_ok = true;      ///< its seq echo matched the command it answers
+  std::array<double, 2> pot_counts{ { 0.0, 0.0 } };
+  std::array<double, 2> q{ { 0.0, 0.0 } };    ///< measured [rad]
+  std::array<double, 2> q_d{ { 0.0, 0.0 } };  ///< commanded (reference) [rad]
+  bool tracking_active = false;  ///< reference tracking on (not idle, not calibrating)
+  bool limits_active = true;     ///< off while calibrating (the arms go to the hard stops)
+  bool box_fault = false;
+  bool bus_off = false;
+  bool estop_request = false;    ///< a software e-stop was requested (consumed by the detector)
+};
+
+/// The detectors with their latch. RT-safe: no allocation.
+class SafetyMonitor
+{
+public:
+  explicit SafetyMonitor(const SafetyConfig& c = SafetyConfig()) : c_(c) {}
+  void configure(const SafetyConfig& c) { c_ = c; }
+  const SafetyConfig& config() const { return c_; }
+
+  /// Evaluate one cycle. @return the latched word after this cycle (non-zero = motors off).
+  uint32_t update(const SafetyInput& in);
+  /// Clear the latch if no cause is present now (in the last update()).
+  /// @return true if cleared; false leaves the latch as is (see causes()).
+  bool reset();
+
+  uint32_t latched() const { return latched_; }
+  uint32_t causes() const { return causes_; }  ///< causes present in the last update()
+  /// Which bit latched first since the last reset (0 if none).
+  uint32_t firstFault() const { return first_; }
+  int missedFrames() const { return missed_; }
+
+private:
+  SafetyConfig c_;
+  uint32_t latched_ = 0;
+  uint32_t causes_ = 0;
+  uint32_t first_ = 0;
+  int missed_ = 0;
+  int seq_errors_ = 0;
+  /// measured-limit check armed per joint once the joint has been inside the safe band, so an
+  /// arm resting at a stop at start-up (or after calibration) can be driven back in.
+  std::array<bool, 2> limit_armed_{ { false, false } };
+};
+
+}  // namespace skater_driver

@@ -1,0 +1,106 @@
+// Fault detectors and latch (faults.h).
+#include "skater_driver/faults.h"
+
+#include <cmath>
+
+namespace skater_driver
+{
+const char* faultName(uint32_t bit)
+{
+  switch (bit)
+  {
+    case fault::kMissingFrames: return "missing_frames";
+    case fault::kSequence: return "sequence_mismatch";
+    case fault::kPotRange: return "pot_out_of_range";
+    case fault::kTracking: return "tracking_error";
+    case fault::kCommandLimit: return "commanded_angle_limit";
+    case fault::kMeasuredLimit: return "measured_angle_limit";
+    case fault::kBoxFault: return "box_fault";
+    case fault::kBusOff: return "bus_off";
+    case fault::kEstop: return "estop";
+    default: return "";
+  }
+}
+
+std::string faultNames(uint32_t bits)
+{
+  if (bits == 0) return "none";
+  std::string s;
+  for (uint32_t i = 0; i < 32; ++i)
+  {
+    const uint32_t b = 1U << i;
+    if (!(bits & b)) continue;
+    if (!s.empty()) s += ",";
+    const char* n = faultName(b);
+    s += *n ? n : ("bit" + std::to_string(i)).c_str();
+  }
+  return s;
+}
+
+uint32_t SafetyMonitor::update(const SafetyInput& in)
+{
+  uint32_t cause = 0;
+  if (in.frame_received)
+  {
+    missed_ = 0;
+    seq_errors_ = in.sequence_ok ? 0 : seq_errors_ + 1;
+  }
+  else
+  {
+    ++missed_;
+  }
+  if (missed_ > c_.max_missed_frames) cause |= fault::kMissingFrames;
+  if (seq_errors_ > c_.max_sequence_errors) cause |= fault::kSequence;
+  if (in.frame_received)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      const double n = in.pot_counts[j];
+      if (!(n >= c_.pot_counts[j][0] && n <= c_.pot_counts[j][1])) cause |= fault::kPotRange;
+    }
+  }
+  else if (latched_ & fault::kPotRange)
+  {
+    cause |= causes_ & fault::kPotRange;  // no new evidence: keep the last verdict
+  }
+  for (int j = 0; j < 2; ++j)
+  {
+    const double lo = c_.lower[j] + c_.limit_margin, hi = c_.upper[j] - c_.limit_margin;
+    if (in.tracking_active && !(in.q_d[j] >= lo && in.q_d[j] <= hi)) cause |= fault::kCommandLimit;
+    if (in.tracking_active && !(std::abs(in.q_d[j] - in.q[j]) <= c_.tracking_error_max)) cause |= fault::kTracking;
+    const bool inside = in.q[j] >= lo && in.q[j] <= hi;
+    if (!in.limits_active)
+    {
+      limit_armed_[j] = false;
+    }
+    else if (inside)
+    {
+      limit_armed_[j] = true;
+    }
+    else if (limit_armed_[j] && in.frame_received)
+    {
+      cause |= fault::kMeasuredLimit;
+    }
+  }
+  if (in.box_fault) cause |= fault::kBoxFault;
+  if (in.bus_off) cause |= fault::kBusOff;
+  if (in.estop_request) cause |= fault::kEstop;
+  causes_ = cause;
+  if (cause && !latched_) first_ = cause & (~cause + 1);  // lowest set bit
+  latched_ |= cause;
+  // the measured-limit cause goes away with the latch: re-arm only once back inside the band
+  if (cause & fault::kMeasuredLimit) limit_armed_ = { { false, false } };
+  return latched_;
+}
+
+bool SafetyMonitor::reset()
+{
+  // an e-stop request is a one-shot event: its cause is gone once it was latched
+  if (causes_ & ~fault::kEstop & ~fault::kMeasuredLimit) return false;
+  latched_ = 0;
+  first_ = 0;
+  causes_ = 0;
+  return true;
+}
+
+}  // namespace skater_driver

@@ -1,0 +1,153 @@
+// Each fault detector trips on its cause, latches, and resets only once the cause is gone.
+#include <gtest/gtest.h>
+
+#include "skater_driver/faults.h"
+
+using namespace skater_driver;
+
+namespace
+{
+SafetyInput healthy()
+{
+  SafetyInput in;
+  in.frame_received = true;
+  in.sequence_ok = true;
+  in.pot_counts = { { 2000, 2100 } };
+  in.q = { { 2.0, 3.0 } };
+  in.q_d = { { 2.0, 3.0 } };
+  in.tracking_active = true;
+  return in;
+}
+
+SafetyConfig config()
+{
+  SafetyConfig c;
+  c.max_missed_frames = 3;
+  c.max_sequence_errors = 2;
+  c.tracking_error_max = 0.2;
+  c.limit_margin = 0.02;
+  c.pot_counts = { { { 100, 4000 }, { 100, 4000 } } };
+  return c;
+}
+
+// Runs `bad` cycles with the cause then checks latch + failed reset + successful reset after.
+void checkLatchAndReset(SafetyMonitor& m, const SafetyInput& bad, uint32_t bit)
+{
+  EXPECT_EQ(m.update(bad) & bit, bit) << faultName(bit);
+  EXPECT_FALSE(m.reset() && (bit != fault::kEstop)) << faultName(bit) << " reset while the cause persists";
+  if (bit != fault::kEstop) EXPECT_EQ(m.latched() & bit, bit);
+  // cause gone, but still latched until reset
+  m.update(healthy());
+  m.update(healthy());
+  EXPECT_EQ(m.latched() & bit, bit) << faultName(bit) << " must latch";
+  EXPECT_TRUE(m.reset());
+  EXPECT_EQ(m.latched(), 0u);
+  EXPECT_EQ(m.update(healthy()), 0u);
+}
+}  // namespace
+
+TEST(Faults, HealthyRunsClean)
+{
+  SafetyMonitor m(config());
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(m.update(healthy()), 0u);
+}
+
+TEST(Faults, MissingFramesAfterMoreThanN)
+{
+  SafetyMonitor m(config());
+  m.update(healthy());
+  SafetyInput none = healthy();
+  none.frame_received = false;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(m.update(none), 0u) << "cycle " << i;  // N = 3 tolerated
+  checkLatchAndReset(m, none, fault::kMissingFrames);
+  // an intermittent loss never accumulates past N
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(m.update(i % 2 ? none : healthy()), 0u);
+}
+
+TEST(Faults, SequenceMismatchBeyondBound)
+{
+  SafetyMonitor m(config());
+  SafetyInput bad = healthy();
+  bad.sequence_ok = false;
+  EXPECT_EQ(m.update(bad), 0u);
+  EXPECT_EQ(m.update(bad), 0u);
+  checkLatchAndReset(m, bad, fault::kSequence);
+}
+
+TEST(Faults, PotOutOfCalibratedRange)
+{
+  SafetyMonitor m(config());
+  SafetyInput bad = healthy();
+  bad.pot_counts[1] = 4095;  // wire break: rail
+  checkLatchAndReset(m, bad, fault::kPotRange);
+  bad = healthy();
+  bad.pot_counts[0] = 50;
+  checkLatchAndReset(m, bad, fault::kPotRange);
+}
+
+TEST(Faults, TrackingError)
+{
+  SafetyMonitor m(config());
+  SafetyInput bad = healthy();
+  bad.q[0] = 2.25;
+  checkLatchAndReset(m, bad, fault::kTracking);
+  bad.tracking_active = false;  // idle (motors off): no tracking check
+  EXPECT_EQ(m.update(bad), 0u);
+}
+
+TEST(Faults, CommandedAngleBeyondLimitMinusMargin)
+{
+  SafetyMonitor m(config());
+  SafetyInput bad = healthy();
+  bad.q_d[1] = 5.36;  // upper 5.370 - margin 0.02 = 5.350
+  bad.q[1] = 5.34;
+  checkLatchAndReset(m, bad, fault::kCommandLimit);
+}
+
+TEST(Faults, MeasuredAngleBeyondLimitMinusMargin)
+{
+  SafetyMonitor m(config());
+  m.update(healthy());  // arms the check (inside the band)
+  SafetyInput bad = healthy();
+  bad.q[0] = 0.86;  // lower 0.848 + 0.02 = 0.868
+  bad.q_d[0] = 0.87;
+  EXPECT_EQ(m.update(bad) & fault::kMeasuredLimit, fault::kMeasuredLimit);
+  // the arm resting there can be reset (so it can be driven back in) ...
+  EXPECT_TRUE(m.reset());
+  EXPECT_EQ(m.update(bad) & fault::kMeasuredLimit, 0u);
+  // ... and the check re-arms once it is back inside
+  m.update(healthy());
+  EXPECT_EQ(m.update(bad) & fault::kMeasuredLimit, fault::kMeasuredLimit);
+  // not checked while calibrating (the arm goes to the stop on purpose)
+  SafetyMonitor c(config());
+  SafetyInput cal = bad;
+  cal.limits_active = false;
+  cal.tracking_active = false;
+  c.update(healthy());
+  EXPECT_EQ(c.update(cal), 0u);
+}
+
+TEST(Faults, BoxFaultBusOffEstop)
+{
+  SafetyMonitor m(config());
+  SafetyInput bad = healthy();
+  bad.box_fault = true;
+  checkLatchAndReset(m, bad, fault::kBoxFault);
+  bad = healthy();
+  bad.bus_off = true;
+  checkLatchAndReset(m, bad, fault::kBusOff);
+  bad = healthy();
+  bad.estop_request = true;
+  EXPECT_EQ(m.update(bad), fault::kEstop);
+  EXPECT_EQ(m.firstFault(), fault::kEstop);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(m.update(healthy()), fault::kEstop);  // latched
+  EXPECT_TRUE(m.reset());
+  EXPECT_EQ(m.update(healthy()), 0u);
+}
+
+TEST(Faults, Names)
+{
+  EXPECT_EQ(faultNames(0), "none");
+  EXPECT_EQ(faultNames(fault::kEstop | fault::kTracking), "tracking_error,estop");
+  for (uint32_t i = 0; i < fault::kCount; ++i) EXPECT_STRNE(faultName(1U << i), "");
+}

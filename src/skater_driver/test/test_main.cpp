@@ -1,0 +1,8 @@
+// Shared gtest entry point of the skater_driver unit tests.
+#include <gtest/gtest.h>
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
