@@ -3,6 +3,7 @@ project(skater_description)
 
 find_package(catkin REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(Eigen3 REQUIRED)
 
 catkin_python_setup()
 
@@ -10,10 +11,27 @@ catkin_python_setup()
 get_filename_component(SKATER_PYDEPS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../../.deps/python" ABSOLUTE)
 catkin_add_env_hooks(10.skater_pydeps SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 
-catkin_package()
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES skater_description_model
+  DEPENDS EIGEN3 urdfdom)
+
+# ROS-free C++ twin of skater_description.model (urdfdom + Eigen), used by skater_sim/driver.
+add_library(skater_description_model src/planar_model.cpp)
+target_include_directories(skater_description_model PUBLIC include)
+target_include_directories(skater_description_model SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(skater_description_model ${urdfdom_LIBRARIES})
+target_compile_features(skater_description_model PUBLIC cxx_std_17)
+set_target_properties(skater_description_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 catkin_install_python(PROGRAMS scripts/model_info
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS skater_description_model
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config doc launch rviz urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -25,6 +43,15 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_urdfdom ${urdfdom_LIBRARIES})
     target_compile_definitions(test_urdfdom PRIVATE
       SKATER_URDF="${CMAKE_CURRENT_SOURCE_DIR}/urdf/skater.urdf")
+  endif()
+  catkin_add_gtest(test_planar_model test/test_planar_model.cpp)
+  if(TARGET test_planar_model)
+    target_link_libraries(test_planar_model skater_description_model)
+    target_compile_definitions(test_planar_model PRIVATE
+      SKATER_URDF="${CMAKE_CURRENT_SOURCE_DIR}/urdf/skater.urdf"
+      SKATER_DESCRIPTION_PYSRC="${CMAKE_CURRENT_SOURCE_DIR}/src"
+      SKATER_PYDEPS="${SKATER_PYDEPS_DIR}"
+      SKATER_PRINT_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/test/print_model.py")
   endif()
   catkin_add_nosetests(test/test_model.py)
   add_rostest(test/display_tf.test)
