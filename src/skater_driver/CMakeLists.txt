@@ -4,16 +4,16 @@ project(skater_driver)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS skater_description)
 find_package(Eigen3 REQUIRED)
-find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES skater_driver_core
-  DEPENDS EIGEN3 urdfdom YAML_CPP
+  CATKIN_DEPENDS skater_description
+  DEPENDS EIGEN3 YAML_CPP
 )
 
 # ROS-free core: control law, estimator, scripts, validator, calibration, faults, timing.
@@ -26,8 +26,8 @@ add_library(skater_driver_core
   src/faults.cpp
 )
 target_include_directories(skater_driver_core PUBLIC include)
-target_include_directories(skater_driver_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(skater_driver_core ${urdfdom_LIBRARIES} yaml-cpp Threads::Threads)
+target_include_directories(skater_driver_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+target_link_libraries(skater_driver_core ${catkin_LIBRARIES} yaml-cpp Threads::Threads)
 target_compile_options(skater_driver_core PRIVATE -Wall -Wextra)
 
 install(TARGETS skater_driver_core

@@ -6,9 +6,7 @@
   <maintainer email="skater@example.org">skater team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
-  <build_depend>liburdfdom-dev</build_depend>
   <depend>eigen</depend>
-  <depend>urdfdom</depend>
+  <depend>skater_description</depend>
   <depend>yaml-cpp</depend>
-  <exec_depend>skater_description</exec_depend>
 </package>

@@ -1,7 +1,7 @@
-// URDF → RigModel (urdfdom) and the pinned rig's Lagrangian dynamics (memo Prop. 2, App. C).
+// URDF → RigModel (via skater_description_model) and the pinned rig's Lagrangian dynamics (memo Prop. 2, App. C).
 #include "skater_driver/rig_model.h"
 
-#include <urdf_parser/urdf_parser.h>
+#include <skater_description/planar_model.h>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -10,136 +10,12 @@
 
 namespace skater_driver
 {
-namespace
-{
-struct Body
-{
-  double mass = 0.0;
-  Eigen::Vector2d com = Eigen::Vector2d::Zero();  // relative to the body's pivot, middle frame at home
-  double izz = 0.0;                               // about the body's centre of mass
-  Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
-};
-
-double yawOf(const urdf::Rotation& r)
-{
-  double roll, pitch, yaw;
-  r.getRPY(roll, pitch, yaw);
-  return yaw;
-}
-
-void checkPlanar(const urdf::Pose& p, const std::string& what)
-{
-  double roll, pitch, yaw;
-  p.rotation.getRPY(roll, pitch, yaw);
-  if (std::abs(roll) > 1e-9 || std::abs(pitch) > 1e-9)
-    throw ModelError(what + ": origin is tilted out of the plane (roll/pitch must be 0)");
-}
-
-// Lump a link and every link fixed to it; frame: the link's own, rotated by `yaw0` and shifted
-// by `p0` (2D). Accumulates mass-weighted sums.
-void lump(const urdf::ModelInterface& model, const std::string& name, double yaw0, const Eigen::Vector2d& p0,
-          double& mass, Eigen::Vector2d& first_moment, double& second_moment_about_origin)
-{
-  auto link = model.getLink(name);
-  if (!link) throw ModelError("link '" + name + "' is missing");
-  const Eigen::Rotation2Dd R(yaw0);
-  if (link->inertial)
-  {
-    const double m = link->inertial->mass;
-    if (!(std::isfinite(m) && m > 0.0))
-      throw ModelError("link '" + name + "': <mass value=\"" + std::to_string(m) + "\"> must be > 0 and finite");
-    checkPlanar(link->inertial->origin, "link '" + name + "' <inertial>");
-    const auto& o = link->inertial->origin.position;
-    const Eigen::Vector2d c = p0 + R * Eigen::Vector2d(o.x, o.y);
-    mass += m;
-    first_moment += m * c;
-    second_moment_about_origin += link->inertial->izz + m * c.squaredNorm();
-  }
-  for (const auto& j : link->child_joints)
-  {
-    if (j->type != urdf::Joint::FIXED) continue;
-    checkPlanar(j->parent_to_joint_origin_transform, "joint '" + j->name + "'");
-    const auto& o = j->parent_to_joint_origin_transform.position;
-    lump(model, j->child_link_name, yaw0 + yawOf(j->parent_to_joint_origin_transform.rotation),
-         p0 + R * Eigen::Vector2d(o.x, o.y), mass, first_moment, second_moment_about_origin);
-  }
-}
-
-Body planarBody(const urdf::ModelInterface& model, const std::string& link, double yaw, const Eigen::Vector2d& pivot)
-{
-  double m = 0.0, j0 = 0.0;
-  Eigen::Vector2d f = Eigen::Vector2d::Zero();
-  lump(model, link, yaw, Eigen::Vector2d::Zero(), m, f, j0);
-  if (m <= 0.0) throw ModelError("link '" + link + "': no <inertial> on it or on links fixed to it");
-  Body b;
-  b.mass = m;
-  b.com = f / m;
-  b.izz = j0 - m * b.com.squaredNorm();
-  b.pivot = pivot;
-  return b;
-}
-
-urdf::JointConstSharedPtr joint(const urdf::ModelInterface& model, const std::string& name)
-{
-  auto j = model.getJoint(name);
-  if (!j) throw ModelError("joint '" + name + "' is missing from the robot description");
-  if (std::abs(j->axis.z - 1.0) > 1e-9)
-    throw ModelError("joint '" + name + "': <axis> must be 0 0 1");
-  return j;
-}
-}  // namespace
-
 RigModel RigModel::fromUrdfString(const std::string& xml)
 {
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  if (!model) throw ModelError("robot description does not parse as URDF");
-  auto jf = joint(*model, "free_joint");
-  if (jf->type != urdf::Joint::CONTINUOUS && jf->type != urdf::Joint::REVOLUTE)
-    throw ModelError("joint 'free_joint' must be continuous or revolute");
-  const std::string middle = jf->child_link_name;
-  RigModel r;
-  Body arms[2];
-  const char* names[2] = { "arm1_joint", "arm2_joint" };
-  for (int i = 0; i < 2; ++i)
-  {
-    auto j = joint(*model, names[i]);
-    if (j->type != urdf::Joint::REVOLUTE) throw ModelError(std::string("joint '") + names[i] + "' must be revolute");
-    if (j->parent_link_name != middle)
-      throw ModelError(std::string("joint '") + names[i] + "': parent is '" + j->parent_link_name +
-                       "' but must be '" + middle + "'");
-    if (!j->limits) throw ModelError(std::string("joint '") + names[i] + "': <limit> is missing");
-    JointLimit& l = r.limits[i];
-    l.lower = j->limits->lower;
-    l.upper = j->limits->upper;
-    l.velocity = j->limits->velocity;
-    l.effort = j->limits->effort;
-    if (!(0.0 < l.lower && l.lower < l.upper && l.upper < 2.0 * M_PI))
-      throw ModelError(std::string("joint '") + names[i] + "': <limit lower=" + std::to_string(l.lower) +
-                       " upper=" + std::to_string(l.upper) + "> must satisfy 0 < lower < upper < 2 pi");
-    if (!(l.velocity > 0.0 && l.effort > 0.0))
-      throw ModelError(std::string("joint '") + names[i] + "': <limit velocity/effort> must be > 0");
-    checkPlanar(j->parent_to_joint_origin_transform, std::string("joint '") + names[i] + "'");
-    const auto& o = j->parent_to_joint_origin_transform.position;
-    arms[i] = planarBody(*model, j->child_link_name, yawOf(j->parent_to_joint_origin_transform.rotation),
-                         Eigen::Vector2d(o.x, o.y));
-  }
-  const Body mid = planarBody(*model, middle, 0.0, Eigen::Vector2d::Zero());
-  if (jf->dynamics)
-  {
-    r.free_friction = jf->dynamics->friction;
-    r.free_damping = jf->dynamics->damping;
-  }
-  // pinned k_ij (skater_description doc/model.md; same formulas as model.inertia_coefficients)
-  const Body& b1 = arms[0];
-  const Body& b3 = arms[1];
-  r.k11 = b1.izz + b1.mass * b1.com.squaredNorm();
-  r.k12 = b1.mass * b1.pivot.dot(b1.com);
-  r.k13 = 0.0;
-  r.k22 = mid.izz + mid.mass * mid.com.squaredNorm() + b1.mass * b1.pivot.squaredNorm() +
-          b3.mass * b3.pivot.squaredNorm();
-  r.k23 = b3.mass * b3.pivot.dot(b3.com);
-  r.k33 = b3.izz + b3.mass * b3.com.squaredNorm();
-  return r;
+  // skater_description::loadRig treats text starting with '<' as XML
+  const std::size_t first = xml.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || xml[first] != '<') throw ModelError("robot description is not URDF XML");
+  return fromRig(xml);
 }
 
 RigModel RigModel::fromUrdfFile(const std::string& path)
@@ -149,6 +25,37 @@ RigModel RigModel::fromUrdfFile(const std::string& path)
   std::stringstream ss;
   ss << f.rdbuf();
   return fromUrdfString(ss.str());
+}
+
+RigModel RigModel::fromRig(const std::string& urdf)
+{
+  namespace sd = skater_description;
+  sd::Rig rig;
+  try
+  {
+    rig = sd::loadRig(urdf);
+  }
+  catch (const sd::ModelError& e)
+  {
+    throw ModelError(e.what());
+  }
+  const sd::KCoefficients k = sd::inertiaCoefficients(rig, sd::InertiaMode::kPinned);
+  RigModel r;
+  r.k11 = k.k11;
+  r.k12 = k.k12;
+  r.k13 = k.k13;
+  r.k22 = k.k22;
+  r.k23 = k.k23;
+  r.k33 = k.k33;
+  const char* names[2] = { sd::kArm1Joint, sd::kArm2Joint };
+  for (int i = 0; i < 2; ++i)
+  {
+    const sd::JointLimits& l = rig.limits.at(names[i]);
+    r.limits[i] = { l.lower, l.upper, l.velocity, l.effort };
+  }
+  r.free_friction = rig.free_joint.friction;
+  r.free_damping = rig.free_joint.damping;
+  return r;
 }
 
 namespace

@@ -1,5 +1,5 @@
 // The rig's physical parameters as the driver needs them, read from the URDF (the one home of
-// masses, lengths and limits) with urdfdom, and the arm dynamics used for the feed-forward.
+// masses, lengths and limits) with skater_description's C++ model (urdfdom), and the arm dynamics used for the feed-forward.
 //
 // Memo Prop. 2 (eq. 2.5) / App. C: in the absolute angles theta = (theta1, theta2, theta3) the
 // mass matrix is M_ii = k_ii, M_12 = k12 cos(psi1), M_23 = k23 cos(psi2), M_13 = k13 cos(psi1-psi2)
@@ -44,6 +44,10 @@ struct RigModel
   static RigModel fromUrdfString(const std::string& xml);
   /// Parse a URDF file. @throw ModelError.
   static RigModel fromUrdfFile(const std::string& path);
+
+private:
+  /// Via skater_description::loadRig / inertiaCoefficients (the workspace's one URDF model).
+  static RigModel fromRig(const std::string& urdf_xml);
 };
 
 /// q = (psi1, psi2, psi3): the two arm angles and the free joint (body heading).

@@ -1,0 +1,130 @@
+// The real-time loop thread: paces the controller at 2500 Hz with clock_nanosleep(TIMER_ABSTIME)
+// on CLOCK_MONOTONIC (real-time mode) or by the box's answer (lockstep mode against the
+// simulator), talks to the box through a skater_can::Bus, and hands data to and from the ROS
+// threads through lock-free SPSC queues only. SCHED_FIFO and mlockall are requested; a refusal
+// gives one warning (warnings()) and a flag (rtGranted(), memoryLocked()), and the loop carries on.
+// Inside the loop: no allocation, no logging, no lock shared with another thread.
+#pragma once
+
+#include "skater_driver/controller.h"
+#include "skater_driver/spsc_queue.h"
+#include "skater_driver/timing_stats.h"
+
+#include <skater_can/bus.h>
+#include <skater_can/frame.h>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace skater_driver
+{
+struct LoopConfig
+{
+  bool lockstep = false;           ///< paced by the box's answer instead of the clock
+  double period = 4e-4;            ///< [s]
+  bool sched_fifo = true;          ///< request SCHED_FIFO
+  int priority = 80;               ///< SCHED_FIFO priority
+  int cpu = -1;                    ///< pin to this CPU (-1: no affinity)
+  bool lock_memory = true;         ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  double lockstep_timeout = 0.05;  ///< [s] wait for the box's answer in lockstep mode
+  double spin_us = 0.0;            ///< sleep to deadline - spin_us, then busy-wait (0 = off)
+  std::size_t record_queue = 16384;  ///< cycles buffered toward the ROS side
+};
+
+/// A raw frame as seen by the loop (for the candump log).
+struct RawFrame
+{
+  skater_can::Frame frame;
+  bool tx = false;
+  uint64_t cycle = 0;
+};
+
+/// Counters of the loop (relaxed atomics; read from any thread).
+struct LoopCounters
+{
+  std::atomic<uint64_t> sensor_frames{ 0 };
+  std::atomic<uint64_t> decode_errors{ 0 };
+  std::atomic<uint64_t> stale_frames{ 0 };     ///< sensor frames answering an older command
+  std::atomic<uint64_t> send_failures{ 0 };
+  std::atomic<uint64_t> bus_events{ 0 };
+  std::atomic<uint64_t> records_dropped{ 0 };  ///< record queue full (the ROS side is behind)
+  std::atomic<uint64_t> frames_dropped{ 0 };
+  std::atomic<uint64_t> heartbeats{ 0 };
+  std::atomic<uint16_t> box_fault_flags{ 0 };
+  std::atomic<uint8_t> box_state{ 0 };
+  std::atomic<bool> bus_off{ false };
+};
+
+class RtLoop
+{
+public:
+  /// Takes ownership of the bus. The controller must outlive the loop.
+  RtLoop(Controller& controller, std::unique_ptr<skater_can::Bus> bus, const LoopConfig& cfg);
+  ~RtLoop();
+  RtLoop(const RtLoop&) = delete;
+  RtLoop& operator=(const RtLoop&) = delete;
+
+  /// Start the thread (allocations done before). @throw std::runtime_error if it cannot start.
+  void start();
+  /// Stop and join (idempotent). The last command sent has enable = false.
+  void stop();
+  bool running() const { return running_.load(); }
+
+  /// Any thread: queue a request (producers are serialised by an internal mutex that the RT
+  /// thread never takes). @return false if the queue is full.
+  bool request(const Request& r);
+  /// Any thread: next event from the loop (consumers serialised likewise).
+  bool popEvent(Event& e);
+  /// One consumer thread: the per-cycle records and raw frames.
+  bool popRecord(CycleRecord& r) { return records_.pop(r); }
+  bool popFrame(RawFrame& f) { return frames_.pop(f); }
+
+  /// Loop time [s] now: CLOCK_MONOTONIC since start (real time) or cycles x period (lockstep).
+  double now() const;
+  const TimingStats& timing() const { return timing_; }
+  void clearTiming() { timing_.clear(); }
+  const LoopCounters& counters() const { return counters_; }
+  bool rtGranted() const { return rt_granted_.load(); }
+  bool memoryLocked() const { return mem_locked_.load(); }
+  /// One-time warnings (SCHED_FIFO / mlockall refused); set before the loop's first cycle.
+  std::string warnings() const;
+  uint64_t cycles() const { return cycle_.load(); }
+  const std::string& busDescription() const { return bus_desc_; }
+  skater_can::BusStats busStats() const { return bus_->stats(); }
+
+private:
+  void run();
+  void setupThread();
+  void processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t expect_seq);
+  void pushFrame(const skater_can::Frame& f, bool tx);
+
+  Controller& ctl_;
+  std::unique_ptr<skater_can::Bus> bus_;
+  LoopConfig cfg_;
+  std::string bus_desc_;
+  SpscQueue<Request> requests_;
+  SpscQueue<Event> events_;
+  SpscQueue<CycleRecord> records_;
+  SpscQueue<RawFrame> frames_;
+  std::mutex producer_mutex_, consumer_mutex_;  // ROS side only
+  TimingStats timing_;
+  LoopCounters counters_;
+  std::atomic<bool> running_{ false };
+  std::atomic<bool> stop_{ false };
+  std::atomic<bool> rt_granted_{ false };
+  std::atomic<bool> mem_locked_{ false };
+  std::atomic<uint64_t> cycle_{ 0 };
+  std::atomic<int64_t> t0_ns_{ 0 };
+  mutable std::mutex warn_mutex_;
+  std::string warnings_;
+  std::thread thread_;
+  bool box_fault_ = false;
+};
+
+/// CLOCK_MONOTONIC in ns.
+int64_t monotonicNs();
+
+}  // namespace skater_driver

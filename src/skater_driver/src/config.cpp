@@ -1,0 +1,193 @@
+// Parameter reading and validation (config.h).
+#include "skater_driver/config.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace skater_driver
+{
+namespace
+{
+std::string num(double v)
+{
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+class Reader
+{
+public:
+  explicit Reader(const ParamSource& s) : s_(s) {}
+  double real(const std::string& key, double def, double lo, double hi, const char* unit = "")
+  {
+    double v = def;
+    s_.getDouble(key, v);
+    if (!(std::isfinite(v) && v >= lo && v <= hi))
+      throw ConfigError("parameter '" + s_.resolve(key) + "' = " + num(v) + " outside the allowed range [" + num(lo) +
+                        ", " + num(hi) + "]" + (*unit ? std::string(" ") + unit : ""));
+    return v;
+  }
+  int integer(const std::string& key, int def, int lo, int hi)
+  {
+    int v = def;
+    s_.getInt(key, v);
+    if (v < lo || v > hi)
+      throw ConfigError("parameter '" + s_.resolve(key) + "' = " + std::to_string(v) + " outside the allowed range [" +
+                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  bool boolean(const std::string& key, bool def)
+  {
+    bool v = def;
+    s_.getBool(key, v);
+    return v;
+  }
+  std::string str(const std::string& key, const std::string& def)
+  {
+    std::string v = def;
+    s_.getString(key, v);
+    return v;
+  }
+  std::string resolve(const std::string& k) const { return s_.resolve(k); }
+
+private:
+  const ParamSource& s_;
+};
+}  // namespace
+
+bool MapParamSource::getDouble(const std::string& key, double& v) const
+{
+  auto it = values.find(key);
+  if (it == values.end()) return false;
+  try
+  {
+    std::size_t n;
+    v = std::stod(it->second, &n);
+    if (n != it->second.size()) throw std::invalid_argument("");
+  }
+  catch (const std::exception&)
+  {
+    throw ConfigError("parameter '" + key + "' = '" + it->second + "' is not a number");
+  }
+  return true;
+}
+bool MapParamSource::getInt(const std::string& key, int& v) const
+{
+  double d;
+  if (!getDouble(key, d)) return false;
+  if (d != std::floor(d)) throw ConfigError("parameter '" + key + "' = " + num(d) + " is not an integer");
+  v = static_cast<int>(d);
+  return true;
+}
+bool MapParamSource::getBool(const std::string& key, bool& v) const
+{
+  auto it = values.find(key);
+  if (it == values.end()) return false;
+  if (it->second == "true" || it->second == "1") v = true;
+  else if (it->second == "false" || it->second == "0") v = false;
+  else throw ConfigError("parameter '" + key + "' = '" + it->second + "' is not a boolean");
+  return true;
+}
+bool MapParamSource::getString(const std::string& key, std::string& v) const
+{
+  auto it = values.find(key);
+  if (it == values.end()) return false;
+  v = it->second;
+  return true;
+}
+
+DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
+{
+  Reader r(src);
+  DriverConfig c;
+  c.bus = r.str("bus", c.bus);
+  if (c.bus.empty()) throw ConfigError("parameter '" + r.resolve("bus") + "' is empty; give e.g. vcan0 or udp://127.0.0.1:20001?local=20000");
+  const std::string clock = r.str("clock", "realtime");
+  if (clock != "realtime" && clock != "lockstep")
+    throw ConfigError("parameter '" + r.resolve("clock") + "' = '" + clock + "' must be 'realtime' or 'lockstep'");
+  LoopConfig& l = c.loop;
+  l.lockstep = clock == "lockstep";
+  const double rate = r.real("rate", 2500.0, 100.0, 10000.0, "Hz");
+  l.period = 1.0 / rate;
+  l.sched_fifo = r.boolean("sched_fifo", true);
+  l.priority = r.integer("rt_priority", 80, 1, 99);
+  l.cpu = r.integer("cpu", -1, -1, 1023);
+  l.lock_memory = r.boolean("lock_memory", true);
+  l.spin_us = r.real("spin_us", 0.0, 0.0, 0.9e6 * l.period, "us");
+  l.lockstep_timeout = r.real("lockstep_timeout", 0.05, 1e-4, 10.0, "s");
+
+  ControllerParams& p = c.controller;
+  p.period = l.period;
+  for (int j = 0; j < 2; ++j)
+  {
+    const std::string pre = std::string("gains/");
+    SlidingModeGains& g = p.gains[j];
+    g.lambda = r.real(pre + "lambda", 40.0, 0.1, 0.5 * rate, "1/s");
+    g.phi = r.real(pre + "phi", 2.0, 1e-4, 100.0, "rad/s");
+    g.k_switch = r.real(pre + "k_switch", 80.0, 0.0, 1e5, "rad/s^2");
+    g.k_pe = r.real(pre + "k_pe", 200.0, 0.0, 1e6, "1/s^2");
+    g.tau_max = r.real(pre + "tau_max", model.limits[j].effort, 1e-4, model.limits[j].effort, "N m (URDF effort)");
+  }
+  p.feed_forward = r.boolean("feed_forward", true);
+  p.velocity_cutoff_hz = r.real("velocity_cutoff_hz", 150.0, 0.1, 0.45 * rate, "Hz");
+  p.free_velocity_cutoff_hz = r.real("free_velocity_cutoff_hz", 30.0, 0.1, 0.45 * rate, "Hz");
+  p.motor.torque_constant = r.real("motor/torque_constant", 0.0435, 1e-5, 10.0, "N m/A");
+  p.motor.back_emf = r.real("motor/back_emf", 0.0435, 0.0, 10.0, "V s/rad");
+  p.motor.resistance = r.real("motor/resistance", 2.0, 1e-3, 1e3, "ohm");
+  p.motor.amp_gain = r.real("motor/amp_gain", 3.0, 1e-3, 1e3, "V/V");
+  p.motor.supply_voltage = r.real("motor/supply_voltage", 24.0, 0.1, 1e3, "V");
+  p.encoder_counts_per_rev = r.integer("encoder_counts_per_rev", 2000, 4, 100000000);
+  p.clear_fault_cycles = r.integer("clear_fault_cycles", 250, 1, 100000);
+
+  SafetyConfig& s = p.safety;
+  s.max_missed_frames = r.integer("safety/max_missed_frames", 5, 0, 100000);
+  s.max_sequence_errors = r.integer("safety/max_sequence_errors", 3, 0, 100000);
+  s.tracking_error_max = r.real("safety/tracking_error_max", 0.3, 1e-3, 3.0, "rad");
+  s.limit_margin = r.real("safety/limit_margin", 0.02, 0.0, 0.5, "rad");
+  for (int j = 0; j < 2; ++j)
+  {
+    s.lower[j] = model.limits[j].lower;
+    s.upper[j] = model.limits[j].upper;
+  }
+  p.pot_range_slack = r.real("safety/pot_range_slack", 0.15, 0.0, 1.0, "rad");
+
+  ScriptLimits& sl = c.script;
+  sl.joint = model.limits;
+  sl.position_margin = r.real("script/position_margin", 0.05, s.limit_margin, 1.0, "rad (>= safety/limit_margin)");
+  sl.max_velocity = r.real("script/max_velocity", std::min(6.0, model.limits[0].velocity), 1e-3,
+                           std::min(model.limits[0].velocity, model.limits[1].velocity), "rad/s (URDF velocity)");
+  sl.max_acceleration = r.real("script/max_acceleration", 100.0, 1e-3, 1e5, "rad/s^2");
+  sl.start_tolerance = r.real("script/start_tolerance", 0.05, 1e-4, 1.0, "rad");
+  sl.max_duration = r.real("script/max_duration", 600.0, 0.01, 86400.0, "s");
+  sl.sample_period = l.period;
+  p.script_start_tolerance = sl.start_tolerance;
+
+  CalibrationParams& cp = p.calibration;
+  cp.speed = r.real("calibration/speed", 0.4, 0.01, 3.0, "rad/s");
+  cp.torque = r.real("calibration/torque", 0.12, 1e-3, model.limits[0].effort, "N m");
+  cp.stall_error = r.real("calibration/stall_error", 0.15, 0.01, 1.0, "rad");
+  cp.stall_velocity = r.real("calibration/stall_velocity", 0.05, 1e-4, 2.0, "rad/s");
+  cp.settle_cycles = r.integer("calibration/settle_cycles", 250, 1, 100000);
+  cp.samples = r.integer("calibration/samples", 250, 2, kMaxCalSamples);
+  cp.timeout = r.real("calibration/timeout", 30.0, 0.1, 600.0, "s");
+  c.calibration_file = r.str("calibration_file", "");
+
+  const double pg = r.real("pot/gain", 5.93 / 4095.0, -1.0, 1.0, "rad/count");
+  if (pg == 0.0) throw ConfigError("parameter '" + r.resolve("pot/gain") + "' = 0 must be non-zero");
+  const double po = r.real("pot/offset", 0.2, -10.0, 10.0, "rad");
+  for (auto& m : c.nominal_pot)
+  {
+    m.gain = pg;
+    m.offset = po;
+  }
+  c.joint_states_rate = r.real("joint_states_rate", 250.0, 1.0, rate, "Hz");
+  c.controller_state_rate = r.real("controller_state_rate", 50.0, 1.0, rate, "Hz");
+  c.progress_rate = r.real("progress_rate", 10.0, 0.1, 1000.0, "Hz");
+  c.record_seconds = r.real("record_seconds", 60.0, 1.0, 600.0, "s");
+  c.loop.record_queue = static_cast<std::size_t>(rate * 4.0);
+  c.data_dir = r.str("data_dir", "");
+  return c;
+}
+
+}  // namespace skater_driver

@@ -1,0 +1,328 @@
+// The real-time loop thread (rt_loop.h).
+#include "skater_driver/rt_loop.h"
+
+#include <skater_can/codec.h>
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace skater_driver
+{
+int64_t monotonicNs()
+{
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+namespace
+{
+timespec toTimespec(int64_t ns)
+{
+  timespec ts;
+  ts.tv_sec = ns / 1000000000LL;
+  ts.tv_nsec = ns % 1000000000LL;
+  return ts;
+}
+}  // namespace
+
+RtLoop::RtLoop(Controller& controller, std::unique_ptr<skater_can::Bus> bus, const LoopConfig& cfg)
+  : ctl_(controller)
+  , bus_(std::move(bus))
+  , cfg_(cfg)
+  , bus_desc_(bus_ ? bus_->description() : "")
+  , requests_(64)
+  , events_(256)
+  , records_(cfg.record_queue)
+  , frames_(cfg.record_queue * 3)
+{
+  if (!bus_) throw std::invalid_argument("RtLoop needs a bus");
+}
+
+RtLoop::~RtLoop() { stop(); }
+
+std::string RtLoop::warnings() const
+{
+  std::lock_guard<std::mutex> l(warn_mutex_);
+  return warnings_;
+}
+
+bool RtLoop::request(const Request& r)
+{
+  std::lock_guard<std::mutex> l(producer_mutex_);
+  return requests_.push(r);
+}
+
+bool RtLoop::popEvent(Event& e)
+{
+  std::lock_guard<std::mutex> l(consumer_mutex_);
+  return events_.pop(e);
+}
+
+double RtLoop::now() const
+{
+  if (cfg_.lockstep) return double(cycle_.load()) * cfg_.period;
+  return (monotonicNs() - t0_ns_.load()) * 1e-9;
+}
+
+void RtLoop::start()
+{
+  if (running_) return;
+  stop_ = false;
+  running_ = true;
+  t0_ns_ = monotonicNs();
+  try
+  {
+    thread_ = std::thread(&RtLoop::run, this);
+  }
+  catch (const std::exception& e)
+  {
+    running_ = false;
+    throw std::runtime_error(std::string("cannot start the real-time loop thread: ") + e.what());
+  }
+}
+
+void RtLoop::stop()
+{
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+  running_ = false;
+}
+
+void RtLoop::setupThread()
+{
+  std::string w;
+  if (cfg_.lock_memory)
+  {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) mem_locked_ = true;
+    else w += std::string("mlockall refused (") + std::strerror(errno) + "): page faults may delay the loop; ";
+  }
+  if (cfg_.cpu >= 0)
+  {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cfg_.cpu, &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0)
+      w += "CPU affinity to cpu " + std::to_string(cfg_.cpu) + " refused; ";
+  }
+  if (cfg_.sched_fifo)
+  {
+    sched_param sp{};
+    sp.sched_priority = cfg_.priority;
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    if (rc == 0) rt_granted_ = true;
+    else
+      w += std::string("SCHED_FIFO priority ") + std::to_string(cfg_.priority) + " refused (" + std::strerror(rc) +
+           "): running with the default scheduler, expect more jitter (needs CAP_SYS_NICE or rtprio limits)";
+  }
+  // pre-fault a stack region so the first cycles do not take page faults
+  volatile char stack[64 * 1024];
+  for (std::size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
+  std::lock_guard<std::mutex> l(warn_mutex_);  // before the first cycle; never taken afterwards
+  warnings_ = w;
+}
+
+void RtLoop::pushFrame(const skater_can::Frame& f, bool tx)
+{
+  RawFrame r;
+  r.frame = f;
+  r.tx = tx;
+  r.cycle = cycle_.load(std::memory_order_relaxed);
+  if (!frames_.push(r)) counters_.frames_dropped.fetch_add(1, std::memory_order_relaxed);
+}
+
+void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t expect_seq)
+{
+  using namespace skater_can;
+  pushFrame(f, false);
+  switch (kindOf(f))
+  {
+    case MessageKind::kSensor:
+    {
+      SensorFrame s;
+      if (!decode(f, s).ok())
+      {
+        counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      counters_.sensor_frames.fetch_add(1, std::memory_order_relaxed);
+      if (s.seq_echo != expect_seq && in.have_sensor)
+      {
+        counters_.stale_frames.fetch_add(1, std::memory_order_relaxed);  // keep the matching one
+        return;
+      }
+      in.have_sensor = true;
+      in.sensor = s;
+      box_fault_ = s.fault_latched || s.estop_active;  // the per-cycle flag is the freshest
+      in.sequence_ok = s.seq_echo == expect_seq;
+      if (!in.sequence_ok) counters_.stale_frames.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    case MessageKind::kHeartbeat:
+    {
+      Heartbeat h;
+      if (!decode(f, h).ok())
+      {
+        counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      counters_.heartbeats.fetch_add(1, std::memory_order_relaxed);
+      counters_.box_fault_flags.store(h.fault_flags, std::memory_order_relaxed);
+      counters_.box_state.store(static_cast<uint8_t>(h.state), std::memory_order_relaxed);
+      box_fault_ = h.state == BoxState::kFault;
+      return;
+    }
+    case MessageKind::kEmergency:
+    {
+      Emergency e;
+      if (!decode(f, e).ok())
+      {
+        counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      box_fault_ = e.code != FaultCode::kCleared;
+      counters_.box_fault_flags.store(e.fault_flags, std::memory_order_relaxed);
+      return;
+    }
+    default:
+      counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void RtLoop::run()
+{
+  using namespace skater_can;
+  setupThread();
+  const int64_t period_ns = static_cast<int64_t>(cfg_.period * 1e9 + 0.5);
+  const int64_t spin_ns = static_cast<int64_t>(cfg_.spin_us * 1e3);
+  int64_t next = monotonicNs() + period_ns;
+  int64_t last_wake = 0;
+  uint8_t last_sent = 0;
+  bool sent_any = false;
+  bool bus_off = false;
+  double last_time = 0.0;
+  CommandFrame cmd;
+  CycleRecord rec;
+  Frame frame;
+  while (!stop_.load(std::memory_order_relaxed))
+  {
+    CycleInput in;
+    int64_t wake;
+    int64_t late_ns = 0;
+    if (!cfg_.lockstep)
+    {
+      // real time: sleep to the absolute deadline (optionally wake early and spin the rest)
+      const timespec ts = toTimespec(next - spin_ns);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR)
+      {
+      }
+      wake = monotonicNs();
+      while (spin_ns > 0 && wake < next) wake = monotonicNs();
+      const int64_t late = wake - next;
+      late_ns = late;
+      timing_.wake_latency.record(late);
+      if (last_wake) timing_.period.record(wake - last_wake);
+      last_wake = wake;
+      if (late > period_ns)
+      {
+        // late by more than a period: skip the missed deadlines, never send a catch-up burst
+        const int64_t missed = late / period_ns;
+        timing_.late.fetch_add(1, std::memory_order_relaxed);
+        timing_.skipped.fetch_add(static_cast<uint64_t>(missed), std::memory_order_relaxed);
+        next += missed * period_ns;
+      }
+      // every frame that arrived since the last cycle; the answer to the last command wins
+      for (int k = 0; k < 16; ++k)
+      {
+        const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
+        if (rr.status == ReceiveStatus::kTimeout) break;
+        if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in, last_sent);
+        else
+        {
+          counters_.bus_events.fetch_add(1, std::memory_order_relaxed);
+          if (rr.event == BusEvent::kBusOff || rr.event == BusEvent::kInterfaceDown) bus_off = true;
+          if (rr.event == BusEvent::kRestarted || rr.event == BusEvent::kReopened) bus_off = false;
+          if (rr.status == ReceiveStatus::kError) break;
+        }
+      }
+      in.time = (wake - t0_ns_.load(std::memory_order_relaxed)) * 1e-9;
+    }
+    else
+    {
+      // lockstep: wait for the box's answer to the last command; the cycle count is the clock
+      wake = monotonicNs();
+      if (sent_any)
+      {
+        const int64_t deadline = wake + static_cast<int64_t>(cfg_.lockstep_timeout * 1e9);
+        while (!in.have_sensor && !stop_.load(std::memory_order_relaxed))
+        {
+          const int64_t left = deadline - monotonicNs();
+          if (left <= 0) break;
+          const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(left));
+          if (rr.status == ReceiveStatus::kTimeout) break;
+          if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in, last_sent);
+          else
+          {
+            counters_.bus_events.fetch_add(1, std::memory_order_relaxed);
+            if (rr.event == BusEvent::kBusOff || rr.event == BusEvent::kInterfaceDown) bus_off = true;
+            if (rr.event == BusEvent::kRestarted || rr.event == BusEvent::kReopened) bus_off = false;
+            if (rr.status == ReceiveStatus::kError) break;
+          }
+        }
+        // anything else already queued (heartbeats) without waiting
+        for (int k = 0; k < 8; ++k)
+        {
+          const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
+          if (rr.status != ReceiveStatus::kFrame) break;
+          processFrame(frame, in, last_sent);
+        }
+      }
+      in.time = double(cycle_.load(std::memory_order_relaxed)) * cfg_.period;
+    }
+    const int64_t t_compute0 = monotonicNs();
+    in.dt = in.time - last_time;
+    if (!(in.dt > 0.0)) in.dt = cfg_.period;
+    last_time = in.time;
+    in.bus_off = bus_off;
+    in.box_fault = box_fault_;
+    if (!in.have_sensor) in.sequence_ok = true;
+    counters_.bus_off.store(bus_off, std::memory_order_relaxed);
+    Request req;
+    for (int k = 0; k < 8 && requests_.pop(req); ++k) ctl_.handle(req);
+    ctl_.step(in, cmd, rec);
+    if (encode(cmd, frame).ok())
+    {
+      frame.timestamp = std::chrono::nanoseconds(0);
+      if (!bus_->send(frame)) counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
+      pushFrame(frame, true);
+    }
+    last_sent = cmd.seq;
+    sent_any = true;
+    Event ev;
+    while (ctl_.popEvent(ev)) events_.push(ev);
+    const int64_t t_end = monotonicNs();
+    rec.wake_latency_ns = static_cast<uint32_t>(std::max<int64_t>(0, late_ns));
+    rec.compute_ns = static_cast<uint32_t>(t_end - t_compute0);
+    timing_.compute.record(t_end - t_compute0);
+    timing_.cycles.fetch_add(1, std::memory_order_relaxed);
+    if (!records_.push(rec)) counters_.records_dropped.fetch_add(1, std::memory_order_relaxed);
+    cycle_.fetch_add(1, std::memory_order_relaxed);
+    if (!cfg_.lockstep)
+    {
+      next += period_ns;
+      if (t_end > next) timing_.overruns.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  // leave the motors off
+  CommandFrame off;
+  off.seq = skater_can::seqNext(last_sent);
+  if (encode(off, frame).ok()) bus_->send(frame);
+}
+
+}  // namespace skater_driver
