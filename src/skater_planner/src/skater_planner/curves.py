@@ -1,0 +1,211 @@
+"""Geometric paths in shape space, parameterised by s in [0, 1] (no timing).
+
+Every curve gives its points and first/second derivatives in s, vectorised; the timing layer
+(script.py) composes them with a smooth s(t).  Shapes are (psi1, psi2) in rad, arrays (2, M).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import List, Sequence
+
+import numpy as np
+
+
+class Curve:
+    """A C-infinity path psi(s), s in [0, 1]."""
+
+    closed = False
+
+    def d0(self, s: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def d1(self, s: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def d2(self, s: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    @property
+    def start(self) -> np.ndarray:
+        return self.d0(np.array([0.0]))[:, 0]
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.d0(np.array([1.0]))[:, 0]
+
+    def panels(self) -> int:
+        """Gauss-Legendre panels that resolve this curve (line integrals)."""
+        return 1
+
+    def bounds(self, m: int = 2048):
+        """(min, max) per coordinate over the curve, sampled densely, arrays of 2."""
+        p = self.d0(np.linspace(0.0, 1.0, m))
+        return p.min(axis=1), p.max(axis=1)
+
+
+class Line(Curve):
+    """Straight segment a -> b (memo sec. 3.3 steps 1, 2, 4)."""
+
+    def __init__(self, a: Sequence[float], b: Sequence[float]) -> None:
+        self.a = np.asarray(a, dtype=float).reshape(2)
+        self.b = np.asarray(b, dtype=float).reshape(2)
+
+    def d0(self, s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        return self.a[:, None] + (self.b - self.a)[:, None] * s[None, :]
+
+    def d1(self, s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        return np.repeat((self.b - self.a)[:, None], s.size, axis=1)
+
+    def d2(self, s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        return np.zeros((2, s.size))
+
+    def bounds(self, m: int = 2):
+        return np.minimum(self.a, self.b), np.maximum(self.a, self.b)
+
+    def reversed(self) -> "Line":
+        return Line(self.b, self.a)
+
+
+class FourierLoop(Curve):
+    """Closed loop psi(phi) = c + sum_n A_n cos(n phi) + B_n sin(n phi), phi = 2 pi turns s.
+
+    A, B: arrays (N, 2).  The loop starts and ends at psi(0) = c + sum A_n.
+    """
+
+    closed = True
+
+    def __init__(self, centre: Sequence[float], A, B, turns: int = 1) -> None:
+        self.c = np.asarray(centre, dtype=float).reshape(2)
+        self.A = np.asarray(A, dtype=float).reshape(-1, 2)
+        self.B = np.asarray(B, dtype=float).reshape(-1, 2)
+        self.n = np.arange(1, self.A.shape[0] + 1, dtype=float)
+        self.turns = int(turns)
+
+    @staticmethod
+    def circle(centre: Sequence[float], radius: float, ccw: bool = True, start_angle: float = math.pi,
+               turns: int = 1) -> "FourierLoop":
+        """Circle of the given radius; starts at centre + r (cos a, sin a), a = start_angle.
+
+        The memo's loop u1 = k sin t, u2 = k cos t is circle(c, k, ccw=False, start_angle=pi).
+        """
+        ca, sa = math.cos(start_angle), math.sin(start_angle)
+        sg = 1.0 if ccw else -1.0
+        A = np.array([[radius * ca, radius * sa]])
+        B = np.array([[-sg * radius * sa, sg * radius * ca]])
+        return FourierLoop(centre, A, B, turns)
+
+    def with_turns(self, turns: int) -> "FourierLoop":
+        return FourierLoop(self.c, self.A, self.B, turns)
+
+    def scaled(self, f: float, about=None) -> "FourierLoop":
+        """The loop scaled by f about `about` (default its centre c)."""
+        o = self.c if about is None else np.asarray(about, dtype=float)
+        return FourierLoop(o + f * (self.c - o), f * self.A, f * self.B, self.turns)
+
+    def reversed(self) -> "FourierLoop":
+        return FourierLoop(self.c, self.A, -self.B, self.turns)
+
+    def _phi(self, s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        return 2.0 * math.pi * self.turns * s
+
+    def d0(self, s):
+        ph = self._phi(s)
+        na = np.outer(self.n, ph)
+        return self.c[:, None] + self.A.T @ np.cos(na) + self.B.T @ np.sin(na)
+
+    def d1(self, s):
+        ph = self._phi(s)
+        w = 2.0 * math.pi * self.turns
+        na = np.outer(self.n, ph)
+        return w * ((self.B * self.n[:, None]).T @ np.cos(na) - (self.A * self.n[:, None]).T @ np.sin(na))
+
+    def d2(self, s):
+        ph = self._phi(s)
+        w = 2.0 * math.pi * self.turns
+        na = np.outer(self.n, ph)
+        n2 = (self.n ** 2)[:, None]
+        return -w * w * ((self.A * n2).T @ np.cos(na) + (self.B * n2).T @ np.sin(na))
+
+    def panels(self) -> int:
+        return max(4, 4 * self.turns * self.A.shape[0])
+
+    def length(self, m: int = 1024) -> float:
+        """Arc length of one turn [rad]."""
+        one = self.with_turns(1)
+        s = np.arange(m) / m
+        return float(np.mean(np.linalg.norm(one.d1(s), axis=0)))
+
+    def effort(self, period: float = 1.0, m: int = 1024) -> float:
+        """Effort int |u|^2 dt of one turn run at uniform phi in `period` seconds [rad^2/s]."""
+        one = self.with_turns(1)
+        s = np.arange(m) / m
+        return float(np.mean(np.sum(one.d1(s) ** 2, axis=0))) / period
+
+    def is_simple(self, m: int = 400) -> bool:
+        """True if one turn does not cross itself (polygon test on m samples)."""
+        one = self.with_turns(1)
+        p = one.d0(np.arange(m) / m).T
+        q = np.roll(p, -1, axis=0)
+        d = q - p
+        # segments i, j intersect if the endpoints of each lie on opposite sides of the other
+        def cross(o, a, b):
+            return (a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1]) - (a[..., 1] - o[..., 1]) * (b[..., 0] - o[..., 0])
+        P, Q = p[:, None, :], q[:, None, :]
+        R, S = p[None, :, :], q[None, :, :]
+        d1 = cross(R, S, P)
+        d2 = cross(R, S, Q)
+        d3 = cross(P, Q, R)
+        d4 = cross(P, Q, S)
+        hit = (d1 * d2 < 0) & (d3 * d4 < 0)
+        idx = np.arange(m)
+        adj = (np.abs(idx[:, None] - idx[None, :]) <= 1) | (np.abs(idx[:, None] - idx[None, :]) == m - 1)
+        del d
+        return not bool(np.any(hit & ~adj))
+
+
+class Composite(Curve):
+    """Pieces joined end to start, each given an equal share of s."""
+
+    def __init__(self, pieces: List[Curve]) -> None:
+        self.pieces = list(pieces)
+        self.closed = bool(np.linalg.norm(self.pieces[0].start - self.pieces[-1].end) < 1e-12)
+
+    def _split(self, s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        n = len(self.pieces)
+        i = np.minimum((s * n).astype(int), n - 1)
+        return i, s * n - i, n
+
+    def _map(self, s, which):
+        i, loc, n = self._split(s)
+        out = np.zeros((2, loc.size))
+        for k, pc in enumerate(self.pieces):
+            m = i == k
+            if np.any(m):
+                out[:, m] = getattr(pc, which)(loc[m]) * (n if which == "d1" else n * n if which == "d2" else 1)
+        return out
+
+    def d0(self, s):
+        return self._map(s, "d0")
+
+    def panels(self) -> int:
+        return len(self.pieces) * max(p.panels() for p in self.pieces)
+
+    def d1(self, s):
+        return self._map(s, "d1")
+
+    def d2(self, s):
+        return self._map(s, "d2")
+
+
+def polygon(vertices: Sequence[Sequence[float]], close: bool = True) -> Composite:
+    """Straight-edged path through the vertices (closed back to the first if close)."""
+    v = [np.asarray(x, dtype=float) for x in vertices]
+    if close:
+        v = v + [v[0]]
+    return Composite([Line(v[i], v[i + 1]) for i in range(len(v) - 1)])
