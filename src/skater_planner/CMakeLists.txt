@@ -1,4 +1,25 @@
 cmake_minimum_required(VERSION 3.10)
 project(skater_planner)
+
 find_package(catkin REQUIRED)
+
+catkin_python_setup()
+
 catkin_package()
+
+catkin_install_python(PROGRAMS scripts/scripter nodes/planner bench/bench_planner
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch config doc
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_nosetests(test/test_systems.py)
+  catkin_add_nosetests(test/test_reconstruction.py)
+  catkin_add_nosetests(test/test_loops.py)
+  catkin_add_nosetests(test/test_planner.py)
+  catkin_add_nosetests(test/test_sweep.py)
+  catkin_add_nosetests(test/test_unicycle.py)
+  catkin_add_nosetests(test/test_cli.py)
+  add_rostest(test/planner_node.test)
+endif()

@@ -107,7 +107,13 @@ class FourierLoop(Curve):
         return FourierLoop(o + f * (self.c - o), f * self.A, f * self.B, self.turns)
 
     def reversed(self) -> "FourierLoop":
+        """The same loop run the other way round (phi -> -phi)."""
         return FourierLoop(self.c, self.A, -self.B, self.turns)
+
+    def shifted(self, phi0: float) -> "FourierLoop":
+        """The same loop started at phi = phi0 (phi -> phi + phi0)."""
+        c, s = np.cos(self.n * phi0)[:, None], np.sin(self.n * phi0)[:, None]
+        return FourierLoop(self.c, self.A * c + self.B * s, self.B * c - self.A * s, self.turns)
 
     def _phi(self, s):
         s = np.atleast_1d(np.asarray(s, dtype=float))

@@ -1,0 +1,377 @@
+"""The reorientation planner: the memo's four-step steering (sec. 3.3) and its options.
+
+From any start (psi1, psi2, psi3) to any target psi3 (and shape):
+  1. drive the shape straight to the target shape; the drift d1 = int b . dpsi (eq. 3.3);
+  2. go straight to the loop start q;
+  3. run n equal loops of phase Delta / n, Delta = the missing psi3 the shorter way round;
+  4. come back along the same straight line (steps 2 and 4 enclose no area: they cancel).
+The loop family is chosen by `method`:
+  sinusoid   -- circles, the memo's u1 = k sin t, u2 = k cos t, of the radius k read from the
+                phase-vs-amplitude table (Fig. 3.2), centred where a circle inside the limits
+                gets the most phase (found from xi, not the memo's inconsistent centre);
+  max_phase  -- option (a): the Fourier loop shape of most phase inside the limits, scaled;
+  min_effort -- option (b): Prop. 4 extremals through a base point (loops.prop4_loop).
+Direction: the loop runs counter-clockwise when sign(Delta) = sign(xi) inside it (systems.py).
+Every segment starts and ends at rest (script.py), so the script is C2; every point of every
+loop and transfer stays in the joint-limit box shrunk by the margin (hard invariant, checked).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+from scipy import optimize
+
+from .curves import Curve, FourierLoop, Line
+from .loops import Box, best_circle, max_phase_loop, prop4_loop
+from .reconstruction import line_integral
+from .script import Script, Segment, time_segment
+from .systems import System, wrap_angle
+
+METHODS = ("sinusoid", "max_phase", "min_effort")
+
+
+class PlanError(ValueError):
+    """A request the planner refuses; the message names the bad value and the limit."""
+
+
+@dataclass
+class PlannerConfig:
+    """Planner parameters (validated once).  Angles rad, velocities rad/s, accelerations rad/s^2."""
+
+    lower: Tuple[float, float]  #: hard joint limits (arm1, arm2), from the URDF
+    upper: Tuple[float, float]
+    velocity_limit: Tuple[float, float] = (math.inf, math.inf)  #: URDF <limit velocity>
+    margin: float = 0.05  #: every script sample keeps this far from the hard limits
+    max_velocity: float = 2.0
+    max_acceleration: float = 8.0
+    knot_tolerance: float = 1e-5  #: linear interpolation between knots reproduces the path to this
+    max_knot_spacing: float = 0.01  #: [s]
+    method: str = "sinusoid"
+    max_loops: int = 200
+
+    def validate(self) -> "PlannerConfig":
+        """@throw PlanError naming the key, the value and the allowed range."""
+        for key in ("margin", "max_velocity", "max_acceleration", "knot_tolerance", "max_knot_spacing"):
+            v = getattr(self, key)
+            if not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise PlanError(f"parameter '{key}' = {v!r} must be a finite number")
+        for i in range(2):
+            if not (math.isfinite(self.lower[i]) and math.isfinite(self.upper[i]) and self.lower[i] < self.upper[i]):
+                raise PlanError(f"joint limits of arm {i + 1}: [{self.lower[i]}, {self.upper[i]}] must be finite, lower < upper")
+        width = min(self.upper[i] - self.lower[i] for i in range(2))
+        if not (0.0 <= self.margin < 0.5 * width):
+            raise PlanError(f"parameter 'margin' = {self.margin} must be in [0, {0.5 * width:.4g}) rad "
+                            f"(half the narrowest joint range): limits leave no room for a loop")
+        vlim = min(self.velocity_limit)
+        if not (0.0 < self.max_velocity <= vlim):
+            raise PlanError(f"parameter 'max_velocity' = {self.max_velocity} must be in (0, {vlim}] rad/s (URDF limit)")
+        if not (0.0 < self.max_acceleration <= 1e4):
+            raise PlanError(f"parameter 'max_acceleration' = {self.max_acceleration} must be in (0, 1e4] rad/s^2")
+        if not (1e-9 <= self.knot_tolerance <= 1e-2):
+            raise PlanError(f"parameter 'knot_tolerance' = {self.knot_tolerance} must be in [1e-9, 1e-2] rad")
+        if not (1e-4 <= self.max_knot_spacing <= 0.1):
+            raise PlanError(f"parameter 'max_knot_spacing' = {self.max_knot_spacing} must be in [1e-4, 0.1] s")
+        if self.method not in METHODS:
+            raise PlanError(f"parameter 'method' = '{self.method}' must be one of {METHODS}")
+        if not (isinstance(self.max_loops, int) and 1 <= self.max_loops <= 10000):
+            raise PlanError(f"parameter 'max_loops' = {self.max_loops} must be an integer in [1, 10000]")
+        return self
+
+    @staticmethod
+    def from_rig(rig, **overrides) -> "PlannerConfig":
+        """Limits from skater_description.model.Rig (the URDF), the rest from overrides."""
+        a1, a2 = rig.limits[rig.joint_names[0]], rig.limits[rig.joint_names[1]]
+        cfg = PlannerConfig(lower=(a1.lower, a2.lower), upper=(a1.upper, a2.upper),
+                            velocity_limit=(a1.velocity, a2.velocity))
+        for k, v in overrides.items():
+            if not hasattr(cfg, k):
+                raise PlanError(f"unknown planner parameter '{k}'")
+            setattr(cfg, k, v)
+        return cfg.validate()
+
+    @property
+    def box(self) -> Box:
+        m = self.margin
+        return Box((self.lower[0] + m, self.lower[1] + m), (self.upper[0] - m, self.upper[1] - m))
+
+    def knot_spacing(self) -> float:
+        """Knot spacing so linear interpolation errs by <= h^2 a_max / 8 <= knot_tolerance [s]."""
+        return min(self.max_knot_spacing, 0.95 * math.sqrt(8.0 * self.knot_tolerance / self.max_acceleration))
+
+
+@dataclass
+class Plan:
+    """A planned script with the metadata of skater_msgs/JointScript."""
+
+    script: Script
+    method: str
+    target_psi3: float = math.nan
+    loop_count: int = 0
+    loop_amplitude: float = 0.0
+    phase_per_loop: float = 0.0
+    model: str = ""
+    knot_spacing: float = 0.01
+    _effort: Optional[float] = None
+
+    @property
+    def predicted_final_psi3(self) -> float:
+        return self.script.predicted_final_psi3
+
+    @property
+    def effort(self) -> float:
+        if self._effort is None:
+            self._effort = self.script.effort()
+        return self._effort
+
+    def knots(self, system: System) -> Dict[str, np.ndarray]:
+        """Knot times [s], positions/velocities/accelerations (M, 2), predicted psi3 (M)."""
+        t = self.script.knot_times(self.knot_spacing)
+        p, v, a = self.script.eval(t)
+        return {"t": t, "pos": p.T, "vel": v.T, "acc": a.T, "psi3": self.script.psi3_at(system, t)}
+
+
+class _Family:
+    """A one-parameter family of loops, phase growing monotonically with the parameter up to
+    its first maximum (tabulated once per model: the phase-vs-amplitude curve of Fig. 3.2)."""
+
+    def __init__(self, system: System, make, amax: float, n: int = 256) -> None:
+        self.system, self.make = system, make
+        a = np.linspace(0.0, amax, n + 1)
+        ph = np.array([0.0] + [line_integral(system, make(x)) for x in a[1:]])
+        self.sign = 1.0 if ph[np.argmax(np.abs(ph))] > 0 else -1.0
+        mag = self.sign * ph
+        stop = int(np.argmax(mag))
+        for i in range(1, stop + 1):  # first maximum
+            if mag[i] < mag[i - 1]:
+                stop = i - 1
+                break
+        self.amps, self.mags = a[: stop + 1], mag[: stop + 1]
+        self.max_phase = float(self.mags[-1])
+
+    def param_for(self, phase_mag: float) -> float:
+        """Parameter whose loop has |phase| = phase_mag (exact to ~1e-15 by Brent)."""
+        j = int(np.searchsorted(self.mags, phase_mag))
+        j = min(max(j, 1), len(self.mags) - 1)
+        f = lambda x: self.sign * line_integral(self.system, self.make(x)) - phase_mag
+        return optimize.brentq(f, self.amps[j - 1], self.amps[j], xtol=1e-15, rtol=1e-15, maxiter=200)
+
+    def loop(self, phase: float, toward):
+        """(loop with delta psi3 = phase, its amplitude parameter, False): run the family's
+        loop the other way round when the sign of phase differs from the family's."""
+        x = self.param_for(abs(phase))
+        lp = self.make(x)
+        if (phase > 0) != (self.sign > 0):
+            lp = lp.reversed()
+        return _start_nearest(lp, np.asarray(toward, dtype=float)), float(x), False
+
+
+def _start_nearest(loop: FourierLoop, toward: np.ndarray, m: int = 128) -> FourierLoop:
+    phis = 2 * np.pi * np.arange(m) / m
+    pts = loop.d0(np.arange(m) / m)
+    j = int(np.argmin(np.sum((pts - toward[:, None]) ** 2, axis=0)))
+    return loop.shifted(phis[j])
+
+
+class Planner:
+    """Plans scripts for one system (skater model) and one validated config."""
+
+    def __init__(self, system: System, config: PlannerConfig, model: str = "") -> None:
+        self.system = system
+        self.config = config.validate()
+        self.box = config.box
+        self.model = model or getattr(system, "name", "")
+        self._fam: Dict[str, object] = {}
+
+    # -- loop families, built once and cached --------------------------------------------------
+    def family(self, method: str):
+        if method in self._fam:
+            return self._fam[method]
+        if method == "sinusoid":
+            c, r, _ = best_circle(self.system, self.box)
+            fam = _Family(self.system, lambda x: FourierLoop.circle(c, x), r)
+            fam.centre, fam.kind = c, "circle"
+        elif method == "max_phase":
+            shape = max_phase_loop(self.system, self.box)
+            fam = _Family(self.system, lambda x: shape.scaled(x), 1.0)
+            fam.centre, fam.kind, fam.shape = shape.c, "shape", shape
+        elif method == "min_effort":
+            fam = _MinEffortFamily(self)
+        else:
+            raise PlanError(f"method '{method}' unknown; use one of {METHODS}")
+        if fam.max_phase < 1e-6:
+            raise PlanError(f"joint limits with margin {self.config.margin} rad leave no room for a loop "
+                            f"(largest phase per loop {fam.max_phase:.3g} rad)")
+        self._fam[method] = fam
+        return fam
+
+    # -- input checks -----------------------------------------------------------------------------
+    def _check_shape(self, p, what: str, box: Box) -> np.ndarray:
+        p = np.asarray(p, dtype=float).reshape(-1)
+        if p.size != 2:
+            raise PlanError(f"{what} must have 2 values (arm1_joint, arm2_joint), got {p.size}")
+        for i, name in enumerate(("arm1_joint", "arm2_joint")):
+            if not math.isfinite(p[i]):
+                raise PlanError(f"{what} {name} = {p[i]} is not finite")
+            if not (box.lower[i] - 1e-12 <= p[i] <= box.upper[i] + 1e-12):
+                raise PlanError(f"{what} {name} = {p[i]:.6g} rad is outside [{box.lower[i]:.6g}, {box.upper[i]:.6g}] rad "
+                                f"(joint limits{' with margin %.3g' % self.config.margin if box is self.box else ''})")
+        return p
+
+    def _check_start(self, start) -> Tuple[np.ndarray, float]:
+        s = np.asarray(start, dtype=float).reshape(-1)
+        if s.size != 3:
+            raise PlanError(f"start state must be (arm1_joint, arm2_joint, free_joint), got {s.size} values")
+        if not math.isfinite(s[2]):
+            raise PlanError(f"start free_joint = {s[2]} is not finite")
+        hard = Box(tuple(self.config.lower), tuple(self.config.upper))
+        return self._check_shape(s[:2], "start", hard), float(s[2])
+
+    # -- segments --------------------------------------------------------------------------------
+    def _seg(self, curve: Curve, kind: str) -> Optional[Segment]:
+        seg = time_segment(curve, self.config.max_velocity, self.config.max_acceleration, kind)
+        if seg is not None:
+            seg.phase = line_integral(self.system, curve)
+        return seg
+
+    def _plan(self, script: Script, method: str, **kw) -> Plan:
+        return Plan(script, method, model=self.model, knot_spacing=self.config.knot_spacing(), **kw)
+
+    def _loops(self, script: Script, at: np.ndarray, delta: float, method: str, count: Optional[int] = None):
+        """Steps 2-4 from shape `at`: transfer, loops giving `delta` in total, return."""
+        fam = self.family(method)
+        usable = fam.max_phase * (1.0 - 1e-6)
+        n = count if count is not None else max(1, int(math.ceil(abs(delta) / usable)))
+        if n > self.config.max_loops:
+            raise PlanError(f"{n} loops needed for {delta:.6g} rad (max {fam.max_phase:.4g} rad per loop) "
+                            f"exceed max_loops = {self.config.max_loops}")
+        per = delta / n
+        if abs(per) > usable:
+            raise PlanError(f"phase per loop {per:.6g} rad exceeds the largest loop's {fam.max_phase:.6g} rad "
+                            f"inside the limits with margin {self.config.margin}")
+        loop, amp, repeat_as_segments = fam.loop(per, at)
+        q = loop.start
+        segs: List[Segment] = []
+        tr = self._seg(Line(at, q), "transfer")
+        if repeat_as_segments:
+            one = self._seg(loop, "loop")
+            segs += [one] * n
+        else:
+            segs.append(self._seg(loop.with_turns(n), "loop"))
+        back = self._seg(Line(q, at), "return")
+        for s in [tr, *segs, back]:
+            if s is not None:
+                script.segments.append(s)
+        phase_one = line_integral(self.system, loop)
+        return n, amp, phase_one
+
+    # -- public ----------------------------------------------------------------------------------
+    def plan_move(self, start: Sequence[float], shape: Sequence[float]) -> Plan:
+        """Step 1 alone: straight to `shape`; psi3 drifts by the predicted amount."""
+        p0, psi30 = self._check_start(start)
+        p1 = self._check_shape(shape, "target shape", self.box)
+        script = Script(p0, psi30)
+        seg = self._seg(Line(p0, p1), "move")
+        if seg is not None:
+            script.segments.append(seg)
+        return self._plan(script, "move")
+
+    def plan_reorient(self, start: Sequence[float], target_psi3: float, target_shape: Optional[Sequence[float]] = None,
+                      method: Optional[str] = None, relative: bool = False) -> Plan:
+        """Memo sec. 3.3 steps 1-4: start (psi1, psi2, psi3) [rad] to psi3 = target (absolute, or
+        start + target if relative), ending in target_shape (default: the start shape).
+        @throw PlanError for a NaN/inf, a shape outside the limits, or no room for the loops."""
+        method = method or self.config.method
+        if method not in METHODS:
+            raise PlanError(f"method '{method}' unknown; use one of {METHODS}")
+        p0, psi30 = self._check_start(start)
+        if not math.isfinite(target_psi3):
+            raise PlanError(f"target psi3 = {target_psi3} is not finite")
+        target = psi30 + target_psi3 if relative else float(target_psi3)
+        p1 = self._check_shape(p0 if target_shape is None else target_shape, "target shape", self.box) \
+            if target_shape is not None else self._check_shape(np.clip(p0, self.box.lower, self.box.upper), "target shape", self.box)
+        script = Script(p0, psi30)
+        seg = self._seg(Line(p0, p1), "move")
+        d1 = 0.0
+        if seg is not None:
+            script.segments.append(seg)
+            d1 = seg.phase
+        delta = wrap_angle(target - psi30 - d1)
+        plan_kw = dict(target_psi3=target)
+        if abs(delta) > 1e-14:
+            n, amp, per = self._loops(script, p1, delta, method)
+            plan_kw.update(loop_count=n, loop_amplitude=amp, phase_per_loop=per)
+        # land exactly on target modulo 2 pi: absorb the last rounding in the bookkeeping
+        return self._plan(script, method, **plan_kw)
+
+    def plan_loops(self, start: Sequence[float], count: int, phase_per_loop: float,
+                   method: Optional[str] = None) -> Plan:
+        """`count` loops of `phase_per_loop` [rad] each from the start shape (steps 2-4 only)."""
+        method = method or self.config.method
+        p0, psi30 = self._check_start(start)
+        p0 = self._check_shape(p0, "start shape", self.box)
+        if not (isinstance(count, int) and count >= 1):
+            raise PlanError(f"loop count {count!r} must be an integer >= 1")
+        if not math.isfinite(phase_per_loop) or phase_per_loop == 0.0:
+            raise PlanError(f"phase per loop {phase_per_loop} must be finite and non-zero")
+        script = Script(p0, psi30)
+        n, amp, per = self._loops(script, p0, phase_per_loop * count, method, count=count)
+        return self._plan(script, "loops", target_psi3=psi30 + n * per, loop_count=n, loop_amplitude=amp,
+                          phase_per_loop=per)
+
+    def plan_correction(self, measured: Sequence[float], target_psi3: float,
+                        target_shape: Optional[Sequence[float]] = None, method: Optional[str] = None) -> Plan:
+        """Option (c): after a run, plan the residual from the measured (psi1, psi2, psi3)."""
+        plan = self.plan_reorient(measured, target_psi3, target_shape, method)
+        plan.method = "correction"
+        return plan
+
+
+class _MinEffortFamily:
+    """Option (b): Prop. 4 minimum-effort loops (1 s each) through a base point near the corner
+    of the box where |xi| is largest, moved inwards until the extremal fits inside the box."""
+
+    kind = "prop4"
+
+    def __init__(self, planner: Planner) -> None:
+        self.p = planner
+        sysm, box = planner.system, planner.box
+        sin = planner.family("sinusoid")
+        self.sign = sin.sign
+        lo, hi = np.asarray(box.lower), np.asarray(box.upper)
+        corners = [np.array([x, y]) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])]
+        vals = [self.sign * sysm.xi(*c) for c in corners]
+        self.corner = corners[int(np.argmax(vals))]
+        self.inward = (box.centre - self.corner) / np.linalg.norm(box.centre - self.corner)
+        self.max_phase = sin.max_phase  # conservative: never asks more per loop than the circles give
+        self._cache: Dict[float, tuple] = {}
+
+    def loop(self, phase: float, toward):
+        key = round(phase, 15)
+        if key in self._cache:
+            return self._cache[key]
+        sysm, box = self.p.system, self.p.box
+        xi_c = abs(sysm.xi(*(self.corner + 0.3 * self.inward)))
+        r = math.sqrt(abs(phase) / (math.pi * max(xi_c, 1e-6)))
+        dist = 2.2 * r + 1e-3
+        last = None
+        for _ in range(16):
+            base = self.corner + dist * self.inward
+            if not box.contains(base):
+                break
+            try:
+                lp, effort, lam = prop4_loop(sysm, base, phase, direction=-self.inward)
+            except RuntimeError as e:
+                last = e
+                dist *= 1.3
+                continue
+            if box.contains(lp.d0(np.linspace(0.0, 1.0, 4001))) and abs(line_integral(sysm, lp) - phase) < 1e-11:
+                amp = float(np.max(np.linalg.norm(lp.d0(np.linspace(0, 1, 401)) - base[:, None], axis=0)))
+                self._cache[key] = (lp, amp, True)
+                return self._cache[key]
+            dist *= 1.3
+        raise PlanError(f"no Prop. 4 loop of phase {phase:.6g} rad fits inside the limits with margin "
+                        f"{self.p.config.margin} ({last or 'extremal leaves the box'})")

@@ -1,0 +1,174 @@
+"""Timed joint scripts: geometric curves run with a C2-smooth time law, sampled into knots.
+
+Each segment runs its curve psi(sigma), sigma in [0, 1], with the time law
+    sigma_dot(t) = V h(t / Ta)            ramp up   (h = 10x^3 - 15x^4 + 6x^5, smoothstep)
+                 = V                      cruise
+                 = V h((T - t) / Ta)      ramp down
+so every segment starts and ends at rest with zero acceleration: position, velocity and
+acceleration are continuous across segment boundaries (no velocity step at loop entry/exit),
+and the jerk is bounded.  The geometry is unchanged by the timing, so the geometric phase of
+every piece (eq. 3.3) is exactly that of its curve.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+import numpy as np
+
+from .curves import Curve
+from .reconstruction import _GL_W, _GL_X
+from .systems import System
+
+
+def _h(x):
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+
+
+def _dh(x):
+    return 30.0 * x * x * (1.0 - x) ** 2
+
+
+def _ih(x):  # integral of h from 0 to x
+    return x ** 4 * (2.5 + x * (-3.0 + x))
+
+
+@dataclass
+class Segment:
+    """One curve run in `duration` s with ramps of `ramp` s (2 ramp <= duration)."""
+
+    curve: Curve
+    duration: float
+    ramp: float
+    kind: str = "move"  #: move | transfer | loop | return
+    phase: float = 0.0  #: predicted delta psi3 of the segment [rad]
+
+    def sigma(self, t):
+        """(sigma, sigma_dot, sigma_ddot) at local times t (array) in [0, duration]."""
+        T, Ta = self.duration, self.ramp
+        t = np.clip(np.asarray(t, dtype=float), 0.0, T)
+        V = 1.0 / (T - Ta)
+        s = np.empty_like(t)
+        sd = np.empty_like(t)
+        sdd = np.empty_like(t)
+        up = t < Ta
+        dn = t > T - Ta
+        mid = ~(up | dn)
+        x = t[up] / Ta
+        s[up], sd[up], sdd[up] = V * Ta * _ih(x), V * _h(x), V * _dh(x) / Ta
+        x = (T - t[dn]) / Ta
+        s[dn], sd[dn], sdd[dn] = 1.0 - V * Ta * _ih(x), V * _h(x), -V * _dh(x) / Ta
+        s[mid], sd[mid], sdd[mid] = V * (0.5 * Ta + t[mid] - Ta), V, 0.0
+        return s, sd, sdd
+
+    def eval(self, t):
+        """Shape position, velocity, acceleration (each (2, M)) at local times t."""
+        s, sd, sdd = self.sigma(t)
+        p, d1, d2 = self.curve.d0(s), self.curve.d1(s), self.curve.d2(s)
+        return p, d1 * sd, d2 * sd * sd + d1 * sdd
+
+    def stretched(self, f: float) -> "Segment":
+        return Segment(self.curve, self.duration * f, self.ramp * f, self.kind, self.phase)
+
+
+def time_segment(curve: Curve, vmax: float, amax: float, kind: str = "move", phase: float = 0.0,
+                 samples: int = 1024) -> Optional[Segment]:
+    """Shortest-ish timing of a curve within |psi_dot_i| <= vmax [rad/s], |psi_ddot_i| <= amax
+    [rad/s^2] (checked on samples, then stretched exactly: stretching time by f divides the
+    velocity by f and the acceleration by f^2).  None for a zero-length curve."""
+    s = np.linspace(0.0, 1.0, samples)
+    D1 = float(np.max(np.abs(curve.d1(s))))
+    D2 = float(np.max(np.abs(curve.d2(s))))
+    if D1 < 1e-15:
+        return None
+    V = min(vmax / D1, math.sqrt(amax / (2.0 * D2)) if D2 > 0 else math.inf)
+    Ta = 3.75 * D1 * V / amax
+    if Ta > 1.0 / V:  # no cruise: T = 2 Ta, V Ta = 1
+        Ta = math.sqrt(3.75 * D1 / amax)
+    T = max(2.0 * Ta, 1.0 / V + Ta)
+    Ta = min(Ta, 0.5 * T)
+    seg = Segment(curve, T, Ta, kind, phase)
+    tt = np.linspace(0.0, T, 4 * samples)
+    _, v, a = seg.eval(tt)
+    f = max(1.0, float(np.max(np.abs(v))) / vmax, math.sqrt(float(np.max(np.abs(a))) / amax))
+    return seg.stretched(f * (1.0 + 1e-9)) if f > 1.0 else seg
+
+
+@dataclass
+class Script:
+    """A sequence of segments starting from shape start at psi3 = start_psi3."""
+
+    start: np.ndarray
+    start_psi3: float
+    segments: List[Segment] = field(default_factory=list)
+
+    @property
+    def duration(self) -> float:
+        return float(sum(s.duration for s in self.segments))
+
+    @property
+    def offsets(self) -> np.ndarray:
+        return np.concatenate([[0.0], np.cumsum([s.duration for s in self.segments])])
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.segments[-1].curve.end if self.segments else np.asarray(self.start, dtype=float)
+
+    @property
+    def predicted_final_psi3(self) -> float:
+        return self.start_psi3 + float(sum(s.phase for s in self.segments))
+
+    def eval(self, t):
+        """(pos, vel, acc), each (2, M), at script times t [s] (clamped to [0, duration])."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = [np.repeat(np.asarray(self.start, float)[:, None], t.size, axis=1),
+               np.zeros((2, t.size)), np.zeros((2, t.size))]
+        if not self.segments:
+            return tuple(out)
+        off = self.offsets
+        idx = np.clip(np.searchsorted(off, t, side="right") - 1, 0, len(self.segments) - 1)
+        for i, seg in enumerate(self.segments):
+            m = idx == i
+            if np.any(m):
+                p, v, a = seg.eval(t[m] - off[i])
+                out[0][:, m], out[1][:, m], out[2][:, m] = p, v, a
+        return tuple(out)
+
+    def knot_times(self, dt: float) -> np.ndarray:
+        """Uniform knots of spacing <= dt plus every segment boundary."""
+        T = self.duration
+        n = max(1, int(math.ceil(T / dt)))
+        return np.unique(np.concatenate([np.linspace(0.0, T, n + 1), self.offsets]))
+
+    def psi3_at(self, system: System, t) -> np.ndarray:
+        """Predicted psi3 at sorted script times t: start_psi3 + int b . dpsi, per segment
+        (Gauss-Legendre on every interval between consecutive requested times)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.full(t.size, self.start_psi3)
+        acc = self.start_psi3
+        off = self.offsets
+        for i, seg in enumerate(self.segments):
+            m = (t > off[i]) & (t <= off[i + 1] + 1e-12)
+            loc = np.concatenate([[0.0], np.clip(t[m] - off[i], 0.0, seg.duration)])
+            sg = seg.sigma(loc)[0]
+            a, b = sg[:-1], sg[1:]
+            nodes = a[:, None] + (b - a)[:, None] * _GL_X[None, :]
+            p = seg.curve.d0(nodes.ravel())
+            d = seg.curve.d1(nodes.ravel())
+            b1, b2 = system.b(p[0], p[1])
+            f = ((b1 * d[0] + b2 * d[1]).reshape(nodes.shape) * _GL_W[None, :]).sum(axis=1) * (b - a)
+            out[m] = acc + np.cumsum(f)
+            acc += seg.phase
+            out[t > off[i + 1] + 1e-12] = acc
+        return out
+
+    def effort(self, samples_per_s: float = 2000.0) -> float:
+        """int (u1^2 + u2^2) dt over the script [rad^2/s] (trapezoid on a fine grid)."""
+        T = self.duration
+        if T <= 0:
+            return 0.0
+        t = np.linspace(0.0, T, max(2001, int(T * samples_per_s)))
+        _, v, _ = self.eval(t)
+        return float(np.trapz(np.sum(v * v, axis=0), t))
