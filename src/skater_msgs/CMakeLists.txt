@@ -3,8 +3,9 @@ project(skater_msgs)
 
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs trajectory_msgs actionlib_msgs)
 
-add_message_files(FILES InertiaCoefficients.msg JointScript.msg)
-add_service_files(FILES PlanReorient.srv)
+add_message_files(FILES InertiaCoefficients.msg JointScript.msg ControllerState.msg ScriptProgress.msg)
+add_service_files(FILES PlanReorient.srv DriverMove.srv DriverCommand.srv DriverGetState.srv
+  DriverCalibrate.srv DriverLoadScript.srv DriverRunScript.srv DriverSaveData.srv)
 add_action_files(FILES Reorient.action)
 generate_messages(DEPENDENCIES std_msgs trajectory_msgs actionlib_msgs)
 

@@ -507,6 +507,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   rec.time = in.time;
   rec.mode = mode_;
   rec.faults = safety_.latched();
+  rec.causes = safety_.causes();
   rec.have_sensor = in.have_sensor;
   rec.seq_sent = cmd.seq;
   rec.seq_echo = in.sensor.seq_echo;

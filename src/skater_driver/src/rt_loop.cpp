@@ -133,7 +133,7 @@ void RtLoop::pushFrame(const skater_can::Frame& f, bool tx)
   RawFrame r;
   r.frame = f;
   r.tx = tx;
-  r.cycle = cycle_.load(std::memory_order_relaxed);
+  r.cycle = cycle_.load(std::memory_order_relaxed) + 1;  // = CycleRecord::cycle of this iteration
   if (!frames_.push(r)) counters_.frames_dropped.fetch_add(1, std::memory_order_relaxed);
 }
 

@@ -147,6 +147,7 @@ struct CycleRecord
   double time = 0.0;
   Mode mode = Mode::kIdle;
   uint32_t faults = 0;  ///< latched
+  uint32_t causes = 0;  ///< fault causes present this cycle (a reset needs 0)
   bool have_sensor = false;
   uint8_t seq_sent = 0;
   uint8_t seq_echo = 0;

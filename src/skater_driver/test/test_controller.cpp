@@ -1,0 +1,352 @@
+// The whole per-cycle pipeline closed around the minimal box emulation: move and hold within a
+// stated error, a script followed with a stated RMS error (better with the model feed-forward),
+// e-stop and each injected fault zeroing the motors in the cycle it latches, reset only once
+// the cause is gone, a script with a bad start causing no motion, calibration recovering the
+// potentiometers' gain and offset errors.
+#include "rig_fixture.h"
+
+#include "skater_driver/calibration.h"
+
+#include <cmath>
+#include <functional>
+
+using namespace skater_driver;
+
+TEST(Controller, TorqueToDacInvertsTheMotorModel)
+{
+  ClosedLoop L;
+  L.build();
+  const MotorParams& m = L.params.motor;
+  for (double tau : { -0.3, -0.05, 0.0, 0.1, 0.4 })
+    for (double w : { -3.0, 0.0, 2.0 })
+    {
+      const int16_t c = L.ctl->torqueToDac(tau, w);
+      const double v = c * skater_can::kDacVoltsPerCount * m.amp_gain;
+      const double tau_back = m.torque_constant * (v - m.back_emf * w) / m.resistance;
+      EXPECT_NEAR(tau_back, tau, m.torque_constant / m.resistance * skater_can::kDacVoltsPerCount * m.amp_gain);
+    }
+  // 24 V supply through a 3 V/V amplifier: at most 8 V of the 10 V DAC range
+  EXPECT_EQ(L.ctl->torqueToDac(100.0, 0.0), static_cast<int16_t>(std::round(8.0 / skater_can::kDacVoltsPerCount)));
+  EXPECT_LE(L.ctl->torqueToDac(1e9, 0.0), skater_can::kSetpointMax);
+  EXPECT_GE(L.ctl->torqueToDac(-1e9, 0.0), skater_can::kSetpointMin);
+  EXPECT_EQ(L.ctl->torqueToDac(std::nan(""), 0.0), 0);
+}
+
+TEST(Controller, IdleUntilCommandedThenMovesAndHolds)
+{
+  ClosedLoop L;
+  L.build();
+  L.run(0.1);
+  EXPECT_EQ(L.ctl->mode(), Mode::kIdle);
+  EXPECT_TRUE(L.motorsOff());
+  Request r;
+  r.type = Request::kMove;
+  r.target = { { 3.0, 2.4 } };
+  r.duration = 1.0;
+  ASSERT_EQ(L.reply(L.request(r)), Event::kAccepted);
+  double max_e = 0;
+  for (int i = 0; i < 2500; ++i)
+  {
+    L.cycle();
+    max_e = std::max({ max_e, std::abs(L.rec.e[0]), std::abs(L.rec.e[1]) });
+  }
+  L.run(0.5);
+  EXPECT_EQ(L.ctl->mode(), Mode::kHold);
+  // stated: tracking error during a 1 s move < 0.01 rad, hold error < 2e-3 rad (pot quantum 1.4e-3)
+  EXPECT_LT(max_e, 0.01);
+  EXPECT_NEAR(L.box->q(0), 3.0, 2e-3);
+  EXPECT_NEAR(L.box->q(1), 2.4, 2e-3);
+  EXPECT_EQ(L.ctl->faults(), 0u);
+}
+
+TEST(Controller, MoveOutsideLimitsRejectedNoMotion)
+{
+  ClosedLoop L;
+  L.startHolding();
+  const Vec3 q0 = L.box->q;
+  Request r;
+  r.type = Request::kMove;
+  r.target = { { 5.369, 2.4 } };
+  r.duration = 1.0;
+  EXPECT_EQ(L.reply(L.request(r)), Event::kRejected);
+  L.run(0.5);
+  EXPECT_NEAR(L.box->q(0), q0(0), 2e-3);
+  EXPECT_NEAR(L.box->q(1), q0(1), 2e-3);
+}
+
+namespace
+{
+Script sine(double a1, double a2, double c1, double c2, double T, double f)
+{
+  Script s;
+  s.joint_names = { "arm1_joint", "arm2_joint" };
+  const double w = 2 * M_PI * f;
+  for (double t = 0; t <= T + 1e-9; t += 0.01)
+  {
+    s.times.push_back(t);
+    // u = (a sin, a cos) loops (memo sec. 3.3), starting at rest by a smooth envelope
+    const double env = t < 0.5 ? std::pow(std::sin(M_PI * t), 2) : 1.0;  // 0 -> 1 over 0.5 s, C1
+    const double denv = t < 0.5 ? M_PI * std::sin(2 * M_PI * t) : 0.0;
+    const double ddenv = t < 0.5 ? 2 * M_PI * M_PI * std::cos(2 * M_PI * t) : 0.0;
+    const double s1 = std::sin(w * t), c1w = std::cos(w * t);
+    s.positions.push_back({ c1 + a1 * env * s1, c2 + a2 * env * (c1w - 1) });
+    s.velocities.push_back({ a1 * (denv * s1 + env * w * c1w), a2 * (denv * (c1w - 1) - env * w * s1) });
+    s.accelerations.push_back({ a1 * (ddenv * s1 + 2 * denv * w * c1w - env * w * w * s1),
+                                a2 * (ddenv * (c1w - 1) - 2 * denv * w * s1 - env * w * w * c1w) });
+  }
+  return s;
+}
+
+double runScriptRms(bool feed_forward)
+{
+  ClosedLoop L;
+  L.params.feed_forward = feed_forward;
+  L.startHolding();
+  const Script s = sine(0.6, 0.6, L.rec.q_d[0], L.rec.q_d[1], 4.0, 1.0);
+  ScriptInterpolator interp(s);
+  Request r;
+  r.type = Request::kRunScript;
+  r.script = &interp;
+  r.start_time = L.t + 0.01;
+  EXPECT_EQ(L.reply(L.request(r)), Event::kAccepted);
+  double se = 0;
+  int n = 0;
+  for (int i = 0; i < 11000; ++i)
+  {
+    L.cycle();
+    if (L.rec.script_time >= 0)
+    {
+      se += L.rec.e[0] * L.rec.e[0] + L.rec.e[1] * L.rec.e[1];
+      n += 2;
+    }
+  }
+  bool done = false, retired = false;
+  for (const auto& e : L.events)
+  {
+    done = done || e.type == Event::kScriptDone;
+    retired = retired || (e.type == Event::kRetired && e.script == &interp);
+  }
+  EXPECT_TRUE(done);
+  EXPECT_TRUE(retired);
+  EXPECT_EQ(L.ctl->faults(), 0u);
+  EXPECT_GT(n, 9000);
+  return std::sqrt(se / n);
+}
+}  // namespace
+
+TEST(Controller, FollowsScriptWithStatedRmsAndFeedForwardHelps)
+{
+  const double with_ff = runScriptRms(true);
+  const double without = runScriptRms(false);
+  std::printf("script RMS tracking error: %.3g rad with feed-forward, %.3g rad without\n", with_ff, without);
+  EXPECT_LT(with_ff, 3e-3);  // stated: RMS < 3 mrad on 1 Hz, 0.6 rad loops against the emulation
+  EXPECT_LT(with_ff, without);
+}
+
+TEST(Controller, ScriptWithBadStartRejectedNoMotion)
+{
+  ClosedLoop L;
+  L.startHolding();
+  const Vec3 q0 = L.box->q;
+  const Script s = sine(0.5, 0.5, L.rec.q_d[0] + 0.3, L.rec.q_d[1], 2.0, 1.0);
+  ScriptInterpolator interp(s);
+  Request r;
+  r.type = Request::kRunScript;
+  r.script = &interp;
+  r.start_time = L.t;
+  EXPECT_EQ(L.reply(L.request(r)), Event::kRejected);
+  bool retired = false;
+  for (const auto& e : L.events) retired = retired || (e.type == Event::kRetired && e.script == &interp);
+  EXPECT_TRUE(retired);
+  L.run(1.0);
+  EXPECT_NEAR(L.box->q(0), q0(0), 2e-3);
+  EXPECT_NEAR(L.box->q(1), q0(1), 2e-3);
+  EXPECT_EQ(L.ctl->mode(), Mode::kHold);
+}
+
+TEST(Controller, EstopZeroesMotorsInTheSameCycleAndLatches)
+{
+  ClosedLoop L;
+  L.startHolding();
+  Request m;
+  m.type = Request::kMove;
+  m.target = { { L.rec.q_d[0] + 0.5, L.rec.q_d[1] - 0.5 } };
+  m.duration = 1.0;
+  L.request(m);
+  L.run(0.4);
+  ASSERT_TRUE(L.cmd.enable);
+  ASSERT_NE(L.cmd.setpoint[0], 0);
+  Request e;
+  e.type = Request::kEstop;
+  L.request(e);
+  L.cycle();  // the very next command frame
+  EXPECT_TRUE(L.motorsOff());
+  EXPECT_TRUE(L.cmd.estop);
+  EXPECT_EQ(L.ctl->faults(), fault::kEstop);
+  L.run(0.2);
+  EXPECT_TRUE(L.motorsOff());
+  EXPECT_EQ(L.reply(L.request(m)), Event::kRejected);  // latched: no move
+  // reset: the box's latch is cleared too, then the driver's
+  Request r;
+  r.type = Request::kReset;
+  const uint32_t id = L.request(r);
+  L.run(0.1);
+  EXPECT_EQ(L.reply(id), Event::kAccepted);
+  EXPECT_EQ(L.ctl->faults(), 0u);
+  EXPECT_FALSE(L.box->estop_latched);
+  EXPECT_TRUE(L.motorsOff());  // idle after a reset until commanded
+}
+
+namespace
+{
+// Runs until the fault latches; checks the motors are off in that very cycle.
+void expectLatchZeroes(ClosedLoop& L, uint32_t bit, int max_cycles)
+{
+  for (int i = 0; i < max_cycles; ++i)
+  {
+    const bool before = L.ctl->faults() & bit;
+    L.cycle();
+    if (!before && (L.ctl->faults() & bit))
+    {
+      EXPECT_TRUE(L.motorsOff()) << faultName(bit) << ": motors not zeroed in the latching cycle";
+      return;
+    }
+    ASSERT_TRUE(L.cmd.enable) << faultName(bit) << ": motors off before the fault (" << faultNames(L.ctl->faults()) << ")";
+  }
+  FAIL() << faultName(bit) << " never latched";
+}
+
+void expectResetOnlyWhenGone(ClosedLoop& L, const std::function<void()>& remove_cause)
+{
+  Request r;
+  r.type = Request::kReset;
+  uint32_t id = L.request(r);
+  L.run(0.1);
+  EXPECT_EQ(L.reply(id), Event::kRejected) << "reset accepted while the cause is present";
+  EXPECT_NE(L.ctl->faults(), 0u);
+  remove_cause();
+  L.run(0.05);
+  EXPECT_NE(L.ctl->faults(), 0u) << "fault not latched after its cause went away";
+  id = L.request(r);
+  L.run(0.1);
+  EXPECT_EQ(L.reply(id), Event::kAccepted);
+  EXPECT_EQ(L.ctl->faults(), 0u);
+}
+}  // namespace
+
+TEST(Controller, MissingFramesLatchAfterNAndZero)
+{
+  ClosedLoop L;
+  L.params.safety.max_missed_frames = 5;
+  L.startHolding();
+  L.drop = true;
+  int cycles = 0;
+  while (!(L.ctl->faults() & fault::kMissingFrames) && cycles < 100)
+  {
+    L.cycle();
+    ++cycles;
+    if (L.ctl->faults()) EXPECT_TRUE(L.motorsOff());
+  }
+  // the first cycle without a frame is the one after drop was set (1 cycle latency): N + 2
+  EXPECT_EQ(cycles, 5 + 2);
+  expectResetOnlyWhenGone(L, [&] { L.drop = false; });
+}
+
+TEST(Controller, SequenceMismatchLatches)
+{
+  ClosedLoop L;
+  L.params.safety.max_sequence_errors = 3;
+  L.startHolding();
+  L.seq_offset = 7;
+  expectLatchZeroes(L, fault::kSequence, 20);
+  expectResetOnlyWhenGone(L, [&] { L.seq_offset = 0; });
+}
+
+TEST(Controller, PotWireBreakLatches)
+{
+  ClosedLoop L;
+  L.startHolding();
+  L.box->pot_disconnected[1] = true;
+  expectLatchZeroes(L, fault::kPotRange, 5);
+  expectResetOnlyWhenGone(L, [&] { L.box->pot_disconnected[1] = false; });
+}
+
+TEST(Controller, BoxFaultLatches)
+{
+  ClosedLoop L;
+  L.startHolding();
+  L.box->inject_fault = true;
+  expectLatchZeroes(L, fault::kBoxFault, 5);
+  expectResetOnlyWhenGone(L, [&] { L.box->inject_fault = false; });
+}
+
+TEST(Controller, BusOffLatches)
+{
+  ClosedLoop L;
+  L.startHolding();
+  L.bus_off = true;
+  expectLatchZeroes(L, fault::kBusOff, 2);
+  expectResetOnlyWhenGone(L, [&] { L.bus_off = false; });
+}
+
+TEST(Controller, TrackingErrorLatches)
+{
+  ClosedLoop L;
+  L.params.safety.tracking_error_max = 0.1;
+  L.startHolding();
+  L.box->q(0) += 0.3;  // the arm is knocked away (e.g. a slipping coupling)
+  L.box->qd(0) = 0;
+  expectLatchZeroes(L, fault::kTracking, 5);
+}
+
+TEST(Controller, MeasuredAngleNearStopLatches)
+{
+  ClosedLoop L;
+  L.params.safety.tracking_error_max = 10.0;
+  L.startHolding();
+  L.box->q(1) = L.model.limits[1].lower + 0.005;  // inside limit + margin
+  expectLatchZeroes(L, fault::kMeasuredLimit, 5);
+}
+
+TEST(Controller, CalibrationRecoversPotGainAndOffset)
+{
+  ClosedLoop L;
+  // the box's pots differ from the nominal map by +0.05 rad offset and -1.5 % range
+  L.box_params.pot_zero = { { 0.25, 0.16 } };
+  L.box_params.pot_range = { { 5.93 * 0.985, 5.93 * 1.01 } };
+  L.params.calibration.speed = 1.0;
+  L.params.calibration.settle_cycles = 100;
+  L.params.calibration.samples = 100;
+  L.build();
+  L.run(0.05);
+  Request c;
+  c.type = Request::kCalibrate;
+  const uint32_t id = L.request(c);
+  ASSERT_EQ(L.reply(id), Event::kAccepted);
+  bool got = false;
+  for (int i = 0; i < 60 * 2500 && !got; ++i)
+  {
+    L.cycle();
+    for (const auto& e : L.events) got = got || (e.type == Event::kCalibrationData && e.id == id);
+    ASSERT_EQ(L.ctl->faults(), 0u) << faultNames(L.ctl->faults());
+  }
+  ASSERT_TRUE(got) << "calibration did not finish";
+  const CalibrationData& d = L.ctl->calibrationData();
+  Request ap;
+  ap.type = Request::kApplyCalibration;
+  for (int a = 0; a < 2; ++a)
+  {
+    std::vector<double> lo(d.counts[a][0].begin(), d.counts[a][0].begin() + d.n[a][0]);
+    std::vector<double> hi(d.counts[a][1].begin(), d.counts[a][1].begin() + d.n[a][1]);
+    const PotMap m = fitPotentiometer(lo, L.model.limits[a].lower, hi, L.model.limits[a].upper);
+    EXPECT_NEAR(m.gain / L.box->trueGain(a), 1.0, 2e-3) << "arm " << a;
+    EXPECT_NEAR(m.offset, L.box->trueOffset(a), 5e-3) << "arm " << a;
+    EXPECT_LT(m.residual, 2e-3);
+    ap.maps[a] = m;
+  }
+  L.request(ap);
+  L.run(0.2);
+  for (int a = 0; a < 2; ++a) EXPECT_NEAR(L.rec.q[a], L.box->q(a), 3e-3);
+  EXPECT_TRUE(L.ctl->calibrated());
+  EXPECT_EQ(L.ctl->mode(), Mode::kHold);
+}

@@ -1,0 +1,157 @@
+// The real-time loop thread against the box emulation over skater_can's in-process loopback
+// bus: lockstep runs contiguous cycles paced by the answers; e-stop requested from another
+// thread reaches the very next command frame; a muted box latches missing frames; the
+// real-time mode paces itself by the clock (counts cycles, records timing) with or without
+// SCHED_FIFO (refusal is a flag + warning, not an error).
+#include "skater_driver/box_emulator.h"
+#include "skater_driver/recorder.h"
+#include "skater_driver/rt_loop.h"
+
+#include <gtest/gtest.h>
+#include <skater_can/bus.h>
+#include <skater_can/codec.h>
+
+#include <thread>
+
+using namespace skater_driver;
+
+namespace
+{
+struct LoopRig
+{
+  RigModel model = RigModel::fromUrdfFile(SKATER_URDF);
+  ControllerParams params;
+  std::unique_ptr<Controller> ctl;
+  std::unique_ptr<BoxServer> box;
+  std::unique_ptr<RtLoop> loop;
+
+  explicit LoopRig(bool lockstep, const std::string& name)
+  {
+    params.clear_fault_cycles = 20;
+    PotCalibration c;
+    for (auto& m : c.arm)
+    {
+      m.gain = 5.93 / 4095;
+      m.offset = 0.2;
+    }
+    ctl.reset(new Controller(model, params, c));
+    skater_can::BusOptions drv;
+    drv.rx_ids = skater_can::driverRxIds();
+    skater_can::BusOptions bx;
+    bx.rx_ids = skater_can::boxRxIds();
+    box.reset(new BoxServer(model, BoxEmulatorParams(), skater_can::openBus("loopback://" + name, bx)));
+    LoopConfig lc;
+    lc.lockstep = lockstep;
+    lc.sched_fifo = false;
+    lc.lock_memory = false;
+    lc.lockstep_timeout = 0.02;
+    loop.reset(new RtLoop(*ctl, skater_can::openBus("loopback://" + name, drv), lc));
+    box->start();
+  }
+  ~LoopRig()
+  {
+    loop->stop();
+    box->stop();
+  }
+  bool waitReply(uint32_t id, Event& e, double timeout = 2.0)
+  {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+    while (std::chrono::steady_clock::now() < end)
+    {
+      while (loop->popEvent(e))
+        if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+  }
+};
+}  // namespace
+
+TEST(RtLoop, LockstepContiguousAndEstopInNextFrame)
+{
+  LoopRig s(true, "rt_lockstep");
+  Recorder rec(100000, 300000);
+  s.loop->start();
+  auto drain = [&] {
+    CycleRecord r;
+    RawFrame f;
+    while (s.loop->popRecord(r)) rec.add(r);
+    while (s.loop->popFrame(f)) rec.addFrame(f);
+  };
+  while (s.loop->cycles() < 500) { drain(); std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+  Request h;
+  h.type = Request::kHold;
+  h.id = 1;
+  ASSERT_TRUE(s.loop->request(h));
+  Event e;
+  ASSERT_TRUE(s.waitReply(1, e));
+  EXPECT_EQ(e.type, Event::kAccepted);
+  while (s.loop->cycles() < 2000) { drain(); std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+  Request es;
+  es.type = Request::kEstop;
+  es.id = 2;
+  ASSERT_TRUE(s.loop->request(es));
+  ASSERT_TRUE(s.waitReply(2, e));
+  while (s.loop->cycles() < 3000) { drain(); std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+  s.loop->stop();
+  drain();
+  const Recorder::Window w = rec.lastSeconds(1e9);
+  EXPECT_TRUE(w.contiguous) << w.gap;
+  ASSERT_GE(w.records.size(), 3000u);
+  // every cycle got its answer (lockstep), no fault before the e-stop
+  std::size_t k_estop = 0;
+  for (std::size_t i = 1; i < w.records.size(); ++i)
+  {
+    if (!k_estop && (w.records[i].faults & fault::kEstop)) k_estop = i;
+    if (!k_estop) EXPECT_EQ(w.records[i].faults, 0u) << "cycle " << w.records[i].cycle;
+    if (!k_estop) EXPECT_TRUE(w.records[i].have_sensor) << "cycle " << w.records[i].cycle;
+  }
+  ASSERT_GT(k_estop, 0u);
+  // the command sent in the latching cycle has the motors off; the one before had them on
+  EXPECT_EQ(w.records[k_estop].dac[0], 0);
+  EXPECT_EQ(w.records[k_estop].dac[1], 0);
+  EXPECT_EQ(w.records[k_estop - 1].mode, Mode::kHold);
+  // raw frames: the command frame sent in the latching cycle decodes with enable off, estop on
+  bool found = false;
+  for (const RawFrame& f : w.frames)
+  {
+    skater_can::CommandFrame c;
+    if (f.tx && f.cycle == w.records[k_estop].cycle && skater_can::decode(f.frame, c).ok())
+    {
+      found = true;
+      EXPECT_EQ(c.seq, w.records[k_estop].seq_sent);
+      EXPECT_FALSE(c.enable);
+      EXPECT_TRUE(c.estop);
+    }
+  }
+  EXPECT_TRUE(found);
+  EXPECT_GT(s.loop->timing().cycles.load(), 2999u);
+}
+
+TEST(RtLoop, MutedBoxLatchesMissingFrames)
+{
+  LoopRig s(true, "rt_mute");
+  s.loop->start();
+  while (s.loop->cycles() < 100) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  s.box->mute = true;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!(s.ctl->faults() & fault::kMissingFrames) && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  s.loop->stop();
+  EXPECT_TRUE(s.ctl->faults() & fault::kMissingFrames);
+}
+
+TEST(RtLoop, RealTimeModePacesByTheClock)
+{
+  LoopRig s(false, "rt_clock");
+  s.loop->start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  s.loop->stop();
+  const uint64_t n = s.loop->cycles();
+  // 0.4 s at 2500 Hz = 1000 deadlines: cycles plus skipped deadlines account for all of them
+  const uint64_t accounted = n + s.loop->timing().skipped.load();
+  EXPECT_GT(accounted, 800u);
+  EXPECT_LT(accounted, 1200u);
+  EXPECT_EQ(s.loop->timing().wake_latency.snapshot().count, n);
+  EXPECT_FALSE(s.loop->rtGranted());  // not requested here
+}
