@@ -188,6 +188,8 @@ bool SocketCanBus::ensureOpen()
   return true;
 }
 
+ssize_t SocketCanBus::writeFrame(int fd, const void* can_frame, size_t size) { return write(fd, can_frame, size); }
+
 bool SocketCanBus::send(const Frame& frame)
 {
   if (frame.dlc > kMaxDlc)
@@ -206,7 +208,7 @@ bool SocketCanBus::send(const Frame& frame)
   std::memcpy(cf.data, frame.data.data(), frame.dlc);
   ssize_t n;
   do
-    n = write(fd_.load(), &cf, sizeof cf);
+    n = writeFrame(fd_.load(), &cf, sizeof cf);
   while (n < 0 && errno == EINTR);
   if (n == static_cast<ssize_t>(sizeof cf))
   {

@@ -5,6 +5,7 @@
 // Run by scripts/test.d/can_vcan.sh: directly where the kernel has vcan, else in the VM.
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -171,12 +172,56 @@ TEST(SocketCan, InterfaceDownUpAndRecreateAreRecoveredByReopening)
   EXPECT_FALSE(a.stats().is_down);
 }
 
-TEST(SocketCan, TxQueueOverflowIsCountedAndSurvived)
+namespace
 {
-  // Shrink the TX queue and flood without reading: ENOBUFS must be counted, never fatal.
-  // vcan forwards synchronously, so the queue may never fill; the assertion is on survival
-  // and on consistent counting, and ENOBUFS is reported when it happens.
-  sh("ip link set " + iface() + " txqueuelen 1");
+/// A real SocketCAN bus whose write(2) fails with ENOBUFS for the next `fail` calls, as a
+/// real controller's full TX queue does (vcan forwards synchronously and never fills it).
+class FullQueueBus : public SocketCanBus
+{
+public:
+  using SocketCanBus::SocketCanBus;
+  int fail = 0;
+
+protected:
+  ssize_t writeFrame(int fd, const void* cf, size_t size) override
+  {
+    if (fail > 0)
+    {
+      --fail;
+      errno = ENOBUFS;
+      return -1;
+    }
+    return SocketCanBus::writeFrame(fd, cf, size);
+  }
+};
+}  // namespace
+
+TEST(SocketCan, EnobufsIsCountedAndSurvived)
+{
+  FullQueueBus a(iface());
+  SocketCanBus b(iface());
+  a.fail = 3;
+  CommandFrame c;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_FALSE(a.send(encode(c)));
+  EXPECT_EQ(a.stats().tx_enobufs, 3U);
+  EXPECT_EQ(a.stats().tx_errors, 0U);
+  EXPECT_NE(a.lastError().find("No buffer space"), std::string::npos) << a.lastError();
+  EXPECT_FALSE(a.stats().is_down) << "ENOBUFS is not an interface failure";
+  c.seq = 99;
+  ASSERT_TRUE(a.send(encode(c))) << "the same socket must carry on";
+  Frame got;
+  ASSERT_TRUE(receiveData(b, got, 2s));
+  CommandFrame d;
+  ASSERT_TRUE(decode(got, d).ok());
+  EXPECT_EQ(d.seq, 99);
+  EXPECT_EQ(a.stats().reopens, 0U);
+}
+
+TEST(SocketCan, FloodWithoutReaderIsCountedConsistently)
+{
+  // 20000 frames back to back with a reader that never reads: every send is either sent or
+  // counted (the receiver's socket buffer overflows silently, as on a real bus).
   SocketCanBus a(iface()), b(iface());
   int ok = 0;
   for (int i = 0; i < 20000; ++i)
@@ -187,7 +232,6 @@ TEST(SocketCan, TxQueueOverflowIsCountedAndSurvived)
   EXPECT_EQ(s.tx_frames + s.tx_enobufs + s.tx_errors, 20000U);
   EXPECT_EQ(s.tx_errors, 0U);
   EXPECT_TRUE(a.send(encode(CommandFrame()))) << "bus unusable after flood: " << a.lastError();
-  sh("ip link set " + iface() + " txqueuelen 10");
 }
 
 TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)

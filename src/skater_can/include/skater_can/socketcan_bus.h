@@ -5,6 +5,8 @@
 // interface goes down/disappears and comes back.
 #pragma once
 
+#include <sys/types.h>
+
 #include <atomic>
 #include <mutex>
 #include <string>
@@ -36,6 +38,11 @@ public:
   BusStats stats() const override { return stats_.snapshot(); }
   std::string description() const override { return interface_; }
   std::string lastError() const override;
+
+protected:
+  /// The write(2) of one struct can_frame; returns bytes written or -1 with errno set.
+  /// A seam for tests (vcan never fills its TX queue, so ENOBUFS cannot be provoked there).
+  virtual ssize_t writeFrame(int fd, const void* can_frame, size_t size);
 
 private:
   /// Creates, configures and binds a socket; returns fd or -1 with errno set; `what` names the step.
