@@ -28,6 +28,23 @@ bool sameNames(const SignalMap& signals, const std::set<std::string>& names, std
 }
 
 thread_local std::string g_bad_name;  // keeps Result::field valid after return
+
+/// Raw values must fit the signal's bit width before the typed range checks of encode().
+Result width(const SignalMap& s, const char* name, int64_t min, int64_t max)
+{
+  const int64_t v = s.at(name);
+  if (v < min || v > max)
+    return Result{ ErrorCode::kOutOfRange, name, v, min, max };
+  return Result{};
+}
+
+#define SKATER_CAN_WIDTH(name, min, max)    \
+  do                                        \
+  {                                         \
+    const Result w = width(s, name, min, max); \
+    if (!w.ok())                            \
+      return w;                             \
+  } while (0)
 }  // namespace
 
 std::string messageName(const Frame& frame)
@@ -106,6 +123,12 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
   {
     if (!sameNames(s, { "Seq", "Setpoint1", "Setpoint2", "Enable", "Estop", "ClearFault" }, bad))
       return missing((g_bad_name = bad).c_str());
+    SKATER_CAN_WIDTH("Seq", 0, 255);
+    SKATER_CAN_WIDTH("Setpoint1", -2048, 2047);
+    SKATER_CAN_WIDTH("Setpoint2", -2048, 2047);
+    SKATER_CAN_WIDTH("Enable", 0, 1);
+    SKATER_CAN_WIDTH("Estop", 0, 1);
+    SKATER_CAN_WIDTH("ClearFault", 0, 1);
     CommandFrame c;
     c.seq = static_cast<uint8_t>(s.at("Seq"));
     c.setpoint[0] = static_cast<int16_t>(s.at("Setpoint1"));
@@ -121,6 +144,12 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
                         "SeqAnomaly" },
                    bad))
       return missing((g_bad_name = bad).c_str());
+    SKATER_CAN_WIDTH("SeqEcho", 0, 255);
+    SKATER_CAN_WIDTH("Pot1", 0, 4095);
+    SKATER_CAN_WIDTH("Pot2", 0, 4095);
+    SKATER_CAN_WIDTH("Encoder", 0, 65535);
+    for (const char* b : { "MotorsEnabled", "FaultLatched", "EstopActive", "SeqAnomaly" })
+      SKATER_CAN_WIDTH(b, 0, 1);
     SensorFrame m;
     m.seq_echo = static_cast<uint8_t>(s.at("SeqEcho"));
     m.pot[0] = static_cast<uint16_t>(s.at("Pot1"));
@@ -137,6 +166,12 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
     if (!sameNames(s, { "ProtocolVersion", "Counter", "FaultFlags", "WatchdogTimeout", "BoxState", "BadFrames" },
                    bad))
       return missing((g_bad_name = bad).c_str());
+    SKATER_CAN_WIDTH("ProtocolVersion", 0, 255);
+    SKATER_CAN_WIDTH("Counter", 0, 255);
+    SKATER_CAN_WIDTH("FaultFlags", 0, 65535);
+    SKATER_CAN_WIDTH("WatchdogTimeout", 0, 255);
+    SKATER_CAN_WIDTH("BoxState", 0, 255);
+    SKATER_CAN_WIDTH("BadFrames", 0, 65535);
     Heartbeat h;
     h.protocol_version = static_cast<uint8_t>(s.at("ProtocolVersion"));
     h.counter = static_cast<uint8_t>(s.at("Counter"));
@@ -150,6 +185,9 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
   {
     if (!sameNames(s, { "FaultCode", "FaultFlags", "Counter" }, bad))
       return missing((g_bad_name = bad).c_str());
+    SKATER_CAN_WIDTH("FaultCode", 0, 255);
+    SKATER_CAN_WIDTH("FaultFlags", 0, 65535);
+    SKATER_CAN_WIDTH("Counter", 0, 255);
     Emergency e;
     e.code = static_cast<FaultCode>(s.at("FaultCode"));
     e.fault_flags = static_cast<uint16_t>(s.at("FaultFlags"));
@@ -158,5 +196,6 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
   }
   return Result{ ErrorCode::kUnknownId, "message", 0, 0, 0 };
 }
+#undef SKATER_CAN_WIDTH
 
 }  // namespace skater_can

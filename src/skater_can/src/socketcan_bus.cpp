@@ -24,6 +24,7 @@ static_assert(kEffFlag == CAN_EFF_FLAG && kRtrFlag == CAN_RTR_FLAG && kErrFlag =
 namespace
 {
 bool isDownErrno(int err) { return err == ENETDOWN || err == ENODEV || err == ENXIO; }
+constexpr size_t kMaxFilters = 64;
 }  // namespace
 
 BusEvent classifyErrorFrame(const Frame& f)
@@ -70,6 +71,9 @@ SocketCanBus::SocketCanBus(const std::string& interface, const BusOptions& optio
   if (interface.empty() || interface.size() >= IFNAMSIZ)
     throw std::invalid_argument("socketcan bus: interface name '" + interface + "' must have 1.." +
                                 std::to_string(IFNAMSIZ - 1) + " characters");
+  if (options_.rx_ids.size() > kMaxFilters)
+    throw std::invalid_argument("socketcan bus: " + std::to_string(options_.rx_ids.size()) +
+                                " rx ids exceed the limit of " + std::to_string(kMaxFilters));
   for (uint32_t id : options_.rx_ids)
     if (id > CAN_SFF_MASK)
       throw std::invalid_argument("socketcan bus: rx id " + std::to_string(id) + " exceeds the 11-bit range [0, 2047]");
@@ -108,8 +112,8 @@ int SocketCanBus::openSocket(const char** what) const
     return failed("SIOCGIFINDEX (no such interface?)");
   if (!options_.rx_ids.empty())
   {
-    can_filter filters[64];
-    const size_t n = options_.rx_ids.size() < 64 ? options_.rx_ids.size() : 64;
+    can_filter filters[kMaxFilters];
+    const size_t n = options_.rx_ids.size();
     for (size_t i = 0; i < n; ++i)
     {
       filters[i].can_id = options_.rx_ids[i];
@@ -149,22 +153,19 @@ void SocketCanBus::markDown(int err, const char* what)
 {
   setError(what, err);
   std::unique_lock<std::mutex> lock(reopen_mutex_, std::try_to_lock);
-  if (!lock.owns_lock())
+  if (!lock.owns_lock() || stats_.is_down)
     return;
   stats_.is_down = true;
-  const int fd = fd_.exchange(-1);
-  if (fd >= 0)
-    close(fd);
   next_reopen_ = std::chrono::steady_clock::now() + options_.reopen_interval;
 }
 
 bool SocketCanBus::ensureOpen()
 {
-  if (fd_.load() >= 0)
+  if (!stats_.is_down)
     return true;
   std::unique_lock<std::mutex> lock(reopen_mutex_, std::try_to_lock);
   if (!lock.owns_lock() || std::chrono::steady_clock::now() < next_reopen_)
-    return fd_.load() >= 0;
+    return !stats_.is_down;
   next_reopen_ = std::chrono::steady_clock::now() + options_.reopen_interval;
   const char* what = "";
   const int fd = openSocket(&what);
@@ -173,7 +174,7 @@ bool SocketCanBus::ensureOpen()
     setError(what, errno);
     return false;
   }
-  // The interface may exist but still be down: probe with IFF_UP.
+  // The interface may exist but still be down: probe IFF_UP.
   ifreq ifr{};
   std::strncpy(ifr.ifr_name, interface_.c_str(), IFNAMSIZ - 1);
   if (ioctl(fd, SIOCGIFFLAGS, &ifr) < 0 || !(ifr.ifr_flags & IFF_UP))
@@ -181,7 +182,15 @@ bool SocketCanBus::ensureOpen()
     close(fd);
     return false;
   }
-  fd_ = fd;
+  // Swap the new socket in under the same descriptor number, atomically (dup2), so a
+  // concurrent send()/receive() on the other thread never sees a closed or reused fd.
+  if (dup2(fd, fd_.load()) < 0)
+  {
+    setError("dup2", errno);
+    close(fd);
+    return false;
+  }
+  close(fd);
   stats_.is_down = false;
   AtomicBusStats::inc(stats_.reopens);
   report_reopen_ = true;
@@ -232,8 +241,6 @@ bool SocketCanBus::send(const Frame& frame)
 
 ReceiveResult SocketCanBus::receive(Frame& frame, std::chrono::nanoseconds timeout)
 {
-  if (report_reopen_.exchange(false))
-    return ReceiveResult{ ReceiveStatus::kBusEvent, BusEvent::kReopened, 0 };
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;)
   {
@@ -244,13 +251,10 @@ ReceiveResult SocketCanBus::receive(Frame& frame, std::chrono::nanoseconds timeo
       if (left <= std::chrono::nanoseconds(0))
         return ReceiveResult{ ReceiveStatus::kError, BusEvent::kInterfaceDown, ENETDOWN };
       std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(10)));
-      if (fd_.load() >= 0 || ensureOpen())
-      {
-        report_reopen_ = false;
-        return ReceiveResult{ ReceiveStatus::kBusEvent, BusEvent::kReopened, 0 };
-      }
       continue;
     }
+    if (report_reopen_.exchange(false))
+      return ReceiveResult{ ReceiveStatus::kBusEvent, BusEvent::kReopened, 0 };
     const int fd = fd_.load();
     const auto left = deadline - std::chrono::steady_clock::now();
     short revents = 0;

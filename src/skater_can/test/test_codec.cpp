@@ -362,6 +362,36 @@ TEST(Golden, CantoolsEncodedVectorsDecodeAndReencode)
   EXPECT_EQ(per_message.size(), 4U);
 }
 
+TEST(Signals, NameViewRejectsMissingUnknownAndTooWideValues)
+{
+  SignalMap s = { { "Seq", 1 }, { "Setpoint1", 0 }, { "Setpoint2", 0 }, { "Enable", 0 }, { "Estop", 0 },
+                  { "ClearFault", 0 } };
+  Frame f;
+  ASSERT_TRUE(fromSignals("Command", s, f).ok());
+  s["Seq"] = 256;  // would silently wrap to 0 without the width check
+  Result r = fromSignals("Command", s, f);
+  EXPECT_EQ(r.code, ErrorCode::kOutOfRange);
+  EXPECT_STREQ(r.field, "Seq");
+  s["Seq"] = 1;
+  s["Enable"] = 2;
+  EXPECT_EQ(fromSignals("Command", s, f).code, ErrorCode::kOutOfRange);
+  s.erase("Enable");
+  r = fromSignals("Command", s, f);
+  EXPECT_EQ(r.code, ErrorCode::kOutOfRange);
+  EXPECT_STREQ(r.field, "Enable");
+  s["Enable"] = 0;
+  s["Bogus"] = 0;
+  r = fromSignals("Command", s, f);
+  EXPECT_STREQ(r.field, "Bogus");
+  EXPECT_EQ(fromSignals("NoSuchMessage", {}, f).code, ErrorCode::kUnknownId);
+  std::string msg;
+  SignalMap out;
+  Frame unknown;
+  unknown.id = 0x555;
+  EXPECT_EQ(toSignals(unknown, msg, out).code, ErrorCode::kUnknownId);
+  EXPECT_EQ(msg, "");
+}
+
 TEST(Dbc, HeaderConstantsMatchTheDbc)
 {
   std::ifstream in(SKATER_CAN_DBC);

@@ -26,7 +26,8 @@ class SocketCanBus : public Bus
 {
 public:
   /// Opens `interface` (e.g. "vcan0").
-  /// @throw std::invalid_argument if the name is empty or longer than IFNAMSIZ-1
+  /// @throw std::invalid_argument if the name is empty or longer than IFNAMSIZ-1, or the
+  ///        options hold more than 64 rx ids or an id above 0x7FF
   /// @throw std::runtime_error naming the interface and OS error if it cannot be opened
   explicit SocketCanBus(const std::string& interface, const BusOptions& options = BusOptions());
   ~SocketCanBus() override;
@@ -47,15 +48,17 @@ protected:
 private:
   /// Creates, configures and binds a socket; returns fd or -1 with errno set; `what` names the step.
   int openSocket(const char** what) const;
-  /// Called on ENETDOWN/ENODEV/ENXIO: marks the interface down and drops the socket.
+  /// Called on ENETDOWN/ENODEV/ENXIO: marks the interface down (reopen due after the interval).
   void markDown(int err, const char* what);
-  /// If down and the reopen interval passed, tries to reopen; true if a socket is open.
+  /// If down and the reopen interval passed, opens a new socket and dup2()s it onto fd_ (the
+  /// descriptor number never changes, so the other thread is never left with a stale fd);
+  /// true if the bus is usable.
   bool ensureOpen();
   void setError(const char* what, int err);
 
   std::string interface_;
   BusOptions options_;
-  std::atomic<int> fd_{ -1 };
+  std::atomic<int> fd_{ -1 };  // set once in the constructor; reopen replaces it via dup2
   std::mutex reopen_mutex_;  // serialises reopen between sender and receiver threads (try_lock)
   std::chrono::steady_clock::time_point next_reopen_{};
   AtomicBusStats stats_;
