@@ -49,7 +49,7 @@ fi
 
 # The VM shares only the current directory read-write: run from the repo root and write
 # the XML under build/ (inside it), then copy it to the results dir.
-echo "can_vcan: this kernel has no vcan: running the suite inside ../shared/tools/in-vcan-vm"
+echo "can_vcan: this kernel has no vcan: running the suite inside $vcanvm"
 vmout=build/skater_can_vm
 rm -rf "$ws/$vmout"; mkdir -p "$ws/$vmout"
 cd "$ws"

@@ -59,7 +59,12 @@ def cantools_vectors(db) -> List[str]:
                 phys = {}
                 for j, other in enumerate(sigs):
                     olo, ohi = raw_range(other)
-                    raw = v if j == i else olo + ((ohi - olo) * (j + 2)) // (len(sigs) + 2)
+                    if j == i:
+                        raw = v
+                    elif ohi - olo == 1:  # flags: alternate so set bits appear next to others
+                        raw = olo + (i + j + v) % 2
+                    else:
+                        raw = olo + ((ohi - olo) * (j + 2)) // (len(sigs) + 2)
                     phys[other.name] = raw * other.scale + other.offset
                 data = msg.encode(phys, strict=True)
                 raw_sigs = msg.decode(data, decode_choices=False, scaling=False)

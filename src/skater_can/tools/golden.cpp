@@ -86,7 +86,12 @@ int emit(skater_can::CandumpWriter* log = nullptr)
         for (size_t j = 0; j < m.sigs.size(); ++j)  // others: a non-trivial interior pattern
         {
           const Sig& o = m.sigs[j];
-          s[o.name] = j == i ? v : o.min + ((o.max - o.min) * static_cast<int64_t>(j + 1)) / static_cast<int64_t>(m.sigs.size() + 1);
+          if (j == i)
+            s[o.name] = v;
+          else if (o.max - o.min == 1)  // flags alternate, so set bits sit next to other signals
+            s[o.name] = o.min + static_cast<int64_t>((i + j + static_cast<size_t>(v & 1)) % 2);
+          else
+            s[o.name] = o.min + ((o.max - o.min) * static_cast<int64_t>(j + 1)) / static_cast<int64_t>(m.sigs.size() + 1);
         }
         Frame f;
         const auto r = skater_can::fromSignals(m.name, s, f);
