@@ -51,6 +51,9 @@ set_target_properties(skater_driver_monitor PROPERTIES OUTPUT_NAME monitor)
 # Real-time benchmark: bare clock_nanosleep floor vs the driver's loop against a box emulation.
 add_executable(skater_driver_jitter_bench bench/jitter_bench.cpp)
 target_link_libraries(skater_driver_jitter_bench skater_driver_core)
+get_filename_component(SKATER_URDF_PATH "${CMAKE_CURRENT_SOURCE_DIR}/../skater_description/urdf/skater.urdf" ABSOLUTE)
+target_compile_definitions(skater_driver_jitter_bench PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
+set_target_properties(skater_driver_jitter_bench PROPERTIES OUTPUT_NAME jitter_bench)
 target_compile_options(skater_driver_core PRIVATE -Wall -Wextra)
 
 install(TARGETS skater_driver_core skater_driver_node skater_driver_monitor skater_driver_jitter_bench

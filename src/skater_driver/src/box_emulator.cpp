@@ -1,6 +1,9 @@
 // Minimal box emulation (box_emulator.h).
 #include "skater_driver/box_emulator.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -73,10 +76,16 @@ BoxServer::BoxServer(const RigModel& m, const BoxEmulatorParams& p, std::unique_
 
 BoxServer::~BoxServer() { stop(); }
 
-void BoxServer::start()
+void BoxServer::start(int fifo_priority)
 {
   stop_ = false;
   thread_ = std::thread(&BoxServer::run, this);
+  if (fifo_priority > 0)
+  {
+    sched_param sp{};
+    sp.sched_priority = fifo_priority;
+    pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp);  // best effort
+  }
 }
 
 void BoxServer::stop()

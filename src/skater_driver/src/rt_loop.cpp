@@ -88,8 +88,19 @@ void RtLoop::start()
   }
 }
 
+double RtLoop::threadCpuSeconds() const
+{
+  if (!thread_.joinable()) return cpu_seconds_at_stop_;
+  clockid_t id;
+  timespec ts;
+  if (pthread_getcpuclockid(const_cast<std::thread&>(thread_).native_handle(), &id) != 0 || clock_gettime(id, &ts) != 0)
+    return 0.0;
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
 void RtLoop::stop()
 {
+  if (thread_.joinable()) cpu_seconds_at_stop_ = threadCpuSeconds();
   stop_ = true;
   if (thread_.joinable()) thread_.join();
   running_ = false;
@@ -296,7 +307,9 @@ void RtLoop::run()
     Request req;
     for (int k = 0; k < 8 && requests_.pop(req); ++k) ctl_.handle(req);
     ctl_.step(in, cmd, rec);
-    if (encode(cmd, frame).ok())
+    const bool encoded = encode(cmd, frame).ok();
+    const int64_t t_compute1 = monotonicNs();
+    if (encoded)
     {
       frame.timestamp = std::chrono::nanoseconds(0);
       if (!bus_->send(frame)) counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
@@ -308,8 +321,9 @@ void RtLoop::run()
     while (ctl_.popEvent(ev)) events_.push(ev);
     const int64_t t_end = monotonicNs();
     rec.wake_latency_ns = static_cast<uint32_t>(std::max<int64_t>(0, late_ns));
-    rec.compute_ns = static_cast<uint32_t>(t_end - t_compute0);
-    timing_.compute.record(t_end - t_compute0);
+    rec.compute_ns = static_cast<uint32_t>(t_compute1 - t_compute0);
+    timing_.compute.record(t_compute1 - t_compute0);
+    timing_.work.record(t_end - wake);
     timing_.cycles.fetch_add(1, std::memory_order_relaxed);
     if (!records_.push(rec)) counters_.records_dropped.fetch_add(1, std::memory_order_relaxed);
     cycle_.fetch_add(1, std::memory_order_relaxed);

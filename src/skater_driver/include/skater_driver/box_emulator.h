@@ -64,7 +64,8 @@ class BoxServer
 public:
   BoxServer(const RigModel& m, const BoxEmulatorParams& p, std::unique_ptr<skater_can::Bus> bus);
   ~BoxServer();
-  void start();
+  /// @param fifo_priority > 0: run the server thread SCHED_FIFO at this priority (if allowed).
+  void start(int fifo_priority = 0);
   void stop();
   uint64_t commands() const { return commands_.load(); }
   /// Stop answering (the driver sees missing frames) while true.

@@ -92,6 +92,8 @@ public:
   /// One-time warnings (SCHED_FIFO / mlockall refused); set before the loop's first cycle.
   std::string warnings() const;
   uint64_t cycles() const { return cycle_.load(); }
+  /// CPU time consumed by the loop thread so far [s] (0 if not started).
+  double threadCpuSeconds() const;
   const std::string& busDescription() const { return bus_desc_; }
   skater_can::BusStats busStats() const { return bus_->stats(); }
 
@@ -122,6 +124,7 @@ private:
   std::string warnings_;
   std::thread thread_;
   bool box_fault_ = false;
+  double cpu_seconds_at_stop_ = 0.0;
 };
 
 /// CLOCK_MONOTONIC in ns.

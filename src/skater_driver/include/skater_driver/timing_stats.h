@@ -85,7 +85,8 @@ struct TimingStats
 {
   Histogram<5000> wake_latency;  ///< actual wake-up - deadline [ns], bins of 1 us up to 5 ms
   Histogram<5000> period;        ///< time between consecutive wake-ups
-  Histogram<1000> compute;       ///< decode..send per cycle
+  Histogram<1000> compute;       ///< control computation per cycle: step + encode (no syscalls)
+  Histogram<2000> work;          ///< whole cycle after wake-up: receive, compute, send, handoff
   std::atomic<uint64_t> cycles{ 0 };
   std::atomic<uint64_t> late{ 0 };           ///< woke more than one period after the deadline
   std::atomic<uint64_t> skipped{ 0 };        ///< deadlines skipped (not caught up) after a late wake
@@ -96,6 +97,7 @@ struct TimingStats
     wake_latency.clear();
     period.clear();
     compute.clear();
+    work.clear();
     cycles = 0;
     late = 0;
     skipped = 0;
