@@ -1,4 +1,39 @@
 cmake_minimum_required(VERSION 3.10)
 project(skater_sim)
-find_package(catkin REQUIRED)
-catkin_package()
+
+find_package(catkin REQUIRED COMPONENTS skater_description)
+find_package(Eigen3 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES skater_sim_physics
+  CATKIN_DEPENDS skater_description
+  DEPENDS EIGEN3)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+# ROS-free physics core: dynamics, integrator, motors, sensors.
+add_library(skater_sim_physics src/physics.cpp src/sensors.cpp)
+target_include_directories(skater_sim_physics PUBLIC include)
+target_include_directories(skater_sim_physics SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(skater_sim_physics ${catkin_LIBRARIES})
+add_dependencies(skater_sim_physics ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS skater_sim_physics
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  get_filename_component(SKATER_URDF_PATH "${CMAKE_CURRENT_SOURCE_DIR}/../skater_description/urdf/skater.urdf" ABSOLUTE)
+  foreach(t test_physics test_friction_stops test_sensors)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    if(TARGET ${t})
+      target_link_libraries(${t} skater_sim_physics)
+      target_compile_definitions(${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
+    endif()
+  endforeach()
+endif()

@@ -2,8 +2,14 @@
 <package format="3">
   <name>skater_sim</name>
   <version>0.1.0</version>
-  <description>The rig and its interface box simulated on the same CAN protocol (roscpp).</description>
+  <description>
+    The rig and its interface box simulated on the same CAN protocol: ROS-free Lagrangian physics of
+    the three-body skater (variational integrator, stick-slip friction, tether, tilt, hard stops,
+    DC motors, sensors), the interface-box emulation, and the thin roscpp node.
+  </description>
   <maintainer email="skater@example.org">skater team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>eigen</depend>
+  <depend>skater_description</depend>
 </package>
