@@ -1,13 +1,13 @@
 cmake_minimum_required(VERSION 3.10)
 project(skater_sim)
 
-find_package(catkin REQUIRED COMPONENTS skater_description)
+find_package(catkin REQUIRED COMPONENTS skater_description skater_can)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES skater_sim_physics
-  CATKIN_DEPENDS skater_description
+  LIBRARIES skater_sim_physics skater_sim_box
+  CATKIN_DEPENDS skater_description skater_can
   DEPENDS EIGEN3)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -20,7 +20,12 @@ target_include_directories(skater_sim_physics SYSTEM PUBLIC ${catkin_INCLUDE_DIR
 target_link_libraries(skater_sim_physics ${catkin_LIBRARIES})
 add_dependencies(skater_sim_physics ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS skater_sim_physics
+# ROS-free interface box on the skater_can protocol: box core and its bus loop thread.
+add_library(skater_sim_box src/box.cpp src/box_runner.cpp)
+target_link_libraries(skater_sim_box skater_sim_physics ${catkin_LIBRARIES} pthread)
+add_dependencies(skater_sim_box ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS skater_sim_physics skater_sim_box
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -36,4 +41,9 @@ if(CATKIN_ENABLE_TESTING)
       target_compile_definitions(${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
     endif()
   endforeach()
+  catkin_add_gtest(test_box test/test_box.cpp)
+  if(TARGET test_box)
+    target_link_libraries(test_box skater_sim_box)
+    target_compile_definitions(test_box PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
+  endif()
 endif()

@@ -12,4 +12,5 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>eigen</depend>
   <depend>skater_description</depend>
+  <depend>skater_can</depend>
 </package>

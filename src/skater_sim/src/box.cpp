@@ -179,7 +179,7 @@ void Box::sendAnswer(const sc::Frame& f, Outbox& out)
       if (delayed_count_ < delayed_.size())
       {
         delayed_[(delayed_head_ + delayed_count_) % delayed_.size()] =
-            Delayed{ cycles_ + uint64_t(faults_.delay_tx_cycles), g };
+            Delayed{ cycles_ + uint64_t(faults_.delay_tx_cycles) + 1, g };  // at least N cycles later
         ++delayed_count_;
       }
     }

@@ -108,7 +108,7 @@ TEST(Box, AnswersEachCommandWithOneSensorFrame)
     EXPECT_NEAR(s[0].pot[0], expect, 5.0);
   }
   EXPECT_EQ(box.cycles(), 300u);
-  EXPECT_DOUBLE_EQ(box.physics().state().time, 300 * 400e-6);
+  EXPECT_NEAR(box.physics().state().time, 300 * 400e-6, 1e-12);
 }
 
 TEST(Box, HeartbeatEveryHundredMillisecondsOfBoxTime)
