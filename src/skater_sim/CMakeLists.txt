@@ -25,7 +25,11 @@ add_library(skater_sim_box src/box.cpp src/box_runner.cpp)
 target_link_libraries(skater_sim_box skater_sim_physics ${catkin_LIBRARIES} pthread)
 add_dependencies(skater_sim_box ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS skater_sim_physics skater_sim_box
+# Benchmark (prints figures): scripts/bench_sim runs it.
+add_executable(sim_bench tools/sim_bench.cpp)
+target_link_libraries(sim_bench skater_sim_box)
+
+install(TARGETS skater_sim_physics skater_sim_box sim_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
