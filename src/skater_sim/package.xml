@@ -13,4 +13,10 @@
   <depend>eigen</depend>
   <depend>skater_description</depend>
   <depend>skater_can</depend>
+  <depend>skater_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>roslib</depend>
+  <depend>tf2_ros</depend>
+  <depend>geometry_msgs</depend>
+  <test_depend>rostest</test_depend>
 </package>

@@ -1,0 +1,320 @@
+// Parameter loading and validation of the sim node (node_config.h).
+#include "skater_sim/node_config.h"
+
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+namespace skater_sim
+{
+namespace
+{
+std::string str(double v)
+{
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+[[noreturn]] void fail(const std::string& key, const std::string& what)
+{
+  throw std::invalid_argument("parameter '~" + key + "': " + what);
+}
+
+double asDouble(const std::string& key, const ParamValue& v)
+{
+  if (v.type == ParamValue::Type::kDouble)
+    return v.d;
+  if (v.type == ParamValue::Type::kInt)
+    return double(v.i);
+  if (v.type == ParamValue::Type::kBool)
+    return v.b ? 1.0 : 0.0;
+  fail(key, "expected a number, got the string '" + v.s + "'");
+}
+
+std::string asString(const std::string& key, const ParamValue& v)
+{
+  if (v.type != ParamValue::Type::kString)
+    fail(key, "expected a string");
+  return v.s;
+}
+
+bool asBool(const std::string& key, const ParamValue& v)
+{
+  if (v.type == ParamValue::Type::kBool)
+    return v.b;
+  if (v.type == ParamValue::Type::kInt && (v.i == 0 || v.i == 1))
+    return v.i == 1;
+  fail(key, "expected true or false");
+}
+
+long asInt(const std::string& key, const ParamValue& v)
+{
+  const double d = asDouble(key, v);
+  if (!std::isfinite(d) || d != std::floor(d))
+    fail(key, "expected an integer, got " + str(d));
+  return long(d);
+}
+
+using Setter = std::function<void(PhysicsConfig&, double)>;
+
+const std::map<std::string, Setter>& physicsSetters()
+{
+  static const std::map<std::string, Setter> m = {
+    { "free_joint/coulomb_torque", [](PhysicsConfig& c, double v) { c.free_joint.coulomb_torque = v; } },
+    { "free_joint/static_torque", [](PhysicsConfig& c, double v) { c.free_joint.static_torque = v; } },
+    { "free_joint/stick_velocity", [](PhysicsConfig& c, double v) { c.free_joint.stick_velocity = v; } },
+    { "free_joint/damping", [](PhysicsConfig& c, double v) { c.free_joint.damping = v; } },
+    { "free_joint/tether_stiffness", [](PhysicsConfig& c, double v) { c.free_joint.tether_stiffness = v; } },
+    { "free_joint/tether_neutral", [](PhysicsConfig& c, double v) { c.free_joint.tether_neutral = v; } },
+    { "free_joint/tilt_angle", [](PhysicsConfig& c, double v) { c.free_joint.tilt_angle = v; } },
+    { "free_joint/tilt_direction", [](PhysicsConfig& c, double v) { c.free_joint.tilt_direction = v; } },
+    { "stops/enabled", [](PhysicsConfig& c, double v) { c.stops.enabled = v != 0.0; } },
+    { "stops/stiffness", [](PhysicsConfig& c, double v) { c.stops.stiffness = v; } },
+    { "stops/damping", [](PhysicsConfig& c, double v) { c.stops.damping = v; } },
+    { "motor/torque_constant", [](PhysicsConfig& c, double v) { c.motor.torque_constant = v; } },
+    { "motor/back_emf", [](PhysicsConfig& c, double v) { c.motor.back_emf = v; } },
+    { "motor/resistance", [](PhysicsConfig& c, double v) { c.motor.resistance = v; } },
+    { "motor/rotor_inertia", [](PhysicsConfig& c, double v) { c.motor.rotor_inertia = v; } },
+    { "motor/amp_gain", [](PhysicsConfig& c, double v) { c.motor.amp_gain = v; } },
+    { "motor/supply_voltage", [](PhysicsConfig& c, double v) { c.motor.supply_voltage = v; } },
+    { "motor/dac_bits", [](PhysicsConfig& c, double v) { c.motor.dac_bits = int(v); } },
+    { "motor/dac_full_scale", [](PhysicsConfig& c, double v) { c.motor.dac_full_scale = v; } },
+    { "substeps", [](PhysicsConfig& c, double v) { c.substeps = int(v); } },
+    { "order", [](PhysicsConfig& c, double v) { c.order = int(v); } },
+    { "gravity", [](PhysicsConfig& c, double v) { c.gravity = v; } },
+  };
+  return m;
+}
+
+bool integral(const std::string& key)
+{
+  return key == "motor/dac_bits" || key == "substeps" || key == "order" || key == "stops/enabled";
+}
+
+}  // namespace
+
+ParamValue ParamValue::ofDouble(double v)
+{
+  ParamValue p;
+  p.type = Type::kDouble;
+  p.d = v;
+  return p;
+}
+ParamValue ParamValue::ofInt(long v)
+{
+  ParamValue p;
+  p.type = Type::kInt;
+  p.i = v;
+  return p;
+}
+ParamValue ParamValue::ofBool(bool v)
+{
+  ParamValue p;
+  p.type = Type::kBool;
+  p.b = v;
+  return p;
+}
+ParamValue ParamValue::ofString(const std::string& v)
+{
+  ParamValue p;
+  p.type = Type::kString;
+  p.s = v;
+  return p;
+}
+
+std::vector<std::string> physicsOptionNames()
+{
+  std::vector<std::string> v;
+  for (const auto& kv : physicsSetters())
+    v.push_back(kv.first);
+  return v;
+}
+
+void setPhysicsOption(PhysicsConfig& cfg, const std::string& key, double value)
+{
+  const auto it = physicsSetters().find(key);
+  if (it == physicsSetters().end())
+  {
+    std::string names;
+    for (const auto& n : physicsOptionNames())
+      names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("physics option '" + key + "' unknown; known: " + names);
+  }
+  if (!std::isfinite(value) || (integral(key) && value != std::floor(value)))
+    throw std::invalid_argument("physics option '" + key + "' = " + str(value) + " is not a valid " +
+                                (integral(key) ? "integer" : "number"));
+  it->second(cfg, value);
+}
+
+void validateInitialState(const Vec3& q, const Vec3& qd, const skater_description::Rig& rig)
+{
+  if (!q.allFinite() || !qd.allFinite())
+    throw std::invalid_argument("initial state is not finite");
+  for (int i = 0; i < 2; ++i)
+  {
+    const auto& lim = rig.limits.at(rig.joint_names[i]);
+    if (!(q(i + 1) >= lim.lower && q(i + 1) <= lim.upper))
+      throw std::invalid_argument(std::string(i == 0 ? "psi1" : "psi2") + " = " + str(q(i + 1)) +
+                                  " rad is outside the joint limits [" + str(lim.lower) + ", " + str(lim.upper) +
+                                  "] of " + rig.joint_names[i]);
+  }
+}
+
+NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig& rig)
+{
+  NodeConfig c;
+  const auto get = [&](const std::string& k) -> const ParamValue* {
+    const auto it = params.find(k);
+    return it == params.end() ? nullptr : &it->second;
+  };
+  if (auto v = get("mode"))
+    c.mode = asString("mode", *v);
+  if (c.mode != "memo-ideal" && c.mode != "rig")
+    fail("mode", "'" + c.mode + "' unknown; allowed 'memo-ideal' or 'rig'");
+  if (auto v = get("clock"))
+    c.clock = asString("clock", *v);
+  if (c.clock != "lockstep" && c.clock != "realtime")
+    fail("clock", "'" + c.clock + "' unknown; allowed 'lockstep' or 'realtime'");
+  if (auto v = get("transport"))
+    c.transport = asString("transport", *v);
+  if (auto v = get("inertia"))
+    c.inertia = asString("inertia", *v);
+  if (c.inertia != "pinned" && c.inertia != "free")
+    fail("inertia", "'" + c.inertia + "' unknown; allowed 'pinned' or 'free'");
+  if (auto v = get("seed"))
+  {
+    const long s = asInt("seed", *v);
+    if (s < 0)
+      fail("seed", str(double(s)) + " must be >= 0");
+    c.seed = uint64_t(s);
+  }
+  if (auto v = get("ground_truth_rate"))
+    c.ground_truth_rate = asDouble("ground_truth_rate", *v);
+  if (!(c.ground_truth_rate > 0 && c.ground_truth_rate <= 2500))
+    fail("ground_truth_rate", str(c.ground_truth_rate) + " Hz out of range; allowed (0, 2500] Hz");
+  if (auto v = get("publish_tf"))
+    c.publish_tf = asBool("publish_tf", *v);
+  if (auto v = get("realtime_priority"))
+    c.realtime_priority = asBool("realtime_priority", *v);
+
+  c.physics = configForMode(c.mode, rig);
+  c.physics.inertia = skater_description::parseInertiaMode(c.inertia);
+  c.box = BoxConfig::defaults();
+  c.box.lockstep = c.clock == "lockstep";
+  c.box.seed = c.seed;
+  if (auto v = get("watchdog_ms"))
+  {
+    const double ms = asDouble("watchdog_ms", *v);
+    const double u = std::round(ms * 10.0);
+    if (!(u >= skater_can::kWatchdogMin100us && u <= skater_can::kWatchdogMax100us && std::abs(ms * 10 - u) < 1e-9))
+      fail("watchdog_ms", str(ms) + " ms out of range; allowed 0.4 .. 25 ms in steps of 0.1 ms");
+    c.box.watchdog_100us = uint8_t(u);
+  }
+  const double mid1 = 0.5 * (rig.limits.at(rig.joint_names[0]).lower + rig.limits.at(rig.joint_names[0]).upper);
+  const double mid2 = 0.5 * (rig.limits.at(rig.joint_names[1]).lower + rig.limits.at(rig.joint_names[1]).upper);
+  c.initial_q = Vec3(0.0, mid1, mid2);
+  const char* init_keys[3] = { "initial/psi3", "initial/psi1", "initial/psi2" };
+  for (int i = 0; i < 3; ++i)
+    if (auto v = get(init_keys[i]))
+      c.initial_q(i) = asDouble(init_keys[i], *v);
+
+  static const std::vector<std::string> top = { "mode",        "clock",        "transport",         "inertia",
+                                                "seed",        "ground_truth_rate", "publish_tf",   "realtime_priority",
+                                                "watchdog_ms", "initial/psi3", "initial/psi1",      "initial/psi2",
+                                                "urdf" };
+  for (const auto& kv : params)
+  {
+    const std::string& k = kv.first;
+    if (k.rfind("physics/", 0) == 0)
+    {
+      const std::string sub = k.substr(8);
+      if (!physicsSetters().count(sub))
+        fail(k, "unknown physics option; known: physics/{" + [] {
+          std::string n;
+          for (const auto& s : physicsOptionNames())
+            n += (n.empty() ? "" : ", ") + s;
+          return n;
+        }() + "}");
+      const double d = integral(sub) && kv.second.type == ParamValue::Type::kBool ? (kv.second.b ? 1 : 0)
+                                                                                   : asDouble(k, kv.second);
+      try
+      {
+        setPhysicsOption(c.physics, sub, d);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        fail(k, e.what());
+      }
+    }
+    else if (k.rfind("sensors/", 0) == 0)
+    {
+      const std::string sub = k.substr(8);
+      const double d = asDouble(k, kv.second);
+      const auto setSensor = [&]() {
+        for (int i = 0; i < 2; ++i)
+        {
+          const std::string p = "pot" + std::to_string(i + 1) + "/";
+          if (sub.rfind(p, 0) != 0)
+            continue;
+          const std::string f = sub.substr(p.size());
+          auto& pp = c.box.pots[i];
+          double* field = f == "gain_error"   ? &pp.gain_error :
+                          f == "offset_error" ? &pp.offset_error :
+                          f == "noise_counts" ? &pp.noise_counts :
+                          f == "zero_angle"   ? &pp.zero_angle :
+                          f == "range"        ? &pp.range :
+                                                nullptr;
+          if (!field)
+            return false;
+          *field = d;
+          return true;
+        }
+        if (sub != "encoder/counts_per_rev")
+          return false;
+        c.box.encoder.counts_per_rev = int(asInt(k, kv.second));
+        return true;
+      };
+      const bool known = setSensor();
+      if (!known)
+        fail(k, "unknown sensor option; known: sensors/pot{1,2}/{gain_error, offset_error, noise_counts, "
+                "zero_angle, range}, sensors/encoder/counts_per_rev");
+    }
+    else
+    {
+      bool ok = false;
+      for (const auto& t : top)
+        ok = ok || k == t;
+      if (!ok)
+        fail(k, "unknown parameter of the sim node");
+    }
+  }
+  try
+  {
+    c.physics.validate();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::invalid_argument(std::string("~physics: ") + e.what());
+  }
+  try
+  {
+    c.box.validate();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::invalid_argument(std::string("~") + e.what());
+  }
+  try
+  {
+    validateInitialState(c.initial_q, Vec3::Zero(), rig);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    fail("initial", e.what());
+  }
+  return c;
+}
+
+}  // namespace skater_sim
