@@ -13,20 +13,18 @@ catkin_add_env_hooks(10.skater_pydeps SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES skater_description_model
+  LIBRARIES ${PROJECT_NAME}_model
   DEPENDS EIGEN3 urdfdom)
 
 # ROS-free C++ twin of skater_description.model (urdfdom + Eigen), used by skater_sim/driver.
-add_library(skater_description_model src/planar_model.cpp)
-target_include_directories(skater_description_model PUBLIC include)
-target_include_directories(skater_description_model SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(skater_description_model ${urdfdom_LIBRARIES})
-target_compile_features(skater_description_model PUBLIC cxx_std_17)
-set_target_properties(skater_description_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+include_directories(include SYSTEM ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+add_library(${PROJECT_NAME}_model src/planar_model.cpp)
+target_link_libraries(${PROJECT_NAME}_model ${urdfdom_LIBRARIES})
+target_compile_features(${PROJECT_NAME}_model PUBLIC cxx_std_17)
 
 catkin_install_python(PROGRAMS scripts/model_info
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS skater_description_model
+install(TARGETS ${PROJECT_NAME}_model
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -46,7 +44,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   catkin_add_gtest(test_planar_model test/test_planar_model.cpp)
   if(TARGET test_planar_model)
-    target_link_libraries(test_planar_model skater_description_model)
+    target_link_libraries(test_planar_model ${PROJECT_NAME}_model)
     target_compile_definitions(test_planar_model PRIVATE
       SKATER_URDF="${CMAKE_CURRENT_SOURCE_DIR}/urdf/skater.urdf"
       SKATER_DESCRIPTION_PYSRC="${CMAKE_CURRENT_SOURCE_DIR}/src"

@@ -4,7 +4,7 @@ project(skater_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 
 add_message_files(FILES InertiaCoefficients.msg SimGroundTruth.msg)
-add_service_files(FILES SimReset.srv SimSetPhysics.srv SimInjectFault.srv)
+add_service_files(FILES SimInjectFault.srv SimReset.srv SimSetPhysics.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
