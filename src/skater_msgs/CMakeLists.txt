@@ -3,9 +3,11 @@ project(skater_msgs)
 
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs trajectory_msgs actionlib_msgs)
 
-add_message_files(FILES InertiaCoefficients.msg JointScript.msg ControllerState.msg ScriptProgress.msg)
+add_message_files(FILES InertiaCoefficients.msg JointScript.msg ControllerState.msg ScriptProgress.msg
+  SimGroundTruth.msg)
 add_service_files(FILES PlanReorient.srv DriverMove.srv DriverCommand.srv DriverGetState.srv
-  DriverCalibrate.srv DriverLoadScript.srv DriverRunScript.srv DriverSaveData.srv)
+  DriverCalibrate.srv DriverLoadScript.srv DriverRunScript.srv DriverSaveData.srv
+  SimInjectFault.srv SimReset.srv SimSetPhysics.srv)
 add_action_files(FILES Reorient.action)
 generate_messages(DEPENDENCIES std_msgs trajectory_msgs actionlib_msgs)
 
