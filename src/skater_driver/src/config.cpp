@@ -110,7 +110,8 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   l.lockstep = clock == "lockstep";
   const double rate = r.real("rate", 2500.0, 100.0, 10000.0, "Hz");
   l.period = 1.0 / rate;
-  l.sched_fifo = r.boolean("sched_fifo", true);
+  // lockstep runs flat out, paced by the box: SCHED_FIFO there would starve the machine
+  l.sched_fifo = r.boolean("sched_fifo", !l.lockstep);
   l.priority = r.integer("rt_priority", 80, 1, 99);
   l.cpu = r.integer("cpu", -1, -1, 1023);
   l.lock_memory = r.boolean("lock_memory", true);

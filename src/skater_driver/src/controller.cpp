@@ -67,9 +67,16 @@ bool Controller::popEvent(Event& e)
   return true;
 }
 
+void Controller::allowFrom(const std::array<double, 2>& q)
+{
+  allow_lo_ = q;
+  allow_hi_ = q;
+}
+
 void Controller::enterHold()
 {
   const bool tracking = mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript;
+  if (!tracking) allowFrom(q_);
   hold_ = tracking ? last_ref_.q : q_;
   mode_ = Mode::kHold;
 }
@@ -139,6 +146,7 @@ void Controller::handle(const Request& r)
       if (mode_ == Mode::kCalibrate)
       {
         hold_ = q_;
+        allowFrom(q_);
         mode_ = Mode::kHold;
       }
       else if (mode_ != Mode::kIdle)
@@ -166,6 +174,7 @@ void Controller::handle(const Request& r)
       }
       const bool tracking = mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript;
       move_from_ = tracking ? last_ref_.q : q_;
+      if (!tracking) allowFrom(q_);
       move_to_ = r.target;
       move_t0_ = last_ref_time_;
       move_T_ = r.duration;
@@ -238,6 +247,7 @@ void Controller::handle(const Request& r)
       if (mode_ != Mode::kIdle)
       {
         hold_ = q_;
+        allowFrom(q_);
         last_ref_ = Reference();
         last_ref_.q = q_;
         mode_ = Mode::kHold;
@@ -262,6 +272,7 @@ void Controller::calibrationStep(double t, Reference& r, std::array<double, 2>& 
     ev.id = cal_id_;
     pushEvent(ev);
     hold_ = q_;
+    allowFrom(q_);
     mode_ = Mode::kHold;
     return;
   }
@@ -442,8 +453,17 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   si.q = q_;
   si.q_d = r.q;
   si.tracking_active = tracking && have_state_;
+  for (int j = 0; j < 2; ++j)
+  {
+    // the allowance shrinks back to the band as soon as the reference is inside it
+    const double lo = model_.limits[j].lower + p_.safety.limit_margin, hi = model_.limits[j].upper - p_.safety.limit_margin;
+    if (r.q[j] >= lo) allow_lo_[j] = 1e300;
+    if (r.q[j] <= hi) allow_hi_[j] = -1e300;
+  }
+  si.allow_lo = allow_lo_;
+  si.allow_hi = allow_hi_;
   si.limits_active = mode_ != Mode::kCalibrate && have_state_;
-  const bool box_fault = in.box_fault || (in.have_sensor && (in.sensor.fault_latched || in.sensor.estop_active));
+  const bool box_fault = in.box_fault;  // RtLoop combines the sensor flags, Heartbeat and Emergency
   si.box_fault = box_fault && !startup_ && clear_fault_left_ == 0;
   si.bus_off = in.bus_off;
   si.estop_request = estop_request_;

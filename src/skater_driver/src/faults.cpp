@@ -1,6 +1,7 @@
 // Fault detectors and latch (faults.h).
 #include "skater_driver/faults.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace skater_driver
@@ -66,7 +67,8 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
   for (int j = 0; j < 2; ++j)
   {
     const double lo = c_.lower[j] + c_.limit_margin, hi = c_.upper[j] - c_.limit_margin;
-    if (in.tracking_active && !(in.q_d[j] >= lo && in.q_d[j] <= hi)) cause |= fault::kCommandLimit;
+    const double clo = std::min(lo, in.allow_lo[j]), chi = std::max(hi, in.allow_hi[j]);
+    if (in.tracking_active && !(in.q_d[j] >= clo && in.q_d[j] <= chi)) cause |= fault::kCommandLimit;
     if (in.tracking_active && !(std::abs(in.q_d[j] - in.q[j]) <= c_.tracking_error_max)) cause |= fault::kTracking;
     const bool inside = in.q[j] >= lo && in.q[j] <= hi;
     if (!in.limits_active)
@@ -77,7 +79,7 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
     {
       limit_armed_[j] = true;
     }
-    else if (limit_armed_[j] && in.frame_received)
+    else if (limit_armed_[j] && in.frame_received && in.tracking_active)
     {
       cause |= fault::kMeasuredLimit;
     }

@@ -23,6 +23,13 @@ int64_t monotonicNs()
 
 namespace
 {
+/// Box faults that turn the amplifiers off (the others - sequence, bad frame, encoder glitch -
+/// are informational: counted in diagnostics, cleared at start-up/reset, no driver fault).
+constexpr uint16_t kDisablingBoxFaults = skater_can::fault::kWatchdog | skater_can::fault::kEstopCommand |
+                                         skater_can::fault::kEstopButton | skater_can::fault::kOvercurrent1 |
+                                         skater_can::fault::kOvercurrent2 | skater_can::fault::kPotRange1 |
+                                         skater_can::fault::kPotRange2 | skater_can::fault::kBusError;
+
 timespec toTimespec(int64_t ns)
 {
   timespec ts;
@@ -170,7 +177,10 @@ void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t ex
       }
       in.have_sensor = true;
       in.sensor = s;
-      box_fault_ = s.fault_latched || s.estop_active;  // the per-cycle flag is the freshest
+      // the per-cycle flags are the freshest: no latched fault at all clears, an active
+      // e-stop sets; which latched faults disable the motors comes from Heartbeat/Emergency
+      if (!s.fault_latched) box_fault_ = false;
+      if (s.estop_active) box_fault_ = true;
       in.sequence_ok = s.seq_echo == expect_seq;
       if (!in.sequence_ok) counters_.stale_frames.fetch_add(1, std::memory_order_relaxed);
       return;
@@ -186,7 +196,7 @@ void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t ex
       counters_.heartbeats.fetch_add(1, std::memory_order_relaxed);
       counters_.box_fault_flags.store(h.fault_flags, std::memory_order_relaxed);
       counters_.box_state.store(static_cast<uint8_t>(h.state), std::memory_order_relaxed);
-      box_fault_ = h.state == BoxState::kFault;
+      box_fault_ = h.state == BoxState::kFault || (h.fault_flags & kDisablingBoxFaults) != 0;
       return;
     }
     case MessageKind::kEmergency:
@@ -197,7 +207,7 @@ void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t ex
         counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
         return;
       }
-      box_fault_ = e.code != FaultCode::kCleared;
+      box_fault_ = (e.fault_flags & kDisablingBoxFaults) != 0;
       counters_.box_fault_flags.store(e.fault_flags, std::memory_order_relaxed);
       return;
     }

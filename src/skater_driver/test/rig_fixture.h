@@ -51,6 +51,7 @@ struct ClosedLoop
     in.sensor = last;
     in.sequence_ok = last.seq_echo == static_cast<uint8_t>(cmd.seq + seq_offset);
     in.bus_off = bus_off;
+    in.box_fault = last.fault_latched || last.estop_active;  // the emulator latches only disabling faults
     ctl->step(in, cmd, rec);
     Event e;
     while (ctl->popEvent(e)) events.push_back(e);

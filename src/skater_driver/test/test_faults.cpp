@@ -151,3 +151,18 @@ TEST(Faults, Names)
   EXPECT_EQ(faultNames(fault::kEstop | fault::kTracking), "tracking_error,estop");
   for (uint32_t i = 0; i < fault::kCount; ++i) EXPECT_STRNE(faultName(1U << i), "");
 }
+
+TEST(Faults, CommandedLimitAllowanceForAMoveAwayFromAStop)
+{
+  SafetyMonitor m(config());
+  SafetyInput in = healthy();
+  in.q = { { 0.85, 3.0 } };  // resting at the lower stop
+  in.q_d = { { 0.85, 3.0 } };
+  EXPECT_EQ(m.update(in) & fault::kCommandLimit, fault::kCommandLimit);  // no allowance: latches
+  EXPECT_FALSE(m.reset());  // the cause is still there
+  SafetyMonitor m2(config());
+  in.allow_lo = { { 0.85, 1e300 } };
+  EXPECT_EQ(m2.update(in), 0u);  // as far out as it started: allowed
+  in.q_d[0] = 0.849;             // further out: not allowed
+  EXPECT_EQ(m2.update(in) & fault::kCommandLimit, fault::kCommandLimit);
+}

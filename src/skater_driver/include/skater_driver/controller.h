@@ -198,6 +198,7 @@ private:
   void pushEvent(const Event& e);
   void applyMaps(const std::array<PotMap, 2>& maps);
   void enterHold();
+  void allowFrom(const std::array<double, 2>& q);
   void reference(double t, Reference& r);
   void calibrationStep(double t, Reference& r, std::array<double, 2>& tau_max);
 
@@ -227,6 +228,7 @@ private:
   std::array<uint16_t, 2> pot_{ { 0, 0 } };
   // hold / move
   std::array<double, 2> hold_{ { 0, 0 } };
+  std::array<double, 2> allow_lo_{ { 1e300, 1e300 } }, allow_hi_{ { -1e300, -1e300 } };
   std::array<double, 2> move_from_{ { 0, 0 } }, move_to_{ { 0, 0 } };
   double move_t0_ = 0.0, move_T_ = 1.0;
   // script

@@ -51,6 +51,11 @@ struct SafetyInput
   std::array<double, 2> q{ { 0.0, 0.0 } };    ///< measured [rad]
   std::array<double, 2> q_d{ { 0.0, 0.0 } };  ///< commanded (reference) [rad]
   bool tracking_active = false;  ///< reference tracking on (not idle, not calibrating)
+  /// A reference that starts outside the band (a move away from a stop the arm rests at) may stay
+  /// as far out as it started: per joint, the commanded check uses min(lower + margin, allow_lo)
+  /// and max(upper - margin, allow_hi). Default: the band itself.
+  std::array<double, 2> allow_lo{ { 1e300, 1e300 } };
+  std::array<double, 2> allow_hi{ { -1e300, -1e300 } };
   bool limits_active = true;     ///< off while calibrating (the arms go to the hard stops)
   bool box_fault = false;
   bool bus_off = false;
@@ -84,8 +89,9 @@ private:
   uint32_t first_ = 0;
   int missed_ = 0;
   int seq_errors_ = 0;
-  /// measured-limit check armed per joint once the joint has been inside the safe band, so an
-  /// arm resting at a stop at start-up (or after calibration) can be driven back in.
+  /// measured-limit check (only while tracking: with the motors off the driver cannot act) armed
+  /// per joint once the joint has been inside the safe band, so an arm resting at a stop can be
+  /// driven back in.
   std::array<bool, 2> limit_armed_{ { false, false } };
 };
 

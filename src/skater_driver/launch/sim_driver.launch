@@ -1,0 +1,17 @@
+<launch>
+  <!-- The simulated rig (skater_sim) and the driver on the fallback UDP transport. -->
+  <arg name="clock" default="realtime"/>
+  <arg name="mode" default="rig"/>
+  <arg name="seed" default="1"/>
+  <include file="$(find skater_sim)/launch/sim.launch">
+    <arg name="clock" value="$(arg clock)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="transport" value="udp://127.0.0.1:20000?local=20001"/>
+  </include>
+  <include file="$(find skater_driver)/launch/driver.launch">
+    <arg name="clock" value="$(arg clock)"/>
+    <arg name="bus" value="udp://127.0.0.1:20001?local=20000"/>
+    <arg name="load_description" value="false"/>
+  </include>
+</launch>
