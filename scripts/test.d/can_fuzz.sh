@@ -24,7 +24,7 @@ XML
 if ! command -v clang++ >/dev/null; then
   echo "can_fuzz: clang++ missing (scripts/deps.sh installs clang)"; report "clang++ not installed"; exit 1
 fi
-srcs=(codec.cpp frame.cpp signals.cpp candump_log.cpp)
+srcs=(box_protocol.cpp codec.cpp frame.cpp signals.cpp candump_log.cpp)
 if ! clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$pkg/include" "${srcs[@]/#/$pkg/src/}" "$pkg/tools/fuzz_decoder.cpp" \
     -o "$out/fuzz_decoder" > "$out/fuzz.log" 2>&1; then

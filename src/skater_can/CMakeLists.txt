@@ -14,7 +14,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 # The ROS-free library: protocol codec + bus layer. No roscpp.
 add_library(${PROJECT_NAME}
-  src/bus.cpp src/candump_log.cpp src/codec.cpp src/frame.cpp src/loopback_bus.cpp
+  src/box_protocol.cpp src/bus.cpp src/candump_log.cpp src/codec.cpp src/frame.cpp src/loopback_bus.cpp
   src/os_util.cpp src/signals.cpp src/socketcan_bus.cpp src/udp_bus.cpp)
 target_include_directories(${PROJECT_NAME} PUBLIC include)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Wpedantic)
@@ -43,6 +43,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(${PROJECT_NAME}_test_codec PRIVATE
     SKATER_CAN_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/test/golden_vectors.txt"
     SKATER_CAN_DBC="${CMAKE_CURRENT_SOURCE_DIR}/dbc/skater_box.dbc")
+  catkin_add_gtest(${PROJECT_NAME}_test_protocol_rules test/test_protocol_rules.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_protocol_rules ${PROJECT_NAME})
   catkin_add_gtest(${PROJECT_NAME}_test_bus test/test_bus.cpp)
   target_link_libraries(${PROJECT_NAME}_test_bus ${PROJECT_NAME})
   # SocketCAN suite: needs a kernel with vcan. Built here, run by scripts/test.d/can_vcan.sh

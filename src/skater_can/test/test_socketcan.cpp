@@ -304,6 +304,46 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
   EXPECT_EQ(r.event, BusEvent::kBusOff);
 }
 
+TEST(SocketCan, CanplayerReplaysOurCandumpLog)
+{
+  // A log written by CandumpWriter is replayed by can-utils' canplayer onto the interface and
+  // received (and decoded) by our bus, frame for frame.
+  const std::string log = "skater_can_replay.log";
+  std::vector<Frame> frames;
+  {
+    std::ofstream out(log);
+    CandumpWriter w(out, iface());
+    for (int i = 0; i < 5; ++i)
+    {
+      SensorFrame s;
+      s.seq_echo = static_cast<uint8_t>(250 + i);  // wraps
+      s.encoder = static_cast<uint16_t>(65534 + i);
+      s.pot = { static_cast<uint16_t>(100 * i), 4095 };
+      Frame f = encode(s);
+      f.timestamp = std::chrono::seconds(1700000000) + std::chrono::milliseconds(i);
+      w.write(f);
+      frames.push_back(f);
+    }
+  }
+  BusOptions o;
+  o.rx_ids = driverRxIds();
+  SocketCanBus bus(iface(), o);
+  ASSERT_EQ(sh("canplayer -I " + log + " " + iface() + "=" + iface()), 0);
+  SequenceTracker seq;
+  EncoderUnwrapper enc;
+  for (size_t i = 0; i < frames.size(); ++i)
+  {
+    Frame got;
+    ASSERT_TRUE(receiveData(bus, got, 5s)) << "frame " << i;
+    EXPECT_EQ(got, frames[i]);
+    SensorFrame s;
+    ASSERT_TRUE(decode(got, s).ok());
+    EXPECT_TRUE(seq.check(s.seq_echo).ok());
+    EXPECT_EQ(enc.update(s.encoder), 65534 + static_cast<int64_t>(i)) << "unwrapped across 2^16";
+  }
+  std::remove(log.c_str());
+}
+
 int main(int argc, char** argv)
 {
   ::testing::InitGoogleTest(&argc, argv);

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <string>
 
+#include "skater_can/box_protocol.h"
 #include "skater_can/candump_log.h"
 #include "skater_can/signals.h"
 
@@ -62,6 +63,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     Frame again;
     if (!fromSignals(msg, sigs, again).ok() || !(again == f))
       std::abort();
+  }
+  // The protocol state machines take any frame without crashing; a box answer always decodes.
+  {
+    BoxProtocol box;
+    DriverLink link;
+    Frame ans;
+    if (box.onFrame(f, std::chrono::nanoseconds(0), BoxSample(), ans))
+    {
+      SensorFrame s;
+      if (!decode(ans, s).ok())
+        std::abort();
+    }
+    (void)link.onFrame(f, std::chrono::nanoseconds(0));
   }
   (void)kindOf(f);
   (void)toString(f);
