@@ -2,7 +2,18 @@ cmake_minimum_required(VERSION 3.10)
 project(skater_tests)
 find_package(catkin REQUIRED)
 catkin_package()
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # A synthetic experiment bag for the replay tests, made at build time.
+  set(REPLAY_BAG ${CMAKE_CURRENT_BINARY_DIR}/replay_fixture.bag)
+  add_custom_command(OUTPUT ${REPLAY_BAG}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/make_replay_bag.py ${REPLAY_BAG} 60
+    DEPENDS scripts/make_replay_bag.py
+    COMMENT "${PROJECT_NAME}: writing the replay fixture bag")
+  add_custom_target(${PROJECT_NAME}_replay_bag ALL DEPENDS ${REPLAY_BAG})
+
   add_rostest(test/model_topic.test)
+  add_rostest(test/replay_tf.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
+  add_rostest(test/replay_rviz.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
 endif()

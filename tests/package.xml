@@ -8,6 +8,13 @@
   <buildtool_depend>catkin</buildtool_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>rospkg</test_depend>
+  <test_depend>rviz</test_depend>
+  <test_depend>sensor_msgs</test_depend>
+  <test_depend>tf2_ros</test_depend>
   <test_depend>skater_description</test_depend>
   <test_depend>skater_msgs</test_depend>
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-matplotlib</test_depend>
 </package>

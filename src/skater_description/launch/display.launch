@@ -6,6 +6,8 @@
   <arg name="use_jsp" default="true"/>
   <arg name="gui" default="false"/>
   <arg name="rviz" default="false"/>
+  <!-- robot_state_publisher drops joint states arriving faster than this rate -->
+  <arg name="publish_frequency" default="250.0"/>
   <arg name="rviz_config" default="$(find skater_description)/rviz/skater.rviz"/>
 
   <param name="robot_description" textfile="$(arg model)"/>
@@ -20,7 +22,7 @@
   </group>
 
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
-    <param name="publish_frequency" value="50.0"/>
+    <param name="publish_frequency" value="$(arg publish_frequency)"/>
   </node>
 
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)"/>

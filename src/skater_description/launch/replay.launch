@@ -8,6 +8,7 @@
   <include file="$(find skater_description)/launch/display.launch">
     <arg name="use_jsp" value="false"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="publish_frequency" value="1000.0"/>
   </include>
   <node name="rosbag_play" pkg="rosbag" type="play" required="true"
         args="--clock -r $(arg rate) $(arg bag) /tf:=/tf_recorded /tf_static:=/tf_static_recorded"/>

@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""rostest: rviz (package config) under Xvfb shows the replayed robot in a screenshot.
+
+Robot pixels are found by colour: the arms' material is (0.9, 0.3, 0.2), the weights' brass
+(0.85, 0.65, 0.15); under rviz's lighting their hue survives. The screenshot is kept in
+$ROS_HOME/replay_rviz.png for a person to look at.
+"""
+import os
+import subprocess
+import tempfile
+import time
+import unittest
+
+import numpy as np
+import rospkg
+import rospy
+import rostest
+
+
+def robot_pixels(png):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(png)[..., :3].astype(float)
+    if img.max() <= 1.0:
+        img *= 255.0
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    arm = (r > 110) & (g < 0.55 * r) & (b < 0.45 * r)
+    brass = (r > 110) & (g > 0.55 * r) & (g < 0.9 * r) & (b < 0.35 * r)
+    return int(arm.sum()), int(brass.sum())
+
+
+class ReplayRviz(unittest.TestCase):
+    def setUp(self):
+        self.procs = []
+
+    def tearDown(self):
+        for p in reversed(self.procs):
+            p.terminate()
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+    def screenshot(self, display, out):
+        env = dict(os.environ, DISPLAY=display)
+        for _ in range(10):  # the server may still be starting up
+            p = subprocess.run(["xwd", "-root", "-silent"], env=env, capture_output=True)
+            if p.returncode == 0:
+                break
+            time.sleep(0.5)
+        self.assertEqual(p.returncode, 0, f"xwd on {display} failed: {p.stderr.decode(errors='replace')}")
+        c = subprocess.run(["/usr/bin/convert", "xwd:-", out], input=p.stdout, capture_output=True)
+        self.assertEqual(c.returncode, 0, f"convert failed: {c.stderr.decode(errors='replace')}")
+
+    def test_robot_visible(self):
+        rospy.init_node("test_replay_rviz")
+        r, w = os.pipe()
+        xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1000x700x24", "-nolisten", "tcp"],
+                                pass_fds=(w,), stderr=subprocess.DEVNULL)
+        self.procs.append(xvfb)
+        os.close(w)
+        display = ":" + os.read(r, 16).decode().strip()
+        os.close(r)
+        tmp = tempfile.mkdtemp()
+        blank = os.path.join(tmp, "blank.png")
+        self.screenshot(display, blank)
+        self.assertEqual(robot_pixels(blank), (0, 0), "blank screen already has robot-coloured pixels")
+        cfg = os.path.join(rospkg.RosPack().get_path("skater_description"), "rviz", "skater.rviz")
+        rviz = subprocess.Popen(["rosrun", "rviz", "rviz", "-d", cfg, "__name:=rviz_under_test"],
+                                env=dict(os.environ, DISPLAY=display), stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        self.procs.append(rviz)
+        shot = os.path.join(os.environ.get("ROS_HOME", tmp), "replay_rviz.png")
+        arm = brass = 0
+        deadline = time.time() + 80
+        while time.time() < deadline:
+            time.sleep(2.0)
+            self.assertIsNone(rviz.poll(), "rviz exited")
+            self.screenshot(display, shot)
+            arm, brass = robot_pixels(shot)
+            if arm > 400 and brass > 50:
+                break
+        self.assertGreater(arm, 400, f"too few arm pixels in {shot}")
+        self.assertGreater(brass, 50, f"too few brass pixels in {shot}")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("skater_tests", "test_replay_rviz", ReplayRviz)
