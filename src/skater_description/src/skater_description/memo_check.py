@@ -28,7 +28,7 @@ _HERE = os.path.dirname(os.path.abspath(__file__))
 #: source tree and installed share/ layouts
 _PKG_CANDIDATES = (
     os.path.join(_HERE, "..", ".."),
-    os.path.join(_HERE, "..", "..", "..", "share", "skater_description"),
+    os.path.join(_HERE, "..", "..", "..", "..", "share", "skater_description"),  # from lib/python3/dist-packages
 )
 
 
