@@ -112,6 +112,14 @@ class TestRigHypothesis(unittest.TestCase):
         # ... and the motors counted with the arms leave 115 g to supply J2 alone (0.88 m plate)
         need_m = mc.middle_inertia_needed(self.parts, self.printed["k22"].value, motors_on_arms=True)
         self.assertGreater(need_m, self.parts.m_plate * 0.2**2)
+        # a dropped 1/2 on the rotational terms (k = 2 I + mass terms) would make k22 plausible
+        # (J2 = 0.0069: motors + a 0.24 m plate) but k11 impossible with the same slip
+        j2_half = need / 2
+        self.assertLess(j2_half, bound)
+        m, m1 = self.parts.m_total, self.parts.m_arm
+        d = math.sqrt(abs(self.printed["k13"].value) * m) / m1
+        i1_half = (self.printed["k11"].value - m1 * (m - m1) / m * d * d) / 2
+        self.assertGreater(i1_half, 2 * mc.arm_com_inertia_upper_bound(self.parts, self.x_bar, 0.3, 0.05))
         # observation (doc/model.md): arm's hypothesis-R k11 with a 0.15 m bar + 2 m r^2 prints as k22
         self.assertTrue(self.printed["k22"].agrees(mc.k22_copy_observation(self.parts)))
 
