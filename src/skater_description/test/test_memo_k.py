@@ -133,6 +133,50 @@ class TestRigHypothesis(unittest.TestCase):
                 self.assertGreater(abs(k[key] - p.value), 0.05 * abs(p.value), f"{mode} {key}")
 
 
+class TestSyntheticRigsIndependently(unittest.TestCase):
+    """memo_check feeds model.inertia_coefficients() synthetic rigs the URDF test never covers
+    (arms pointing outward, asymmetric masses, c2 != 0): check those against the kinetic energy
+    of point bodies with spin, polarised into a mass matrix (no k_ij formula involved)."""
+
+    def test_random_planar_rigs(self):
+        def rot(a):
+            return np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+
+        perp = rot(math.pi / 2)
+        rng = np.random.default_rng(11)
+        for _ in range(10):
+            m, inertia = rng.uniform(0.1, 2.0, 3), rng.uniform(1e-3, 1e-1, 3)
+            r1, r3 = np.array([-rng.uniform(0.05, 1.0), 0.0]), np.array([rng.uniform(0.05, 1.0), 0.0])
+            d1, d3, c2 = (np.array([x, 0.0]) for x in rng.uniform(-1.0, 1.0, 3))
+            rig = model.Rig(
+                model.PlanarBody("a1", m[0], d1, inertia[0], r1),
+                model.PlanarBody("mid", m[1], c2, inertia[1]),
+                model.PlanarBody("a2", m[2], d3, inertia[2], r3),
+                {},
+                model.FreeJointDynamics(0.0, 0.0),
+            )
+            th = rng.uniform(-3.0, 3.0, 3)
+            for mode in model.MODES:
+
+                def energy(td):
+                    v = [
+                        td[1] * rot(th[1]) @ perp @ r1 + td[0] * rot(th[0]) @ perp @ d1,
+                        td[1] * rot(th[1]) @ perp @ c2,
+                        td[1] * rot(th[1]) @ perp @ r3 + td[2] * rot(th[2]) @ perp @ d3,
+                    ]
+                    p = sum(mi * vi for mi, vi in zip(m, v))
+                    t = 0.5 * sum(mi * vi @ vi for mi, vi in zip(m, v)) + 0.5 * inertia @ td**2
+                    return t - (0.5 * p @ p / m.sum() if mode == "free" else 0.0)
+
+                e = np.eye(3)
+                mm = np.diag([2 * energy(e[a]) for a in range(3)])
+                for a in range(3):
+                    for b in range(a + 1, 3):
+                        mm[a, b] = mm[b, a] = energy(e[a] + e[b]) - 0.5 * (mm[a, a] + mm[b, b])
+                mk = model.inertia_coefficients(rig, mode).mass_matrix(th[0] - th[1], th[2] - th[1])
+                self.assertLess(np.abs(mm - mk).max() / np.abs(mm).max(), 1e-12, mode)
+
+
 class TestExample2(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
