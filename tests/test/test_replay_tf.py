@@ -3,6 +3,7 @@
 import math
 import os
 import sys
+import time
 import unittest
 
 import rospy
@@ -27,18 +28,21 @@ class ReplayTf(unittest.TestCase):
         self.assertTrue(rospy.get_param("/use_sim_time"), "replay must set use_sim_time")
         buf = tf2_ros.Buffer(cache_time=rospy.Duration(120))
         tf2_ros.TransformListener(buf)
-        # wait for the clock to run and collect a few seconds of tf
-        deadline = rospy.get_rostime()
-        wall_deadline = rospy.Time.from_sec(__import__("time").time() + 40)
-        while rospy.get_rostime().to_sec() < T0 + 6.0:
-            if rospy.Time.from_sec(__import__("time").time()) > wall_deadline:
-                self.fail(f"sim clock did not reach {T0 + 6.0} s (now {rospy.get_rostime().to_sec()})")
+        # the bag may have been playing for a while before this node's listener came up (a loaded
+        # machine): sample only after the first transform arrived
+        t_wall = time.time() + 40
+        while not buf.can_transform("world", "arm2", rospy.Time(0)):
+            self.assertLess(time.time(), t_wall, "no tf from the replay within 40 s")
             rospy.rostime.wallsleep(0.05)
-        del deadline
+        t_first = buf.get_latest_common_time("world", "arm2").to_sec() - T0
+        samples = [round((t_first + 0.5 + dt) * 100) / 100.0 for dt in (0.0, 1.37, 2.5, 3.01, 4.0)]
+        while rospy.get_rostime().to_sec() < T0 + samples[-1] + 0.5:
+            self.assertLess(time.time(), t_wall + 20, f"sim clock stuck at {rospy.get_rostime().to_sec()}")
+            rospy.rostime.wallsleep(0.05)
         checked = 0
-        for t in (1.0, 2.37, 3.5, 4.01, 5.0):  # bag-relative sample times (on recorded stamps)
-            stamp = rospy.Time.from_sec(T0 + round(t * 100) / 100.0)
-            p3, p1, p2 = trajectory(round(t * 100) / 100.0)
+        for t in samples:  # bag-relative sample times, on recorded stamps
+            stamp = rospy.Time.from_sec(T0 + t)
+            p3, p1, p2 = trajectory(t)
             mid = buf.lookup_transform("world", "middle_body", stamp).transform
             a1 = buf.lookup_transform("middle_body", "arm1", stamp).transform
             a2 = buf.lookup_transform("middle_body", "arm2", stamp).transform
