@@ -294,7 +294,7 @@ ReceiveResult SocketCanBus::receive(Frame& frame, std::chrono::nanoseconds timeo
     f.id = cf.can_id;
     f.dlc = cf.can_dlc;
     std::memcpy(f.data.data(), cf.data, cf.can_dlc);
-    f.timestamp = stamp.count() != 0 ? stamp : realtimeNow();
+    f.timestamp = stamp;  // the kernel's SO_TIMESTAMPNS (0 only if the kernel gave none)
     frame = f;
     if (f.isError())
     {

@@ -202,8 +202,6 @@ ReceiveResult UdpBus::receive(Frame& frame, std::chrono::nanoseconds timeout)
       AtomicBusStats::inc(stats_.rx_errors);
       return ReceiveResult{ ReceiveStatus::kBusEvent, BusEvent::kTransportError, 0 };
     }
-    if (rx_stamp_.count() == 0)
-      rx_stamp_ = realtimeNow();
     rx_len_ = static_cast<size_t>(n);
     rx_pos_ = kCannelloniHeaderSize;
     rx_left_ = (static_cast<size_t>(rx_buf_[3]) << 8) | rx_buf_[4];
