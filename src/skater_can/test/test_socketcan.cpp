@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "skater_can/candump_log.h"
 #include "skater_can/codec.h"
 #include "skater_can/socketcan_bus.h"
@@ -129,6 +131,8 @@ TEST(SocketCan, ErrorFramesReportBusOffAndRestart)
 
 TEST(SocketCan, InterfaceDownUpAndRecreateAreRecoveredByReopening)
 {
+  if (geteuid() != 0)
+    GTEST_SKIP() << "needs root to run 'ip link set/del/add " << iface() << "' (the VM runs as root)";
   BusOptions o;
   o.reopen_interval = 20ms;
   SocketCanBus a(iface(), o), b(iface(), o);
