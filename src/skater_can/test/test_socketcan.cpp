@@ -242,9 +242,10 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
 {
   const std::string log = "skater_can_candump.log";
   std::remove(log.c_str());
-  // candump -L: log format lines on stdout; -n 3: exit after three frames.
-  ASSERT_EQ(sh("(timeout 20 candump -L -n 3 " + iface() + " > " + log + " 2>&1 &)"), 0);
-  std::this_thread::sleep_for(500ms);  // let candump bind (slow in the VM)
+  // candump -L: log format lines on stdout; -n 9: exit after nine frames. candump may take a
+  // while to bind in the slow VM, so the trio is re-sent until nine frames are logged, and the
+  // check looks for one complete Command, Heartbeat, Emergency run in the log.
+  ASSERT_EQ(sh("(timeout 30 candump -L -n 9 " + iface() + " > " + log + " 2>&1 &)"), 0);
   SocketCanBus bus(iface());
   CommandFrame c;
   c.seq = 42;
@@ -256,37 +257,41 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
   Emergency e;
   e.code = FaultCode::kWatchdog;
   e.fault_flags = fault::kWatchdog;
-  ASSERT_TRUE(bus.send(encode(c)));
-  ASSERT_TRUE(bus.send(encode(h)));
-  ASSERT_TRUE(bus.send(encode(e)));
   std::vector<LogEntry> entries;
-  for (int i = 0; i < 100 && entries.size() < 3; ++i)
+  for (int i = 0; i < 100 && entries.size() < 9; ++i)
   {
+    if (i % 3 == 0)
+    {
+      ASSERT_TRUE(bus.send(encode(c)));
+      ASSERT_TRUE(bus.send(encode(h)));
+      ASSERT_TRUE(bus.send(encode(e)));
+    }
     std::this_thread::sleep_for(100ms);
     std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::istringstream lines(ss.str());
-    entries.clear();
     std::string line;
-    while (std::getline(lines, line))
+    entries.clear();
+    while (std::getline(in, line))
     {
       LogEntry le;
       if (parseCandumpLine(line, le))
         entries.push_back(le);
     }
   }
-  ASSERT_EQ(entries.size(), 3U) << "candump output unreadable";
-  EXPECT_EQ(entries[0].iface, iface());
+  ASSERT_GE(entries.size(), 3U) << "candump logged nothing readable";
+  size_t k = 0;
+  while (k < entries.size() && kindOf(entries[k].frame) != MessageKind::kCommand)
+    ++k;
+  ASSERT_LE(k + 3, entries.size()) << "no complete Command/Heartbeat/Emergency run in the candump log";
+  EXPECT_EQ(entries[k].iface, iface());
   CommandFrame cd;
-  ASSERT_TRUE(decode(entries[0].frame, cd).ok());
+  ASSERT_TRUE(decode(entries[k].frame, cd).ok());
   EXPECT_EQ(cd.seq, 42);
   EXPECT_EQ(cd.setpoint[0], 2047);
   Heartbeat hd;
-  ASSERT_TRUE(decode(entries[1].frame, hd).ok());
+  ASSERT_TRUE(decode(entries[k + 1].frame, hd).ok());
   EXPECT_EQ(hd.state, BoxState::kFault);
   Emergency ed;
-  ASSERT_TRUE(decode(entries[2].frame, ed).ok());
+  ASSERT_TRUE(decode(entries[k + 2].frame, ed).ok());
   EXPECT_EQ(ed.code, FaultCode::kWatchdog);
   std::remove(log.c_str());
 
