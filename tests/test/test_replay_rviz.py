@@ -51,7 +51,8 @@ class ReplayRviz(unittest.TestCase):
             if p.returncode == 0:
                 break
             time.sleep(0.5)
-        self.assertEqual(p.returncode, 0, f"xwd on {display} failed: {p.stderr.decode(errors='replace')}")
+        self.assertEqual(p.returncode, 0, f"xwd on {display} failed: {p.stderr.decode(errors='replace')}"
+                         f" (Xvfb {'exited with ' + str(self.procs[0].poll()) if self.procs[0].poll() is not None else 'running'})")
         c = subprocess.run(["/usr/bin/convert", "xwd:-", out], input=p.stdout, capture_output=True)
         self.assertEqual(c.returncode, 0, f"convert failed: {c.stderr.decode(errors='replace')}")
 
