@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "skater_can/candump_log.h"
 #include "skater_can/codec.h"
 #include "skater_can/socketcan_bus.h"
@@ -129,6 +131,8 @@ TEST(SocketCan, ErrorFramesReportBusOffAndRestart)
 
 TEST(SocketCan, InterfaceDownUpAndRecreateAreRecoveredByReopening)
 {
+  if (geteuid() != 0)
+    GTEST_SKIP() << "needs root to run 'ip link set/del/add " << iface() << "' (the VM runs as root)";
   BusOptions o;
   o.reopen_interval = 20ms;
   SocketCanBus a(iface(), o), b(iface(), o);
@@ -238,9 +242,10 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
 {
   const std::string log = "skater_can_candump.log";
   std::remove(log.c_str());
-  // candump -L: log format lines on stdout; -n 3: exit after three frames.
-  ASSERT_EQ(sh("(timeout 20 candump -L -n 3 " + iface() + " > " + log + " 2>&1 &)"), 0);
-  std::this_thread::sleep_for(500ms);  // let candump bind (slow in the VM)
+  // candump -L: log format lines on stdout; -n 9: exit after nine frames. candump may take a
+  // while to bind in the slow VM, so the trio is re-sent until nine frames are logged, and the
+  // check looks for one complete Command, Heartbeat, Emergency run in the log.
+  ASSERT_EQ(sh("(timeout 30 candump -L -n 9 " + iface() + " > " + log + " 2>&1 &)"), 0);
   SocketCanBus bus(iface());
   CommandFrame c;
   c.seq = 42;
@@ -252,37 +257,41 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
   Emergency e;
   e.code = FaultCode::kWatchdog;
   e.fault_flags = fault::kWatchdog;
-  ASSERT_TRUE(bus.send(encode(c)));
-  ASSERT_TRUE(bus.send(encode(h)));
-  ASSERT_TRUE(bus.send(encode(e)));
   std::vector<LogEntry> entries;
-  for (int i = 0; i < 100 && entries.size() < 3; ++i)
+  for (int i = 0; i < 100 && entries.size() < 9; ++i)
   {
+    if (i % 3 == 0)
+    {
+      ASSERT_TRUE(bus.send(encode(c)));
+      ASSERT_TRUE(bus.send(encode(h)));
+      ASSERT_TRUE(bus.send(encode(e)));
+    }
     std::this_thread::sleep_for(100ms);
     std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::istringstream lines(ss.str());
-    entries.clear();
     std::string line;
-    while (std::getline(lines, line))
+    entries.clear();
+    while (std::getline(in, line))
     {
       LogEntry le;
       if (parseCandumpLine(line, le))
         entries.push_back(le);
     }
   }
-  ASSERT_EQ(entries.size(), 3U) << "candump output unreadable";
-  EXPECT_EQ(entries[0].iface, iface());
+  ASSERT_GE(entries.size(), 3U) << "candump logged nothing readable";
+  size_t k = 0;
+  while (k < entries.size() && kindOf(entries[k].frame) != MessageKind::kCommand)
+    ++k;
+  ASSERT_LE(k + 3, entries.size()) << "no complete Command/Heartbeat/Emergency run in the candump log";
+  EXPECT_EQ(entries[k].iface, iface());
   CommandFrame cd;
-  ASSERT_TRUE(decode(entries[0].frame, cd).ok());
+  ASSERT_TRUE(decode(entries[k].frame, cd).ok());
   EXPECT_EQ(cd.seq, 42);
   EXPECT_EQ(cd.setpoint[0], 2047);
   Heartbeat hd;
-  ASSERT_TRUE(decode(entries[1].frame, hd).ok());
+  ASSERT_TRUE(decode(entries[k + 1].frame, hd).ok());
   EXPECT_EQ(hd.state, BoxState::kFault);
   Emergency ed;
-  ASSERT_TRUE(decode(entries[2].frame, ed).ok());
+  ASSERT_TRUE(decode(entries[k + 2].frame, ed).ok());
   EXPECT_EQ(ed.code, FaultCode::kWatchdog);
   std::remove(log.c_str());
 
@@ -302,6 +311,46 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
   const ReceiveResult r = box.receive(got, 5s);
   EXPECT_EQ(r.status, ReceiveStatus::kBusEvent);
   EXPECT_EQ(r.event, BusEvent::kBusOff);
+}
+
+TEST(SocketCan, CanplayerReplaysOurCandumpLog)
+{
+  // A log written by CandumpWriter is replayed by can-utils' canplayer onto the interface and
+  // received (and decoded) by our bus, frame for frame.
+  const std::string log = "skater_can_replay.log";
+  std::vector<Frame> frames;
+  {
+    std::ofstream out(log);
+    CandumpWriter w(out, iface());
+    for (int i = 0; i < 5; ++i)
+    {
+      SensorFrame s;
+      s.seq_echo = static_cast<uint8_t>(250 + i);  // wraps
+      s.encoder = static_cast<uint16_t>(65534 + i);
+      s.pot = { static_cast<uint16_t>(100 * i), 4095 };
+      Frame f = encode(s);
+      f.timestamp = std::chrono::seconds(1700000000) + std::chrono::milliseconds(i);
+      w.write(f);
+      frames.push_back(f);
+    }
+  }
+  BusOptions o;
+  o.rx_ids = driverRxIds();
+  SocketCanBus bus(iface(), o);
+  ASSERT_EQ(sh("canplayer -I " + log + " " + iface() + "=" + iface()), 0);
+  SequenceTracker seq;
+  EncoderUnwrapper enc;
+  for (size_t i = 0; i < frames.size(); ++i)
+  {
+    Frame got;
+    ASSERT_TRUE(receiveData(bus, got, 5s)) << "frame " << i;
+    EXPECT_EQ(got, frames[i]);
+    SensorFrame s;
+    ASSERT_TRUE(decode(got, s).ok());
+    EXPECT_TRUE(seq.check(s.seq_echo).ok());
+    EXPECT_EQ(enc.update(s.encoder), 65534 + static_cast<int64_t>(i)) << "unwrapped across 2^16";
+  }
+  std::remove(log.c_str());
 }
 
 int main(int argc, char** argv)
