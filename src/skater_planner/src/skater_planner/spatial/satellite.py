@@ -110,10 +110,18 @@ class RotorSatellite:
 
     @staticmethod
     def from_dict(d: dict, name: str = "satellite") -> "RotorSatellite":
+        def inertia(k, r):
+            if "inertia" in r:
+                return r["inertia"]
+            a = check_vector(r["axis"], f"{name}.rotors[{k}].axis")
+            a = a / np.linalg.norm(a)
+            ax, tr = float(r["axial"]), float(r["transverse"])
+            return tr * np.eye(3) + (ax - tr) * np.outer(a, a)
+
         try:
             r = d["rotors"]
             return RotorSatellite(
-                d["body_inertia"], [r[0]["inertia"], r[1]["inertia"]], [r[0]["axis"], r[1]["axis"]],
+                d["body_inertia"], [inertia(0, r[0]), inertia(1, r[1])], [r[0]["axis"], r[1]["axis"]],
                 name=str(d.get("name", name)), max_rate=float(d.get("max_rate", 1.0)),
             )
         except (KeyError, IndexError, TypeError) as e:

@@ -49,7 +49,7 @@ def expm(w: np.ndarray) -> np.ndarray:
     small = th < 1e-4
     ths = np.where(small, 1.0, th)
     a = np.where(small, 1.0 - th2 / 6.0 + th2 * th2 / 120.0, np.sin(ths) / ths)
-    b = np.where(small, 0.5 - th2 / 24.0 + th2 * th2 / 720.0, (1.0 - np.cos(ths)) / (ths * ths))
+    b = np.where(small, 0.5 - th2 / 24.0 + th2 * th2 / 720.0, 2.0 * np.sin(0.5 * ths) ** 2 / (ths * ths))
     K = hat(w)
     eye = np.broadcast_to(np.eye(3), K.shape)
     return eye + a[..., None, None] * K + b[..., None, None] * (K @ K)
@@ -61,9 +61,9 @@ def logm(R: np.ndarray) -> np.ndarray:
     Robust near pi (uses the symmetric part there) and near 0 (series).
     """
     R = np.asarray(R, dtype=float)
-    tr = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
-    th = np.arccos(tr)
+    c = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
     v = vee(R)  # = sin(th) * axis
+    th = np.arctan2(np.linalg.norm(v, axis=-1), c)  # accurate at 0 and pi (arccos is not)
     out = np.empty(R.shape[:-2] + (3,))
     s = np.sin(th)
     near_pi = th > math.pi - 1e-3
