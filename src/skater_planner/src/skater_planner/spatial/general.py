@@ -135,6 +135,11 @@ class GeneralPlanner:
                                f"limits.shoulder_max_angle = {lim:g} rad")
         return S
 
+    @staticmethod
+    def _max_angle(seg: Segment, samples: int = 65) -> float:
+        S = segment_shapes(seg.P[None], seg.v[None], seg.c[None], np.linspace(0, 1, samples)[:, None])
+        return float(np.linalg.norm(logm(S), axis=-1).max())
+
     def _integrate_R2(self, R2, seg: Segment, steps: int) -> np.ndarray:
         """R2 along one segment with w2 from eq. 2.3 (the planner's own prediction).
 
@@ -211,9 +216,18 @@ class GeneralPlanner:
         St = (self._check_shape(S1_target, "S1_target"), self._check_shape(S3_target, "S3_target"))
         I3 = np.eye(3)
         segs: List[Segment] = []
+        # step 1: one geodesic (constant rates) if it stays inside the limits, else two
+        # geodesics through the home shape (the limit ball is not geodesically convex beyond
+        # pi/2); always two slots, the second possibly motionless, to keep plans aligned
         s1 = _geodesic_segment(S0, St, 1, "step 1: shape to target shape", self.speed)
-        segs.append(s1)
-        R2a = self._integrate_R2(R2a, s1, self.steps)  # attitude after step 1; E = Rt R2a^T
+        if self._max_angle(s1) <= self.model.limits.max_angle:
+            s1b = _geodesic_segment(St, St, 1, "step 1: (no second leg)", self.speed)
+        else:
+            s1 = _geodesic_segment(S0, (I3, I3), 1, "step 1a: shape via home", self.speed)
+            s1b = _geodesic_segment((I3, I3), St, 1, "step 1b: home to target shape", self.speed)
+        for sg in (s1, s1b):
+            segs.append(sg)
+            R2a = self._integrate_R2(R2a, sg, self.steps)  # after step 1: E = Rt R2a^T
         s2 = _geodesic_segment(St, (I3, I3), 2, "step 2: to fully extended", self.speed)
         segs.append(s2)
         R2b = self._integrate_R2(R2a, s2, self.steps)
@@ -295,17 +309,17 @@ def _rkmk4_nodes(R, w0, wm, w1, h):
 
 
 def stack_plans(plans: List[GeneralPlan]):
-    """Stack plans into arrays (N, nseg, ...) with aligned slots: [step 1, step 2, planar
+    """Stack plans into arrays (N, nseg, ...) with aligned slots: [step 1 (two), step 2, planar
     segments..., zero padding..., step 5], so every slot holds one kind of segment."""
-    nmid = max(len(p.segments) - 3 for p in plans)
+    nmid = max(len(p.segments) - 4 for p in plans)
     out = []
     for p in plans:
         P, v, c, T = p.arrays()
-        k = len(p.segments) - 3
+        k = len(p.segments) - 4
         pad = nmid - k
         def padded(a, fill):
             z = np.broadcast_to(fill, (pad,) + a.shape[1:]) if pad else a[:0]
-            return np.concatenate([a[:2 + k], z, a[2 + k:]])
+            return np.concatenate([a[:3 + k], z, a[3 + k:]])
         vfill = np.zeros((2, 3)); vfill[:, 2] = 1.0
         out.append((padded(P, np.broadcast_to(np.eye(3), (2, 3, 3))), padded(v, vfill),
                     padded(c, np.zeros((2, 4))), padded(T, 0.0)))

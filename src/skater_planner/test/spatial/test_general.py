@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""The general three-body planner (§5.2-5.3) on Example Satellite 1: 200 random start/target
+configurations verified by integrating the full 3-D kinematics (eq. 2.3, momentum equation from
+the 9x9 J, RKMK4) along the produced joint paths; joint limits on every sample; bad inputs."""
+import math
+import unittest
+
+import numpy as np
+
+import _path  # noqa: F401
+from skater_planner.spatial import appb, so3
+from skater_planner.spatial.general import (GeneralPlanner, random_configs, segment_shapes,
+                                            stack_plans, verify_plans)
+
+
+class TestGeneral(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.model = appb.example_satellite_1()
+        cls.planner = GeneralPlanner(cls.model)
+
+    def _sweep(self, n, method, seed):
+        rng = np.random.default_rng(seed)
+        st = random_configs(self.model, n, rng)
+        tg = random_configs(self.model, n, rng)
+        plans = [self.planner.plan(st[0][i], st[1][i], st[2][i], tg[0][i], tg[1][i], tg[2][i],
+                                   method=method) for i in range(n)]
+        res = verify_plans(self.model, st, plans)
+        return plans, res
+
+    def _check_limits(self, plans):
+        P, v, c, _ = stack_plans(plans)
+        lim = self.model.limits.max_angle
+        worst = 0.0
+        for s in np.linspace(0, 1, 17):
+            S = segment_shapes(P, v, c, s)
+            worst = max(worst, float(np.linalg.norm(so3.logm(S), axis=-1).max()))
+        self.assertLessEqual(worst, lim + 1e-12)
+        return worst
+
+    def test_200_random_configurations_memo(self):
+        plans, res = self._sweep(200, "memo", 21)
+        self.assertLess(float(res["attitude"].max()), 1e-5)
+        self.assertLess(float(res["shape"].max()), 1e-9)
+        self.assertLess(max(p.predicted_error for p in plans), 1e-9)
+        self.assertLess(so3.orthogonality_error(res["R2"]), 1e-12)
+        worst = self._check_limits(plans)
+        man = np.array([p.manoeuvres for p in plans])
+        loops = np.array([p.loops for p in plans])
+        eff = np.array([p.effort for p in plans])
+        self.assertTrue(np.all(man <= 5))
+        print(f"\n[memo, 200 plans] attitude err max {res['attitude'].max():.2e} rad, shape err max "
+              f"{res['shape'].max():.2e} rad, manoeuvres {man.min()}-{man.max()} (mean {man.mean():.2f}),"
+              f" loops mean {loops.mean():.1f} max {loops.max()}, effort median {np.median(eff):.1f} "
+              f"rad^2/s, worst shoulder angle {worst:.3f} rad")
+
+    def test_euler_variant(self):
+        plans, res = self._sweep(40, "euler", 22)
+        self.assertLess(float(res["attitude"].max()), 1e-5)
+        self.assertLess(float(res["shape"].max()), 1e-9)
+        self._check_limits(plans)
+        self.assertTrue(all(p.manoeuvres <= 3 for p in plans))
+
+    def test_decompositions_recompose(self):
+        rng = np.random.default_rng(3)
+        pl = self.planner
+        for X in so3.random_rotations(50, rng):
+            for method in ("memo", "euler"):
+                Y = np.eye(3)
+                for axis, ang, _, _ in pl.decompose(X, method):
+                    Y = Y @ so3.rot(pl.nA if axis == "A" else pl.nB, ang)
+                self.assertLess(float(so3.geodesic_distance(Y, X)), 1e-12, method)
+
+    def test_planar_sign_in_3d(self):
+        """A planar manoeuvre about nA turns the 3-D body by +phi about nA (body frame)."""
+        pl = self.planner
+        segs, man = pl._manoeuvre("A", 0.4, 3, "t")
+        from skater_planner.spatial.general import GeneralPlan
+        plan = GeneralPlan(segs, np.eye(3), 0.0, 1, man.n_loops, 0.0, "t",
+                           (so3.rot(pl.nA, 0.4), np.eye(3), np.eye(3)))
+        I = np.eye(3)[None]
+        res = verify_plans(self.model, (I, I, I), [plan])
+        self.assertLess(float(res["attitude"][0]), 1e-7)
+
+    def test_bad_inputs_named(self):
+        pl = self.planner
+        I = np.eye(3)
+        far = so3.rot(np.array([0, 0, 1.0]), 2.5)
+        with self.assertRaisesRegex(so3.SpatialError, "S1_target: shoulder rotation 2.5 rad exceeds"):
+            pl.plan(I, I, I, I, far, I)
+        with self.assertRaisesRegex(so3.SpatialError, "R2_target: not orthogonal"):
+            pl.plan(I, I, I, 2 * I, I, I)
+        with self.assertRaisesRegex(so3.SpatialError, "S3_start: non-finite"):
+            pl.plan(I, I, np.full((3, 3), np.nan), I, I, I)
+        with self.assertRaisesRegex(so3.SpatialError, "method = 'x'"):
+            pl.plan(I, I, I, so3.rot(np.array([1.0, 0, 0]), 0.3), I, I, method="x")
+
+
+if __name__ == "__main__":
+    unittest.main()
