@@ -1,1 +1,66 @@
-"""placeholder"""
+"""Loop shapes: best circle, option (a) max-phase loop, option (b) Prop. 4 minimum-effort loops
+checked against an independent Fourier-series optimiser and against circles of equal phase."""
+import math
+import unittest
+
+import numpy as np
+
+from skater_planner import loops as L
+from skater_planner.curves import FourierLoop
+from skater_planner.models import make_planner
+from skater_planner.reconstruction import area_integral, line_integral
+from skater_planner.verify import integrate_script
+from skater_planner.script import Script, time_segment
+
+
+class TestLoops(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.planners = {m: make_planner(m)[0] for m in ("pinned", "free")}
+
+    def test_best_circle_and_max_phase(self):
+        for m, p in self.planners.items():
+            box = p.box
+            c, r, ph = L.best_circle(p.system, box)
+            self.assertLessEqual(r, box.radius_at(c) + 1e-12)
+            shape = p.family("max_phase").shape
+            pts = shape.d0(np.linspace(0, 1, 20001))
+            self.assertTrue(box.contains(pts), m)
+            self.assertTrue(shape.is_simple(m=600), m)
+            a = line_integral(p.system, shape)
+            self.assertLess(abs(a - area_integral(p.system, shape)), 1e-9)
+            bound = max(L.positive_region_bound(p.system, box))
+            # better than any circle, and below the one-sign area bound
+            self.assertGreater(abs(a), 1.2 * abs(ph), m)
+            self.assertLessEqual(abs(a), bound * (1 + 1e-6), m)
+
+    def test_prop4_vs_fourier_and_circle(self):
+        for m, p in self.planners.items():
+            fam = p.family("min_effort")
+            phase = 0.2 * fam.sign
+            lp, amp, _ = fam.loop(phase, None)
+            s = np.linspace(0, 1, 2001)
+            self.assertTrue(p.box.contains(lp.d0(s)))
+            self.assertLess(abs(line_integral(p.system, lp) - phase), 1e-11)
+            self.assertLess(np.linalg.norm(lp.d0(np.array([1.0 - 1e-12]))[:, 0] - lp.base), 1e-8)
+            speed = np.linalg.norm(lp.d1(s), axis=0)
+            self.assertLess(np.ptp(speed) / speed.mean(), 1e-8)  # |u| conserved on an extremal
+            e_p4 = float(speed.mean() ** 2)
+            # independent optimiser: sine series through the same base point, from a circle guess
+            e_f, _, res = L.fourier_min_effort(p.system, lp.base, phase, harmonics=24,
+                                               direction=lp.d0(np.array([0.5]))[:, 0] - lp.base, radius_hint=0.5 * amp)
+            self.assertTrue(res.success, res.message)
+            self.assertGreaterEqual(e_f, e_p4 * (1 - 1e-7), m)  # a local optimum: nothing lower nearby
+            self.assertLess((e_f - e_p4) / e_p4, 2e-3, m)       # and the optimiser finds it
+            # script of the loop integrates to the phase (independent adaptive integrator)
+            seg = time_segment(lp, 2.0, 8.0, "loop")
+            sc = Script(lp.base, 0.0, [seg])
+            self.assertLess(abs(integrate_script(p.system, sc) - phase), 1e-9)
+            # best circle of equal phase anywhere in the box needs more effort (1 s loop)
+            fam_c = p.family("sinusoid")
+            r = fam_c.param_for(abs(phase))
+            self.assertGreater((2 * math.pi * r) ** 2, e_p4)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -229,7 +229,7 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
         # a circle through base: psi = base + r d (1 - cos 2 pi t) + r t_perp sin 2 pi t, projected
         t = np.linspace(0, 1, 513)
         d = np.asarray(direction, float) / np.linalg.norm(direction)
-        perp = np.array([-d[1], d[0]]) * (1 if phase > 0 else -1) * (1 if system.xi(*(base + radius_hint * d)) > 0 else -1)
+        perp = np.array([d[1], -d[0]]) * (1 if phase > 0 else -1) * (1 if system.xi(*(base + radius_hint * d)) > 0 else -1)
         path = radius_hint * (np.outer(d, 1 - np.cos(2 * np.pi * t)) + np.outer(perp, np.sin(2 * np.pi * t)))
         S = np.sin(np.outer(n, np.pi * t))
         x0 = np.linalg.lstsq(S.T, path.T, rcond=None)[0].ravel()
@@ -263,3 +263,20 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
                             constraints=[{"type": "eq", "fun": lambda x: line_integral(system, _Sine(x)) - phase}],
                             options={"ftol": 1e-14, "maxiter": 500})
     return effort(res.x), res.x.reshape(N, 2), res
+
+
+def prop4_from_fourier(system: System, base, phase: float, direction, radius_hint: float, harmonics: int = 16):
+    """Prop. 4 extremal through `base`, shooting from the initial guess of the sine-series
+    optimiser (u(0) = psi'(0), lambda from u' = lambda xi J u averaged along the guess).
+    Returns prop4_loop's (OdeLoop, effort, lambda)."""
+    base = np.asarray(base, dtype=float)
+    _, cf, _ = fourier_min_effort(system, base, phase, harmonics=harmonics, direction=direction,
+                                  radius_hint=radius_hint)
+    n = np.arange(1, cf.shape[0] + 1) * np.pi
+    t = np.linspace(0.02, 0.98, 200)
+    U = (cf * n[:, None]).T @ np.cos(np.outer(n, t))
+    Ud = -(cf * (n ** 2)[:, None]).T @ np.sin(np.outer(n, t))
+    P = base[:, None] + cf.T @ np.sin(np.outer(n, t))
+    lam = float(np.median((Ud[1] * U[0] - Ud[0] * U[1]) / (system.xi(P[0], P[1]) * np.sum(U * U, axis=0))))
+    u0 = (cf * n[:, None]).sum(axis=0)
+    return prop4_loop(system, base, phase, guess=(u0[0], u0[1], lam))

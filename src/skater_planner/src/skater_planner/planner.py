@@ -26,7 +26,7 @@ import numpy as np
 from scipy import optimize
 
 from .curves import Curve, FourierLoop, Line
-from .loops import Box, best_circle, max_phase_loop, prop4_loop
+from .loops import Box, best_circle, max_phase_loop, prop4_from_fourier
 from .reconstruction import line_integral
 from .script import Script, Segment, time_segment
 from .systems import System, wrap_angle
@@ -332,7 +332,9 @@ class Planner:
 
 class _MinEffortFamily:
     """Option (b): Prop. 4 minimum-effort loops (1 s each) through a base point near the corner
-    of the box where |xi| is largest, moved inwards until the extremal fits inside the box."""
+    of the box where |xi| is largest, moved inwards until the extremal fits inside the box.
+    Shooting starts from the sine-series optimiser's loop (the circle guess of prop4_loop can
+    converge to a costlier extremal); the result satisfies Prop. 4 to the ODE tolerance."""
 
     kind = "prop4"
 
@@ -363,7 +365,7 @@ class _MinEffortFamily:
             if not box.contains(base):
                 break
             try:
-                lp, effort, lam = prop4_loop(sysm, base, phase, direction=-self.inward)
+                lp, effort, lam = prop4_from_fourier(sysm, base, phase, -self.inward, r)
             except RuntimeError as e:
                 last = e
                 dist *= 1.3

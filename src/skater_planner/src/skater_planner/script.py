@@ -78,6 +78,7 @@ def time_segment(curve: Curve, vmax: float, amax: float, kind: str = "move", pha
     """Shortest-ish timing of a curve within |psi_dot_i| <= vmax [rad/s], |psi_ddot_i| <= amax
     [rad/s^2] (checked on samples, then stretched exactly: stretching time by f divides the
     velocity by f and the acceleration by f^2).  None for a zero-length curve."""
+    vmax, amax = vmax * (1.0 - 1e-4), amax * (1.0 - 1e-4)  # headroom for the sampled maxima
     s = np.linspace(0.0, 1.0, samples)
     D1 = float(np.max(np.abs(curve.d1(s))))
     D2 = float(np.max(np.abs(curve.d2(s))))
