@@ -352,3 +352,33 @@ def random_configs(model: ThreeBodyModel, n: int, rng: np.random.Generator, frac
         ang = frac * model.limits.max_angle * rng.uniform(0, 1, size=n) ** (1 / 3)
         out.append(expm(ax * ang[:, None]))
     return tuple(out)
+
+
+def sample_plan(model: ThreeBodyModel, plan: GeneralPlan, R2_start, dt: float = 0.05,
+                steps_per_sample: int = 8):
+    """Time samples of a plan: t [s], S1, S3, R2 (Magnus4 between samples, eq. 2.3).
+    Every segment contributes its end point, so the last sample is the plan's end."""
+    ts, S1s, S3s, R2s = [0.0], [], [], [np.array(R2_start, float)]
+    S = segment_shapes(plan.segments[0].P, plan.segments[0].v, plan.segments[0].c, 0.0)
+    S1s.append(S[0])
+    S3s.append(S[1])
+    R2 = np.array(R2_start, float)
+    t0 = 0.0
+    for seg in plan.segments:
+        if seg.T <= 0:
+            continue
+        n = max(1, int(math.ceil(seg.T / dt)))
+        for k in range(n):
+            s0, s1 = k / n, (k + 1) / n
+            s = magnus4_nodes(s0, s1, steps_per_sample)
+            Sk = segment_shapes(seg.P[None], seg.v[None], seg.c[None], s[:, None])
+            u = _dh(seg.c[None], s[:, None])[..., None] * seg.v[None]
+            w = model.omega2(Sk[:, 0], Sk[:, 1], u[:, 0], u[:, 1])
+            R2 = magnus4(R2, w, s0, s1)
+            Se = segment_shapes(seg.P, seg.v, seg.c, s1)
+            ts.append(t0 + s1 * seg.T)
+            S1s.append(Se[0])
+            S3s.append(Se[1])
+            R2s.append(R2)
+        t0 += seg.T
+    return np.array(ts), np.array(S1s), np.array(S3s), np.array(R2s)
