@@ -23,3 +23,21 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_cli.py)
   add_rostest(test/planner_node.test)
 endif()
+
+# ---- 3-D planner (issue 8, memo ch. 5): skater_planner.spatial -- spatial engineer's block ----
+catkin_install_python(PROGRAMS scripts/scripter3d scripts/spatial_urdf nodes/spatial_playback
+  bench/bench_spatial
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY urdf rviz
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_nosetests(test/spatial/test_so3.py)
+  catkin_add_nosetests(test/spatial/test_model.py)
+  catkin_add_nosetests(test/spatial/test_satellite.py)
+  catkin_add_nosetests(test/spatial/test_general.py)
+  catkin_add_nosetests(test/spatial/test_planar_reuse.py)
+  catkin_add_nosetests(test/spatial/test_urdf.py)
+  catkin_add_nosetests(test/spatial/test_cli.py)
+  add_rostest(test/spatial/spatial_playback.test)
+endif()
+# ---- end of the 3-D planner block ----

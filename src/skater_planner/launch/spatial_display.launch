@@ -1,0 +1,29 @@
+<launch>
+  <!-- Example Satellite 1 (memo App. B) playing a planned 3-D manoeuvre (memo ch. 5) in rviz:
+       spatial_playback publishes /joint_states (six shoulder joints) and the tf world -> sat_body;
+       robot_state_publisher does the rest. No driver, no simulator.
+       trajectory:=FILE plays `scripter3d general -\-out FILE`; empty plans a random one (seed).
+       rviz:=false runs headless (used by the rostest). -->
+  <arg name="trajectory" default=""/>
+  <arg name="seed" default="1"/>
+  <arg name="speedup" default="10.0"/>
+  <arg name="rviz" default="true"/>
+  <arg name="rviz_config" default="$(find skater_planner)/rviz/spatial_satellite.rviz"/>
+
+  <param name="robot_description" textfile="$(find skater_planner)/urdf/spatial_example_satellite_1.urdf"/>
+
+  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+    <param name="publish_frequency" value="50.0"/>
+  </node>
+
+  <node name="spatial_playback" pkg="skater_planner" type="spatial_playback" output="screen">
+    <param name="trajectory" value="$(arg trajectory)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="speedup" value="$(arg speedup)"/>
+    <param name="rate" value="50.0"/>
+    <param name="frame_id" value="world"/>
+    <param name="child_frame" value="sat_body"/>
+  </node>
+
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)"/>
+</launch>
