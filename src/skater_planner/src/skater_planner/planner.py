@@ -300,6 +300,9 @@ class Planner:
             script.segments.append(seg)
             d1 = seg.phase
         delta = wrap_angle(target - psi30 - d1)
+        # the free joint is continuous: report the target as the equivalent angle actually reached
+        reached = psi30 + d1 + delta
+        target += 2 * math.pi * round((reached - target) / (2 * math.pi))
         plan_kw = dict(target_psi3=target)
         if abs(delta) > 1e-14:
             n, amp, per = self._loops(script, p1, delta, method)
