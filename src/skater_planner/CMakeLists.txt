@@ -9,7 +9,7 @@ catkin_package()
 
 catkin_install_python(PROGRAMS scripts/scripter nodes/planner bench/bench_planner
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch config doc
+install(DIRECTORY config doc launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
