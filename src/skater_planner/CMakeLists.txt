@@ -25,10 +25,10 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ---- 3-D planner (issue 8, memo ch. 5): skater_planner.spatial -- spatial engineer's block ----
-catkin_install_python(PROGRAMS scripts/scripter3d scripts/spatial_urdf nodes/spatial_playback
-  bench/bench_spatial
+catkin_install_python(PROGRAMS bench/bench_spatial nodes/spatial_playback scripts/scripter3d
+  scripts/spatial_urdf
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY urdf rviz
+install(DIRECTORY rviz urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/spatial/test_so3.py)

@@ -13,14 +13,14 @@
   <param name="robot_description" textfile="$(find skater_planner)/urdf/spatial_example_satellite_1.urdf"/>
 
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
-    <param name="publish_frequency" value="50.0"/>
+    <param name="publish_frequency" value="100.0"/>  <!-- above ~rate: every joint state is published -->
   </node>
 
   <node name="spatial_playback" pkg="skater_planner" type="spatial_playback" output="screen">
     <param name="trajectory" value="$(arg trajectory)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="speedup" value="$(arg speedup)"/>
-    <param name="rate" value="50.0"/>
+    <param name="rate" value="30.0"/>
     <param name="frame_id" value="world"/>
     <param name="child_frame" value="sat_body"/>
   </node>

@@ -2,6 +2,7 @@
 """rostest: spatial_playback + robot_state_publisher put Example Satellite 1 on tf consistently
 with the published /joint_states (yaw-pitch-roll shoulder chain, r1 offset) and the attitude."""
 import sys
+import os
 import unittest
 
 import numpy as np
@@ -10,8 +11,10 @@ import rostest
 import tf2_ros
 from sensor_msgs.msg import JointState
 
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-import _path  # noqa: E402,F401
+try:
+    import skater_planner.spatial  # noqa: F401
+except ImportError:  # source tree without a catkin build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb  # noqa: E402
 from skater_planner.spatial.io import rpy_matrix  # noqa: E402
 

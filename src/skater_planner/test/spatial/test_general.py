@@ -3,11 +3,16 @@
 configurations verified by integrating the full 3-D kinematics (eq. 2.3, momentum equation from
 the 9x9 J, RKMK4) along the produced joint paths; joint limits on every sample; bad inputs."""
 import math
+import os
+import sys
 import unittest
 
 import numpy as np
 
-import _path  # noqa: F401
+try:
+    import skater_planner.spatial  # noqa: F401
+except ImportError:  # source tree without a catkin build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
 from skater_planner.spatial.general import (GeneralPlanner, random_configs, segment_shapes,
                                             stack_plans, verify_plans)

@@ -7,11 +7,16 @@ and their own inertia tensors, with the system centre of mass held fixed (zero l
 -- none of the M_ij/K_ij algebra is used.
 """
 import math
+import os
+import sys
 import unittest
 
 import numpy as np
 
-import _path  # noqa: F401
+try:
+    import skater_planner.spatial  # noqa: F401
+except ImportError:  # source tree without a catkin build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
 from skater_planner.spatial.model import Body, ThreeBodyModel, model_from_dict
 from skater_planner.spatial.planar import _K

@@ -5,11 +5,16 @@ turns the 3-D body by the requested angle about the restriction axis when the fu
 kinematics are integrated along it. (The 3-D planner itself uses the vectorised loops of
 spatial/planar.py; this checks that both planners see the same planar system.)"""
 import math
+import os
+import sys
 import unittest
 
 import numpy as np
 
-import _path  # noqa: F401
+try:
+    import skater_planner.spatial  # noqa: F401
+except ImportError:  # source tree without a catkin build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
 from skater_planner.spatial.planar import PlanarLoops, _K
 

@@ -4,12 +4,16 @@ spherical area, the three cases), the two-step planner over 1000 random start/ta
 (arcs and the minimum-effort circle), and bad inputs."""
 import math
 import os
+import sys
 import unittest
 
 import numpy as np
 import yaml
 
-import _path  # noqa: F401
+try:
+    import skater_planner.spatial  # noqa: F401
+except ImportError:  # source tree without a catkin build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
 from skater_planner.spatial.model import Body, ThreeBodyModel
 from skater_planner.spatial.satellite import (RotorSatellite, polygon_segments,

@@ -2,11 +2,16 @@
 """SO(3) toolkit: exp/log, validation errors, and the Lie-group integrators against a closed form
 (a body rate turning about b0 at constant speed) and by orthogonality."""
 import math
+import os
+import sys
 import unittest
 
 import numpy as np
 
-import _path  # noqa: F401
+try:
+    import skater_planner.spatial  # noqa: F401
+except ImportError:  # source tree without a catkin build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import so3
 
 

@@ -2,12 +2,17 @@
 """URDF of Example Satellite 1: it is exactly the generator's output from the YAML model (no
 hand-copied numbers), parses back to the same M_ij/K_ij, and its yaw-pitch-roll shoulder chain
 reproduces the shoulder rotations from the joint angles the CLI/playback write."""
+import os
+import sys
 import unittest
 
 import numpy as np
 import yaml
 
-import _path  # noqa: F401
+try:
+    import skater_planner.spatial  # noqa: F401
+except ImportError:  # source tree without a catkin build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
 from skater_planner.spatial.io import matrix_rpy, quaternion, rpy_matrix, shoulder_joint_angles
 from skater_planner.spatial.playback import Trajectory
