@@ -36,6 +36,13 @@ class TestCli(unittest.TestCase):
         self.assertEqual(len(d["positions"]), len(d["t"]))
         self.assertGreater(os.path.getsize(png), 10000)
 
+    def test_general_urdf_model(self):
+        urdf = os.path.normpath(os.path.join(HERE, "..", "..", "urdf", "spatial_example_satellite_1.urdf"))
+        r = run("general", "--model", urdf, "--random", "5", "--method", "euler")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        err = float(r.stdout.split("attitude ")[-1].split(" rad")[0])
+        self.assertLess(err, 1e-5)
+
     def test_satellite_targets_file(self):
         tf = os.path.join(self.d, "t.yaml")
         with open(tf, "w") as f:

@@ -2,7 +2,6 @@
 """The general three-body planner (§5.2-5.3) on Example Satellite 1: 200 random start/target
 configurations verified by integrating the full 3-D kinematics (eq. 2.3, momentum equation from
 the 9x9 J, RKMK4) along the produced joint paths; joint limits on every sample; bad inputs."""
-import math
 import os
 import sys
 import unittest
@@ -65,6 +64,18 @@ class TestGeneral(unittest.TestCase):
         self.assertLess(float(res["shape"].max()), 1e-9)
         self._check_limits(plans)
         self.assertTrue(all(p.manoeuvres <= 3 for p in plans))
+
+    def test_sampled_trajectory_reaches_target(self):
+        """sample_plan (Magnus-4 between samples, used by the CLI and rviz) ends on the target."""
+        from skater_planner.spatial.general import sample_plan
+
+        rng = np.random.default_rng(9)
+        st, tg = random_configs(self.model, 1, rng), random_configs(self.model, 1, rng)
+        p = self.planner.plan(*(a[0] for a in st), *(a[0] for a in tg), method="euler")
+        t, S1, S3, R2 = sample_plan(self.model, p, st[0][0], dt=0.5)
+        self.assertAlmostEqual(float(t[-1]), p.duration, places=9)
+        self.assertLess(float(so3.geodesic_distance(R2[-1], tg[0][0])), 1e-6)
+        self.assertLess(float(so3.geodesic_distance(S1[-1], tg[1][0])), 1e-12)
 
     def test_decompositions_recompose(self):
         rng = np.random.default_rng(3)

@@ -6,7 +6,6 @@ centres of mass (positions differentiated by central finite differences along R_
 and their own inertia tensors, with the system centre of mass held fixed (zero linear momentum)
 -- none of the M_ij/K_ij algebra is used.
 """
-import math
 import os
 import sys
 import unittest

@@ -50,8 +50,12 @@ def comparison() -> List[Tuple[str, str, str, float, str]]:
     """Rows (quantity, memo, computed, max |difference|, verdict)."""
     m = example_satellite_1()
     p = memo_printed()
-    fmt = lambda a: np.array2string(np.round(np.diag(a) if a.ndim == 2 and np.allclose(a, np.diag(np.diag(a))) else a, 3),  # noqa: E731
-                                    separator=", ", suppress_small=True).replace("\n", "")
+    def fmt(a):
+        a = np.asarray(a, float)
+        if a.ndim == 2 and np.allclose(a, np.diag(np.diag(a))):
+            a = np.diag(a)
+        return np.array2string(np.round(a, 3), separator=", ", suppress_small=True).replace("\n", "")
+
     rows = []
 
     def row(name, memo, comp, verdict):

@@ -28,7 +28,7 @@ import numpy as np
 from .model import ThreeBodyModel
 from .planar import PlanarLoops
 from .so3 import (SpatialError, check_rotation, expm, geodesic_distance, logm, magnus4,
-                  magnus4_nodes, rkmk4_step_multi, rot)
+                  magnus4_nodes, rot)
 
 TWO_PI = 2.0 * math.pi
 

@@ -1,6 +1,7 @@
 """SO(3) toolkit for the 3-D planner: hat/vee, exponential and logarithm, geodesic distance,
-validation of rotations, and a Runge-Kutta-Munthe-Kaas integrator (RKMK4) for body-frame
-kinematics  dR/dt = R (omega x)  (memo §2.3, eq. 2.4; §5.1.1 "R2' = R2 (omega2 x)").
+validation of rotations, and two Lie-group integrators (Runge-Kutta-Munthe-Kaas RKMK4 and, for
+rates known as functions of time, fourth-order Magnus) for body-frame kinematics
+dR/dt = R (omega x)  (memo §2.3, eq. 2.4; §5.1.1 "R2' = R2 (omega2 x)").
 
 Everything is vectorised over leading batch axes: a rotation batch is an array (..., 3, 3),
 a vector batch (..., 3). The integrator never integrates matrix entries: each step is
@@ -209,23 +210,6 @@ def random_rotations(n: int, rng: np.random.Generator) -> np.ndarray:
         ],
         -2,
     )
-
-
-def rkmk4_step_multi(Rs, f: Callable, t: float, h: float):
-    """One RKMK4 step for a tuple of group elements Rs = (R_a, R_b, ...), each obeying
-    dR_k/dt = R_k (f_k(t, Rs) x); f returns a tuple of body rates of the same length."""
-    def shift(th):
-        return tuple(R @ expm(x) for R, x in zip(Rs, th))
-
-    k1 = f(t, Rs)
-    th = [0.5 * h * k for k in k1]
-    k2 = [dexpinv_neg(x, w) for x, w in zip(th, f(t + 0.5 * h, shift(th)))]
-    th = [0.5 * h * k for k in k2]
-    k3 = [dexpinv_neg(x, w) for x, w in zip(th, f(t + 0.5 * h, shift(th)))]
-    th = [h * k for k in k3]
-    k4 = [dexpinv_neg(x, w) for x, w in zip(th, f(t + h, shift(th)))]
-    return tuple(R @ expm(h / 6.0 * (a + 2.0 * b + 2.0 * c + d))
-                 for R, a, b, c, d in zip(Rs, k1, k2, k3, k4))
 
 
 _G1, _G2 = 0.5 - math.sqrt(3.0) / 6.0, 0.5 + math.sqrt(3.0) / 6.0
