@@ -64,7 +64,7 @@ def make_figures(system: System, box: Box, outdir: str, centre, tag: str = "") -
     sfx = f"_{tag}" if tag else ""
     out = {}
     # Fig. 3.1
-    g = np.linspace(0, 2 * math.pi, 121)
+    g = np.linspace(0, 2 * math.pi, 73)  # 5 degree grid
     P1, P2 = np.meshgrid(g, g, indexing="ij")
     X = system.xi(P1, P2)
     f = os.path.join(outdir, f"fig3_1_xi{sfx}.csv")

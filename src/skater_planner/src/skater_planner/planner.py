@@ -252,7 +252,17 @@ class Planner:
         if abs(per) > usable:
             raise PlanError(f"phase per loop {per:.6g} rad exceeds the largest loop's {fam.max_phase:.6g} rad "
                             f"inside the limits with margin {self.config.margin}")
-        loop, amp, repeat_as_segments = fam.loop(per, at)
+        tries = 6 if count is None else 1
+        for attempt in range(tries):
+            try:
+                loop, amp, repeat_as_segments = fam.loop(per, at)
+                break
+            except PlanError:
+                # a Prop. 4 extremal of this phase does not fit the box: more, smaller loops
+                if attempt == tries - 1 or n + 1 > self.config.max_loops:
+                    raise
+                n += 1
+                per = delta / n
         q = loop.start
         segs: List[Segment] = []
         tr = self._seg(Line(at, q), "transfer")
