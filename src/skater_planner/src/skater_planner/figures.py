@@ -87,7 +87,8 @@ def make_figures(system: System, box: Box, outdir: str, centre, tag: str = "") -
     out["fig3_1"] = f
     out["singular_set"] = fs
     # Fig. 3.2 and 3.3
-    for name, c, kmax in (("fig3_2_phase_vs_amplitude", centre, 2.5), ("fig3_3_phase_at_singular", (0.0, 0.0), 2.5)):
+    for name, title, c, kmax in (("fig3_2_phase_vs_amplitude", "Fig. 3.2", centre, 3.5),
+                                 ("fig3_3_phase_at_singular", "Fig. 3.3", (0.0, 0.0), 2.5)):
         k = np.linspace(0, kmax, 126)
         ph = phase_vs_amplitude(system, c, k)
         rlim = box.radius_at(np.asarray(c, dtype=float))
@@ -100,7 +101,7 @@ def make_figures(system: System, box: Box, outdir: str, centre, tag: str = "") -
             ax.legend(fontsize=7)
         ax.set_xlabel("amplitude k [rad] (u1 = k sin t, u2 = k cos t)")
         ax.set_ylabel("delta psi3 per loop [rad]")
-        ax.set_title(f"{name.split('_')[0].replace('fig', 'Fig. ').replace('3_', '3.')}: centre ({c[0]:.3f}, {c[1]:.3f}) {tag}")
+        ax.set_title(f"{title}: memo loops (clockwise) centred at ({c[0]:.3f}, {c[1]:.3f}) {tag}")
         fig.tight_layout()
         fig.savefig(os.path.join(outdir, f"{name}{sfx}.png"), dpi=110)
         plt.close(fig)
