@@ -65,6 +65,29 @@ class TestGeneral(unittest.TestCase):
         self._check_limits(plans)
         self.assertTrue(all(p.manoeuvres <= 3 for p in plans))
 
+    def test_step3_with_issue3_planner(self):
+        """planar='issue3': steps 3-4 use the smooth timed scripts of the planar planner (issue 3)
+        for the planar restrictions; the independent 3-D integration still lands on the target."""
+        try:
+            pl = GeneralPlanner(self.model, planar="issue3")
+        except ImportError as e:  # pragma: no cover
+            self.skipTest(f"skater_planner.planner (issue 3) not importable: {e}")
+        rng = np.random.default_rng(31)
+        st, tg = random_configs(self.model, 2, rng), random_configs(self.model, 2, rng)
+        plans = [pl.plan(*(a[i] for a in st), *(a[i] for a in tg), method="euler") for i in range(2)]
+        res = verify_plans(self.model, st, plans)
+        self.assertLess(float(res["attitude"].max()), 1e-5)
+        self.assertLess(float(res["shape"].max()), 1e-9)
+        self.assertTrue(all(p.method == "euler+issue3" for p in plans))
+        self._check_limits_segments(plans)
+
+    def _check_limits_segments(self, plans):
+        lim = self.model.limits.max_angle
+        for p in plans:
+            for sg in p.segments:
+                S, _ = sg.shapes_rates(np.linspace(0, 1, 33))
+                self.assertLessEqual(float(np.linalg.norm(so3.logm(S), axis=-1).max()), lim + 1e-12)
+
     def test_sampled_trajectory_reaches_target(self):
         """sample_plan (Magnus-4 between samples, used by the CLI and rviz) ends on the target."""
         from skater_planner.spatial.general import sample_plan

@@ -42,6 +42,25 @@ class Segment:
     step: int
     label: str
     length: float  #: joint-space path length [rad]
+    script: object = None  #: issue-3 script segment (planar, about axis v[0]) instead of h(s)
+    effort: float = math.nan  #: int |u1|^2 + |u2|^2 dt [rad^2/s]
+
+    def __post_init__(self):
+        if math.isnan(self.effort):
+            self.effort = self.length ** 2 / self.T if self.T > 0 else 0.0
+
+    def shapes_rates(self, s: np.ndarray):
+        """S (K, 2, 3, 3) and u = dS/ds rates (K, 2, 3) at parameters s (K,) in [0, 1]."""
+        s = np.asarray(s, float)
+        if self.script is None:
+            S = segment_shapes(self.P[None], self.v[None], self.c[None], s[:, None])
+            u = _dh(self.c[None], s[:, None])[..., None] * self.v[None]
+            return S, u
+        p, v, _ = self.script.eval(s * self.T)
+        n = self.v[0]
+        S = np.stack([rot(n, p[0]), rot(n, p[1])], 1)
+        u = (np.asarray(v).T * self.T)[..., None] * n
+        return S, u
 
 
 @dataclass
@@ -108,7 +127,7 @@ class GeneralPlanner:
     """Five-step planner for a ThreeBodyModel (cached planar loop data per axis)."""
 
     def __init__(self, model: ThreeBodyModel, speed: float = 1.0, margin: float = 0.05,
-                 steps: int = 256):
+                 steps: int = 256, planar: str = "local"):
         if not (math.isfinite(speed) and speed > 0):
             raise SpatialError(f"speed = {speed!r} rad/s must be finite and > 0")
         self.model = model
@@ -124,6 +143,18 @@ class GeneralPlanner:
                 f"with margin {margin}")
         self.loops = {"A": PlanarLoops(model.planar_k(self.nA), psi_max),
                       "B": PlanarLoops(model.planar_k(self.nB), psi_max)}
+        if planar not in ("local", "issue3"):
+            raise SpatialError(f"planar = {planar!r}: use 'local' (circles of planar.py) or 'issue3' "
+                               f"(skater_planner.planner scripts)")
+        self.planar = planar
+        if planar == "issue3":
+            from skater_planner.planner import Planner, PlannerConfig
+
+            lim = model.limits.max_angle
+            cfg = PlannerConfig(lower=(-lim, -lim), upper=(lim, lim), margin=margin,
+                                max_velocity=speed).validate()
+            self.issue3 = {a: Planner(pl.system, cfg, model=f"{model.name}:planar_{a}")
+                           for a, pl in self.loops.items()}
 
     # ------------------------------------------------------------------ helpers
     def _check_shape(self, S, name):
@@ -150,6 +181,25 @@ class GeneralPlanner:
         u = _dh(seg.c[None], s[:, None])[..., None] * seg.v[None]
         w2 = self.model.omega2(S[:, 0], S[:, 1], u[:, 0], u[:, 1])
         return magnus4(R2, w2, 0.0, 1.0)
+
+    def _manoeuvre_issue3(self, axis: str, phi: float, step: int, label: str):
+        """The same manoeuvre as a smooth timed script of the issue-3 planner (memo §3.3)."""
+        n = self.nA if axis == "A" else self.nB
+        if abs(phi) < 1e-15:
+            return [], 0.0, 0
+        plan = self.issue3[axis].plan_reorient((0.0, 0.0, 0.0), phi, target_shape=(0.0, 0.0))
+        segs = []
+        P = np.broadcast_to(np.eye(3), (2, 3, 3)).copy()
+        v = np.stack([n, n])
+        for sc in plan.script.segments:
+            t = np.linspace(0.0, sc.duration, 401)
+            _, vel, _ = sc.eval(t)
+            sp = np.sum(np.asarray(vel) ** 2, 0)
+            length = float(np.trapz(np.sqrt(sp), t))
+            segs.append(Segment(P, v, np.zeros((2, 4)), float(sc.duration), step,
+                                f"{label}: {sc.kind}", length, script=sc,
+                                effort=float(np.trapz(sp, t))))
+        return segs, float(plan.predicted_final_psi3), int(plan.loop_count)
 
     def _manoeuvre(self, axis: str, phi: float, step: int, label: str):
         """Segments of one planar manoeuvre about nA/nB turning the system by phi (body frame)."""
@@ -236,19 +286,24 @@ class GeneralPlanner:
         achieved = I3.copy()
         n_man = n_loops = 0
         for axis, ang, step, label in self.decompose(X, method):
-            ms, man = self._manoeuvre(axis, ang, step, label)
+            if self.planar == "issue3":
+                ms, ach, nl = self._manoeuvre_issue3(axis, ang, step, label)
+            else:
+                ms, man = self._manoeuvre(axis, ang, step, label)
+                ach, nl = man.achieved, man.n_loops
             segs += ms
             n = self.nA if axis == "A" else self.nB
-            achieved = achieved @ rot(n, man.achieved)
-            if man.n_loops:
+            achieved = achieved @ rot(n, ach)
+            if ms:
                 n_man += 1
-                n_loops += man.n_loops
+                n_loops += nl
         s5 = _geodesic_segment((I3, I3), St, 5, "step 5: retrace step 2", self.speed)
         segs.append(s5)
         pred = R2a @ G @ achieved @ G.T
         err = float(geodesic_distance(pred, Rt))
-        effort = sum(s.length ** 2 / s.T for s in segs if s.T > 0)
-        return GeneralPlan(segs, pred, err, n_man, n_loops, effort, method, (Rt, St[0], St[1]))
+        effort = sum(s.effort for s in segs)
+        return GeneralPlan(segs, pred, err, n_man, n_loops, effort,
+                           method if self.planar == "local" else f"{method}+issue3", (Rt, St[0], St[1]))
 
 
 # ---------------------------------------------------------------------- verification
@@ -297,6 +352,29 @@ def integrate_plans(model: ThreeBodyModel, R2_0, S1_0, S3_0, P, v, c, steps_geo:
     return R2, S[:, 0], S[:, 1]
 
 
+def integrate_segments(model: ThreeBodyModel, R2_0, S1_0, S3_0, segments: List[Segment],
+                       steps_per_rad: float = 40.0, min_steps: int = 64):
+    """integrate_plans for one plan whose segments may be issue-3 scripts (same method: shoulders
+    propagated from the start state by the commanded rates' increments, w2 from the 9x9 J,
+    RKMK4 on R2 with steps proportional to the segment's joint-path length)."""
+    R2 = np.array(R2_0, float)
+    S = np.stack([np.array(S1_0, float), np.array(S3_0, float)])
+    for seg in segments:
+        if seg.length <= 0:
+            continue
+        n = max(min_steps, int(math.ceil(steps_per_rad * seg.length)))
+        s = np.arange(2 * n + 1) / (2 * n)
+        Sk, u = seg.shapes_rates(s)
+        # increments of the commanded motion applied to the propagated shoulders
+        dS = np.swapaxes(Sk[:1], -1, -2) @ Sk
+        Sk = S[None] @ dS
+        w = momentum_omega2(model, Sk[:, 0], Sk[:, 1], u[:, 0], u[:, 1])
+        for k in range(n):
+            R2 = _rkmk4_nodes(R2, w[2 * k], w[2 * k + 1], w[2 * k + 2], 1.0 / n)
+        S = Sk[-1]
+    return R2, S[0], S[1]
+
+
 def _rkmk4_nodes(R, w0, wm, w1, h):
     """RKMK4 step for dR/ds = R (w(s) x) with w known at s, s + h/2, s + h (see so3.rkmk4_step)."""
     from .so3 import dexpinv_neg
@@ -328,8 +406,13 @@ def stack_plans(plans: List[GeneralPlan]):
 
 def verify_plans(model: ThreeBodyModel, starts, plans: List[GeneralPlan], **kw) -> Dict[str, np.ndarray]:
     """Attitude and shape errors [rad] of plans by integrate_plans; starts = (R2, S1, S3) batches."""
-    P, v, c, _ = stack_plans(plans)
-    R2, S1, S3 = integrate_plans(model, *starts, P, v, c, **kw)
+    if any(sg.script is not None for p in plans for sg in p.segments):
+        out = [integrate_segments(model, starts[0][i], starts[1][i], starts[2][i], p.segments)
+               for i, p in enumerate(plans)]
+        R2, S1, S3 = (np.stack([o[k] for o in out]) for k in range(3))
+    else:
+        P, v, c, _ = stack_plans(plans)
+        R2, S1, S3 = integrate_plans(model, *starts, P, v, c, **kw)
     Rt = np.stack([p.target[0] for p in plans])
     S1t = np.stack([p.target[1] for p in plans])
     S3t = np.stack([p.target[2] for p in plans])
@@ -358,10 +441,8 @@ def sample_plan(model: ThreeBodyModel, plan: GeneralPlan, R2_start, dt: float = 
                 steps_per_sample: int = 8):
     """Time samples of a plan: t [s], S1, S3, R2 (Magnus4 between samples, eq. 2.3).
     Every segment contributes its end point, so the last sample is the plan's end."""
-    ts, S1s, S3s, R2s = [0.0], [], [], [np.array(R2_start, float)]
-    S = segment_shapes(plan.segments[0].P, plan.segments[0].v, plan.segments[0].c, 0.0)
-    S1s.append(S[0])
-    S3s.append(S[1])
+    S0, _ = plan.segments[0].shapes_rates(np.zeros(1))
+    ts, S1s, S3s, R2s = [0.0], [S0[0, 0]], [S0[0, 1]], [np.array(R2_start, float)]
     R2 = np.array(R2_start, float)
     t0 = 0.0
     for seg in plan.segments:
@@ -371,14 +452,13 @@ def sample_plan(model: ThreeBodyModel, plan: GeneralPlan, R2_start, dt: float = 
         for k in range(n):
             s0, s1 = k / n, (k + 1) / n
             s = magnus4_nodes(s0, s1, steps_per_sample)
-            Sk = segment_shapes(seg.P[None], seg.v[None], seg.c[None], s[:, None])
-            u = _dh(seg.c[None], s[:, None])[..., None] * seg.v[None]
+            Sk, u = seg.shapes_rates(s)
             w = model.omega2(Sk[:, 0], Sk[:, 1], u[:, 0], u[:, 1])
             R2 = magnus4(R2, w, s0, s1)
-            Se = segment_shapes(seg.P, seg.v, seg.c, s1)
+            Se, _ = seg.shapes_rates(np.array([s1]))
             ts.append(t0 + s1 * seg.T)
-            S1s.append(Se[0])
-            S3s.append(Se[1])
+            S1s.append(Se[0, 0])
+            S3s.append(Se[0, 1])
             R2s.append(R2)
         t0 += seg.T
     return np.array(ts), np.array(S1s), np.array(S3s), np.array(R2s)

@@ -141,6 +141,13 @@ def check_vector(v, name: str, n: int = 3) -> np.ndarray:
     return a
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis (faster than np.cross for small batches)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], -1)
+
+
 def dexpinv_neg(theta: np.ndarray, w: np.ndarray) -> np.ndarray:
     """theta' that makes d/dt exp(theta x) = exp(theta x)(w x), i.e. dexp^-1_{-theta}(w).
 
@@ -152,8 +159,8 @@ def dexpinv_neg(theta: np.ndarray, w: np.ndarray) -> np.ndarray:
     small = t < 1e-3
     ts = np.where(small, 1.0, t)
     c = np.where(small, 1.0 / 12.0 + t2 / 720.0, (1.0 - (ts / 2.0) / np.tan(ts / 2.0)) / (ts * ts))
-    tw = np.cross(theta, w)
-    return w + 0.5 * tw + c[..., None] * np.cross(theta, tw)
+    tw = cross(theta, w)
+    return w + 0.5 * tw + c[..., None] * cross(theta, tw)
 
 
 def rkmk4_step(R: np.ndarray, f: Callable[[float, np.ndarray], np.ndarray], t: float, h: float) -> np.ndarray:
