@@ -6,7 +6,6 @@ import unittest
 import numpy as np
 
 from skater_planner import loops as L
-from skater_planner.curves import FourierLoop
 from skater_planner.models import make_planner
 from skater_planner.reconstruction import area_integral, line_integral
 from skater_planner.verify import integrate_script

@@ -4,7 +4,6 @@ the independent adaptive integrator: final psi3 within 1e-6 rad of the target, f
 1e-9, and every knot of every script inside the joint limits shrunk by the margin."""
 import unittest
 
-import numpy as np
 
 from skater_planner.models import make_planner
 from skater_planner.sweep import run_sweep

@@ -7,7 +7,7 @@ from __future__ import annotations
 import csv
 import math
 import os
-from typing import Dict, List, Optional
+from typing import Dict, List
 
 import numpy as np
 from scipy import optimize

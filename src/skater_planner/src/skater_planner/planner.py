@@ -19,7 +19,7 @@ loop and transfer stays in the joint-limit box shrunk by the margin (hard invari
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -301,8 +301,9 @@ class Planner:
         if not math.isfinite(target_psi3):
             raise PlanError(f"target psi3 = {target_psi3} is not finite")
         target = psi30 + target_psi3 if relative else float(target_psi3)
-        p1 = self._check_shape(p0 if target_shape is None else target_shape, "target shape", self.box) \
-            if target_shape is not None else self._check_shape(np.clip(p0, self.box.lower, self.box.upper), "target shape", self.box)
+        if target_shape is None:  # keep the start shape (pulled inside the margin if it is in the band)
+            target_shape = np.clip(p0, self.box.lower, self.box.upper)
+        p1 = self._check_shape(target_shape, "target shape", self.box)
         script = Script(p0, psi30)
         seg = self._seg(Line(p0, p1), "move")
         d1 = 0.0
@@ -317,7 +318,6 @@ class Planner:
         if abs(delta) > 1e-14:
             n, amp, per = self._loops(script, p1, delta, method)
             plan_kw.update(loop_count=n, loop_amplitude=amp, phase_per_loop=per)
-        # land exactly on target modulo 2 pi: absorb the last rounding in the bookkeeping
         return self._plan(script, method, **plan_kw)
 
     def plan_loops(self, start: Sequence[float], count: int, phase_per_loop: float,

@@ -4,7 +4,7 @@ dict/YAML/bag output.  Uses only the generated message classes: no master, no ro
 from __future__ import annotations
 
 import math
-from typing import Dict, Optional
+from typing import Dict
 
 import numpy as np
 

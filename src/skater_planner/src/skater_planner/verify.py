@@ -15,7 +15,7 @@ import numpy as np
 from scipy import integrate
 
 from .curves import FourierLoop, Line
-from .script import Script, _dh, _h, _ih
+from .script import Script, _h, _ih
 from .systems import System
 
 
