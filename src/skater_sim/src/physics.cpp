@@ -184,6 +184,30 @@ void RigDynamics::massMatrixSecondDerivatives(const Vec3& q, std::array<std::arr
   ddm[2][2] = -c2_ * c2 - c12_ * c12;
 }
 
+void RigDynamics::massMatrixAll(const Vec3& q, Mat3& m, std::array<Mat3, 3>& dm,
+                                std::array<std::array<Mat3, 3>, 3>* ddm) const
+{
+  const double c1 = std::cos(q(1)), c2 = std::cos(q(2)), c12 = std::cos(q(1) - q(2));
+  const double s1 = std::sin(q(1)), s2 = std::sin(q(2)), s12 = std::sin(q(1) - q(2));
+  m = c0_ + c1_ * c1 + c2_ * c2 + c12_ * c12;
+  dm[0].setZero();
+  dm[1] = -c1_ * s1 - c12_ * s12;
+  dm[2] = -c2_ * s2 + c12_ * s12;
+  if (ddm)
+  {
+    auto& d = *ddm;
+    for (int j = 0; j < 3; ++j)
+    {
+      d[0][j].setZero();
+      d[j][0].setZero();
+    }
+    d[1][1] = -c1_ * c1 - c12_ * c12;
+    d[1][2] = c12_ * c12;
+    d[2][1] = d[1][2];
+    d[2][2] = -c2_ * c2 - c12_ * c12;
+  }
+}
+
 double RigDynamics::stopPotential(const Vec3& q) const
 {
   if (!cfg_.stops.enabled)
@@ -391,9 +415,10 @@ void Physics::residual(double h, const Vec3& q0, const Vec3& p0, const Vec3& d, 
   // hundreds of turns of psi3 (q1 - q0 of two large angles would lose ~1e-10 of v per step)
   const Vec3 qb = q0 + 0.5 * d;
   const Vec3 v = d / h;
-  const Mat3 M = dyn_.massMatrix(qb);
+  Mat3 M;
   std::array<Mat3, 3> dm;
-  dyn_.massMatrixDerivatives(qb, dm);
+  std::array<std::array<Mat3, 3>, 3> ddm;
+  dyn_.massMatrixAll(qb, M, dm, jac ? &ddm : nullptr);
   Vec3 g, dmv[3];
   for (int j = 0; j < 3; ++j)
   {
@@ -415,8 +440,6 @@ void Physics::residual(double h, const Vec3& q0, const Vec3& p0, const Vec3& d, 
     *p1 = p0 + 2.0 * common;
   if (jac)
   {
-    std::array<std::array<Mat3, 3>, 3> ddm;
-    dyn_.massMatrixSecondDerivatives(qb, ddm);
     Mat3& J = *jac;
     J = -M / h - 0.25 * h * hv + 0.5 * df;
     for (int j = 0; j < 3; ++j)
@@ -437,14 +460,17 @@ bool Physics::solve(double h, const Vec3& q0, const Vec3& p0, const bool fixed[3
   for (int i = 0; i < 3; ++i)
     if (fixed[i])
       d(i) = d_fixed(i);
-  Vec3 r;
-  Mat3 J;
+  Vec3 r, r_full, p1_it;
+  Mat3 J, J_full;
   const auto& c = dyn_.config();
-  bool ok = false;
+  bool ok = false, done_exact = false;
   iters = 0;
+  reaction.setZero();
   for (int it = 0; it < c.newton_max_iter; ++it)
   {
-    residual(h, q0, p0, d, friction_dir, r, &J, nullptr);
+    residual(h, q0, p0, d, friction_dir, r, &J, &p1_it);
+    r_full = r;
+    J_full = J;
     for (int i = 0; i < 3; ++i)
       if (fixed[i])
       {
@@ -457,17 +483,30 @@ bool Physics::solve(double h, const Vec3& q0, const Vec3& p0, const bool fixed[3
     ++iters;
     if (!dq.allFinite())
       break;
-    if (dq.cwiseAbs().maxCoeff() <= c.newton_tol * (1e-9 + d.cwiseAbs().maxCoeff()))
+    const double size = 1e-9 + d.cwiseAbs().maxCoeff();
+    if (dq.cwiseAbs().maxCoeff() <= c.newton_tol * size)
     {
       ok = true;
+      if (dq.cwiseAbs().maxCoeff() > 1e-15 * size)
+        break;  // evaluate the momentum at the final increment below
+      // the last update is at round-off level: the momentum and the residual follow from the
+      // last evaluation to first order (saves one residual evaluation per step)
+      done_exact = true;
+      p1 = p1_it;
+      const Vec3 r_end = r_full + J_full * dq;
+      for (int i = 0; i < 3; ++i)
+        if (fixed[i])
+          reaction(i) = -r_end(i);  // constraint impulse that closes the residual on a fixed coordinate
       break;
     }
   }
-  residual(h, q0, p0, d, friction_dir, r, nullptr, &p1);
-  reaction.setZero();
-  for (int i = 0; i < 3; ++i)
-    if (fixed[i])
-      reaction(i) = -r(i);  // constraint impulse that closes the residual on a fixed coordinate
+  if (!done_exact)
+  {
+    residual(h, q0, p0, d, friction_dir, r, nullptr, &p1);
+    for (int i = 0; i < 3; ++i)
+      if (fixed[i])
+        reaction(i) = -r(i);
+  }
   p1 += reaction;
   return ok && d.allFinite();
 }

@@ -132,6 +132,8 @@ public:
   void massMatrixDerivatives(const Vec3& q, std::array<Mat3, 3>& dm) const;
   /// d^2 Mq / dq_j dq_k (symmetric in j, k).
   void massMatrixSecondDerivatives(const Vec3& q, std::array<std::array<Mat3, 3>, 3>& ddm) const;
+  /// Mq, dMq and (if ddm) d2Mq in one evaluation of the trigonometry.
+  void massMatrixAll(const Vec3& q, Mat3& m, std::array<Mat3, 3>& dm, std::array<std::array<Mat3, 3>, 3>* ddm) const;
   /// Potential energy [J]: tether + tilt + hard-stop springs.
   double potential(const Vec3& q) const;
   /// Gradient and Hessian of the potential.
