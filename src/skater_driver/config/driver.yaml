@@ -5,9 +5,9 @@ rate: 2500.0             # [Hz]
 rt_priority: 80
 lock_memory: true
 spin_us: 0.0             # sleep to deadline - spin_us, then busy-wait (needs an isolated core)
-gains: {lambda: 40.0, phi: 2.0, k_switch: 80.0, k_pe: 200.0}   # doc/control.md
+gains: {lambda: 20.0, phi: 4.0, k_switch: 40.0, k_pe: 200.0}   # doc/control.md
 feed_forward: true
-velocity_cutoff_hz: 150.0
+velocity_cutoff_hz: 40.0
 free_velocity_cutoff_hz: 30.0
 motor: {torque_constant: 0.0435, back_emf: 0.0435, resistance: 2.0, amp_gain: 3.0, supply_voltage: 24.0}
 encoder_counts_per_rev: 2000
@@ -16,7 +16,7 @@ safety: {max_missed_frames: 5, max_sequence_errors: 3, tracking_error_max: 0.3, 
          pot_range_slack: 0.15}
 script: {position_margin: 0.05, max_velocity: 6.0, max_acceleration: 100.0, start_tolerance: 0.05,
          max_duration: 600.0}
-calibration: {speed: 0.4, torque: 0.12, stall_error: 0.15, stall_velocity: 0.05, settle_cycles: 250,
+calibration: {speed: 0.4, torque: 0.12, stall_error: 0.15, stall_motion: 0.01, settle_cycles: 250,
               samples: 250, timeout: 30.0}
 joint_states_rate: 250.0
 controller_state_rate: 50.0

@@ -124,14 +124,14 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   {
     const std::string pre = std::string("gains/");
     SlidingModeGains& g = p.gains[j];
-    g.lambda = r.real(pre + "lambda", 40.0, 0.1, 0.5 * rate, "1/s");
-    g.phi = r.real(pre + "phi", 2.0, 1e-4, 100.0, "rad/s");
-    g.k_switch = r.real(pre + "k_switch", 80.0, 0.0, 1e5, "rad/s^2");
+    g.lambda = r.real(pre + "lambda", 20.0, 0.1, 0.5 * rate, "1/s");
+    g.phi = r.real(pre + "phi", 4.0, 1e-4, 100.0, "rad/s");
+    g.k_switch = r.real(pre + "k_switch", 40.0, 0.0, 1e5, "rad/s^2");
     g.k_pe = r.real(pre + "k_pe", 200.0, 0.0, 1e6, "1/s^2");
     g.tau_max = r.real(pre + "tau_max", model.limits[j].effort, 1e-4, model.limits[j].effort, "N m (URDF effort)");
   }
   p.feed_forward = r.boolean("feed_forward", true);
-  p.velocity_cutoff_hz = r.real("velocity_cutoff_hz", 150.0, 0.1, 0.45 * rate, "Hz");
+  p.velocity_cutoff_hz = r.real("velocity_cutoff_hz", 40.0, 0.1, 0.45 * rate, "Hz");
   p.free_velocity_cutoff_hz = r.real("free_velocity_cutoff_hz", 30.0, 0.1, 0.45 * rate, "Hz");
   p.motor.torque_constant = r.real("motor/torque_constant", 0.0435, 1e-5, 10.0, "N m/A");
   p.motor.back_emf = r.real("motor/back_emf", 0.0435, 0.0, 10.0, "V s/rad");
@@ -168,7 +168,7 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   cp.speed = r.real("calibration/speed", 0.4, 0.01, 3.0, "rad/s");
   cp.torque = r.real("calibration/torque", 0.12, 1e-3, model.limits[0].effort, "N m");
   cp.stall_error = r.real("calibration/stall_error", 0.15, 0.01, 1.0, "rad");
-  cp.stall_velocity = r.real("calibration/stall_velocity", 0.05, 1e-4, 2.0, "rad/s");
+  cp.stall_motion = r.real("calibration/stall_motion", 0.01, 1e-4, 0.5, "rad");
   cp.settle_cycles = r.integer("calibration/settle_cycles", 250, 1, 100000);
   cp.samples = r.integer("calibration/samples", 250, 2, kMaxCalSamples);
   cp.timeout = r.real("calibration/timeout", 30.0, 0.1, 600.0, "s");

@@ -285,8 +285,16 @@ void Controller::calibrationStep(double t, Reference& r, std::array<double, 2>& 
     r.q[a] = cal_ref_;
     r.qd[a] = ahead < 1.5 * c.stall_error ? dir * c.speed : 0.0;
     tau_max[a] = std::min(tau_max[a], c.torque);
-    const bool blocked = ahead > c.stall_error && std::abs(qd_[a]) < c.stall_velocity;
-    cal_rest_ = blocked ? cal_rest_ + 1 : 0;
+    // blocked: the reference is well ahead and the arm has not moved (beyond pot noise) for a while
+    if (std::abs(q_[a] - cal_anchor_) > c.stall_motion || ahead <= c.stall_error)
+    {
+      cal_anchor_ = q_[a];
+      cal_rest_ = 0;
+    }
+    else
+    {
+      ++cal_rest_;
+    }
     if (cal_rest_ > c.settle_cycles)
     {
       int& n = cal_data_.n[a][cal_stop_];

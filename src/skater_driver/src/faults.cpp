@@ -70,16 +70,23 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
     const double clo = std::min(lo, in.allow_lo[j]), chi = std::max(hi, in.allow_hi[j]);
     if (in.tracking_active && !(in.q_d[j] >= clo && in.q_d[j] <= chi)) cause |= fault::kCommandLimit;
     if (in.tracking_active && !(std::abs(in.q_d[j] - in.q[j]) <= c_.tracking_error_max)) cause |= fault::kTracking;
+    // arming needs the arm well inside (hysteresis of one more margin), so an arm just leaving
+    // a stop is not tripped by its own noise at the band's edge
+    const bool well_inside = in.q[j] >= lo + c_.limit_margin && in.q[j] <= hi - c_.limit_margin;
     const bool inside = in.q[j] >= lo && in.q[j] <= hi;
     if (!in.limits_active)
     {
       limit_armed_[j] = false;
     }
-    else if (inside)
+    else if (!in.tracking_active)
+    {
+      limit_armed_[j] = well_inside;  // motors off: the arm may drift anywhere; re-evaluated at the start
+    }
+    else if (well_inside)
     {
       limit_armed_[j] = true;
     }
-    else if (limit_armed_[j] && in.frame_received && in.tracking_active)
+    else if (!inside && limit_armed_[j] && in.frame_received && in.tracking_active)
     {
       cause |= fault::kMeasuredLimit;
     }

@@ -166,3 +166,35 @@ TEST(Faults, CommandedLimitAllowanceForAMoveAwayFromAStop)
   in.q_d[0] = 0.849;             // further out: not allowed
   EXPECT_EQ(m2.update(in) & fault::kCommandLimit, fault::kCommandLimit);
 }
+
+TEST(Faults, MeasuredLimitHysteresis)
+{
+  SafetyMonitor m(config());
+  SafetyInput in = healthy();
+  in.q[0] = 0.848 + 0.02 + 0.01;  // inside the band but not well inside: not armed yet
+  in.q_d[0] = in.q[0];
+  EXPECT_EQ(m.update(in), 0u);
+  in.q[0] = 0.86;  // out of the band: not armed, no fault (an arm leaving a stop)
+  EXPECT_EQ(m.update(in), 0u);
+  in.q[0] = 0.848 + 0.045;  // well inside: armed
+  in.q_d[0] = in.q[0];
+  EXPECT_EQ(m.update(in), 0u);
+  in.q[0] = 0.875;  // still inside the band: fine
+  EXPECT_EQ(m.update(in), 0u);
+  in.q[0] = 0.865;  // out: fault
+  EXPECT_EQ(m.update(in) & fault::kMeasuredLimit, fault::kMeasuredLimit);
+}
+
+TEST(Faults, MeasuredLimitDisarmsWhileIdle)
+{
+  SafetyMonitor m(config());
+  SafetyInput in = healthy();
+  m.update(in);  // armed at 2.0 rad
+  in.tracking_active = false;
+  in.q[0] = 0.86;  // drifted to the stop with the motors off
+  EXPECT_EQ(m.update(in), 0u);
+  in.tracking_active = true;  // a move away from the stop starts: not armed there
+  in.q_d[0] = 0.86;
+  in.allow_lo = { { 0.86, 1e300 } };
+  EXPECT_EQ(m.update(in), 0u);
+}

@@ -38,7 +38,7 @@ struct CalibrationParams
   double speed = 0.4;          ///< reference speed toward a stop [rad/s]
   double torque = 0.12;        ///< torque limit while seeking a stop [N m]
   double stall_error = 0.15;   ///< reference ahead of the arm by this much = blocked [rad]
-  double stall_velocity = 0.05;  ///< |v| below this = at rest [rad/s]
+  double stall_motion = 0.01;  ///< the arm moved less than this over settle_cycles = at rest [rad]
   int settle_cycles = 250;     ///< at rest this many cycles before sampling
   int samples = 250;           ///< pot readings averaged per stop (<= kMaxCalSamples)
   double timeout = 30.0;       ///< per stop [s]
@@ -50,7 +50,7 @@ struct ControllerParams
 {
   std::array<SlidingModeGains, 2> gains;
   bool feed_forward = true;  ///< model-based equivalent control on
-  double velocity_cutoff_hz = 150.0;
+  double velocity_cutoff_hz = 40.0;
   double free_velocity_cutoff_hz = 30.0;
   double period = 4e-4;  ///< nominal cycle [s]
   MotorParams motor;
@@ -242,6 +242,7 @@ private:
   int cal_arm_ = 0, cal_stop_ = 0;  // arm 0/1, stop 0 lower / 1 upper / 2 back to centre
   double cal_ref_ = 0.0, cal_t0_ = 0.0;
   int cal_rest_ = 0;
+  double cal_anchor_ = 0.0;
   uint32_t cal_id_ = 0;
   CalibrationData cal_data_;
   // outgoing events (fixed ring, drained every cycle by the loop)

@@ -19,9 +19,9 @@ inline double sat(double x)
 /// Gains of one joint's sliding-mode loop (doc/control.md, "tuning").
 struct SlidingModeGains
 {
-  double lambda = 40.0;   ///< sliding-surface slope lambda [1/s]: s = de + lambda e
-  double phi = 2.0;       ///< boundary-layer thickness Phi [rad/s]
-  double k_switch = 80.0; ///< switching gain K as an acceleration [rad/s^2] (times inertia -> N m)
+  double lambda = 20.0;   ///< sliding-surface slope lambda [1/s]: s = de + lambda e
+  double phi = 4.0;       ///< boundary-layer thickness Phi [rad/s]
+  double k_switch = 40.0; ///< switching gain K as an acceleration [rad/s^2] (times inertia -> N m)
   double k_pe = 200.0;    ///< proportional-error gain [1/s^2] (times inertia -> N m/rad)
   double tau_max = 0.6;   ///< amplifier/actuator saturation [N m]
 
