@@ -62,9 +62,12 @@ install(TARGETS skater_driver_core skater_driver_node skater_driver_monitor skat
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/skater_driver/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY doc config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS scripts/benchmark_jitter DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   get_filename_component(SKATER_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../skater_description/urdf/skater.urdf" ABSOLUTE)
+  find_package(rostest REQUIRED)
+  add_rostest(test/driver_sim_udp.test DEPENDENCIES skater_driver_node)
   foreach(t sliding_mode rig_model velocity_estimator script script_validator calibration faults spsc_timing
     controller config rt_loop)
     catkin_add_gtest(test_${t} test/test_${t}.cpp test/test_main.cpp)
