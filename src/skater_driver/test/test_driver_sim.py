@@ -76,6 +76,8 @@ class DriverSimTest(unittest.TestCase):
         self.assertTrue(r.success, r.message)
         self.assertEqual(self.state().faults, 0)
         self.assertTrue(self.hold().success)
+        r = self.move(target=(2.5, 3.5), duration=0.8, wait=True)  # a known start for every test
+        self.assertTrue(r.success, r.message)
         time.sleep(0.2)
 
     def saved(self, last_seconds=0.0):
