@@ -4,76 +4,81 @@ project(skater_driver)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS skater_description skater_can roscpp rosbag sensor_msgs skater_msgs
-  diagnostic_updater diagnostic_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater rosbag roscpp sensor_msgs skater_can
+  skater_description skater_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES skater_driver_core
-  CATKIN_DEPENDS skater_description skater_can
-  DEPENDS EIGEN3 YAML_CPP
-)
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater rosbag roscpp sensor_msgs skater_can skater_description
+    skater_msgs
+  DEPENDS EIGEN3 YAML_CPP)
 
-# ROS-free core: control law, estimator, scripts, validator, calibration, faults, timing.
-add_library(skater_driver_core
-  src/sliding_mode.cpp
+include_directories(include SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+# ROS-free core: control law, estimator, scripts, validator, calibration, faults, timing, the
+# per-cycle controller, the real-time loop and the minimal box emulation. It links only the
+# ROS-free skater_description_model and skater_can (no roscpp).
+add_library(${PROJECT_NAME}_core
+  src/box_emulator.cpp
+  src/calibration.cpp
+  src/config.cpp
+  src/controller.cpp
+  src/faults.cpp
+  src/recorder.cpp
   src/rig_model.cpp
+  src/rt_loop.cpp
   src/script.cpp
   src/script_validator.cpp
-  src/calibration.cpp
-  src/faults.cpp
-  src/controller.cpp
-  src/rt_loop.cpp
-  src/config.cpp
-  src/recorder.cpp
-  src/box_emulator.cpp
+  src/sliding_mode.cpp
 )
-target_include_directories(skater_driver_core PUBLIC include)
-target_include_directories(skater_driver_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
-# the core links only the ROS-free libraries (skater_description_model, skater_can)
-target_include_directories(skater_driver_core SYSTEM PUBLIC ${skater_description_INCLUDE_DIRS} ${skater_can_INCLUDE_DIRS})
-target_link_libraries(skater_driver_core ${skater_description_LIBRARIES} ${skater_can_LIBRARIES} yaml-cpp Threads::Threads)
+target_link_libraries(${PROJECT_NAME}_core ${skater_description_LIBRARIES} ${skater_can_LIBRARIES} yaml-cpp
+  Threads::Threads)
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
+add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
-# The roscpp node (thin shell) and the monitor command-line program.
-add_executable(skater_driver_node src/node/driver_node.cpp)
-target_include_directories(skater_driver_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(skater_driver_node skater_driver_core ${catkin_LIBRARIES})
-add_dependencies(skater_driver_node ${catkin_EXPORTED_TARGETS})
-set_target_properties(skater_driver_node PROPERTIES OUTPUT_NAME driver)
-add_executable(skater_driver_monitor src/monitor/monitor.cpp)
-target_include_directories(skater_driver_monitor SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(skater_driver_monitor ${catkin_LIBRARIES} yaml-cpp)
-add_dependencies(skater_driver_monitor ${catkin_EXPORTED_TARGETS})
-set_target_properties(skater_driver_monitor PROPERTIES OUTPUT_NAME monitor)
-# Real-time benchmark: bare clock_nanosleep floor vs the driver's loop against a box emulation.
-add_executable(skater_driver_jitter_bench bench/jitter_bench.cpp)
-target_link_libraries(skater_driver_jitter_bench skater_driver_core)
+# The roscpp node (thin shell): rosrun skater_driver driver
+add_executable(driver src/node/driver_node.cpp)
+target_link_libraries(driver ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(driver ${catkin_EXPORTED_TARGETS})
+
+# The monitor command-line program: rosrun skater_driver monitor [COMMAND ...]
+add_executable(monitor src/monitor/monitor.cpp)
+target_link_libraries(monitor ${catkin_LIBRARIES} yaml-cpp)
+add_dependencies(monitor ${catkin_EXPORTED_TARGETS})
+
+# Real-time benchmark (prints figures; scripts/benchmark_jitter runs it).
 get_filename_component(SKATER_URDF_PATH "${CMAKE_CURRENT_SOURCE_DIR}/../skater_description/urdf/skater.urdf" ABSOLUTE)
-target_compile_definitions(skater_driver_jitter_bench PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
-set_target_properties(skater_driver_jitter_bench PROPERTIES OUTPUT_NAME jitter_bench)
-target_compile_options(skater_driver_core PRIVATE -Wall -Wextra)
+add_executable(jitter_bench bench/jitter_bench.cpp)
+target_link_libraries(jitter_bench ${PROJECT_NAME}_core)
+target_compile_definitions(jitter_bench PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
 
-install(TARGETS skater_driver_core skater_driver_node skater_driver_monitor skater_driver_jitter_bench
+install(TARGETS driver jitter_bench monitor
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY include/skater_driver/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY doc config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS scripts/benchmark_jitter DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config doc launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS scripts/benchmark_jitter
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  get_filename_component(SKATER_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../skater_description/urdf/skater.urdf" ABSOLUTE)
   find_package(rostest REQUIRED)
-  add_rostest(test/driver_sim_udp.test DEPENDENCIES skater_driver_node)
   foreach(t sliding_mode rig_model velocity_estimator script script_validator calibration faults spsc_timing
-    controller config rt_loop)
+      controller config rt_loop)
     catkin_add_gtest(test_${t} test/test_${t}.cpp test/test_main.cpp)
     if(TARGET test_${t})
-      target_link_libraries(test_${t} skater_driver_core)
-      target_compile_definitions(test_${t} PRIVATE SKATER_URDF="${SKATER_URDF}")
+      target_link_libraries(test_${t} ${PROJECT_NAME}_core)
+      target_compile_definitions(test_${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
     endif()
   endforeach()
+  # against the simulator in lockstep over the fallback (UDP) transport
+  add_rostest(test/driver_sim_udp.test DEPENDENCIES driver)
 endif()

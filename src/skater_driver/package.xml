@@ -17,6 +17,6 @@
   <depend>diagnostic_msgs</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
-  <test_depend>skater_sim</test_depend>
+  <exec_depend>skater_sim</exec_depend>
   <depend>yaml-cpp</depend>
 </package>

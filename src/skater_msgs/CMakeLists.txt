@@ -1,17 +1,17 @@
 cmake_minimum_required(VERSION 3.10)
 project(skater_msgs)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs trajectory_msgs actionlib_msgs)
+find_package(catkin REQUIRED COMPONENTS actionlib_msgs message_generation std_msgs trajectory_msgs)
 
-add_message_files(FILES InertiaCoefficients.msg JointScript.msg ControllerState.msg ScriptProgress.msg
+add_message_files(FILES ControllerState.msg InertiaCoefficients.msg JointScript.msg ScriptProgress.msg
   SimGroundTruth.msg)
-add_service_files(FILES PlanReorient.srv DriverMove.srv DriverCommand.srv DriverGetState.srv
-  DriverCalibrate.srv DriverLoadScript.srv DriverRunScript.srv DriverSaveData.srv
-  SimInjectFault.srv SimReset.srv SimSetPhysics.srv)
+add_service_files(FILES DriverCalibrate.srv DriverCommand.srv DriverGetState.srv DriverLoadScript.srv
+  DriverMove.srv DriverRunScript.srv DriverSaveData.srv PlanReorient.srv SimInjectFault.srv SimReset.srv
+  SimSetPhysics.srv)
 add_action_files(FILES Reorient.action)
-generate_messages(DEPENDENCIES std_msgs trajectory_msgs actionlib_msgs)
+generate_messages(DEPENDENCIES actionlib_msgs std_msgs trajectory_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs trajectory_msgs actionlib_msgs)
+catkin_package(CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs trajectory_msgs)
 
 if(CATKIN_ENABLE_TESTING)
   # C++ and Python message generation, checked by a round trip through the serializers.
