@@ -259,8 +259,27 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
     def effort_grad(x):
         return ((n * np.pi) ** 2)[:, None].repeat(2, axis=1).ravel() * x
 
+    from .reconstruction import _nodes
+
+    sq, wq = _nodes(16)
+    S_ = np.sin(np.outer(n, np.pi * sq))
+    C_ = np.cos(np.outer(n, np.pi * sq)) * (n * np.pi)[:, None]
+
+    def phase_jac(x):
+        """d phase / d c_nj = int (db/dpsi_j . psi') sin(n pi s) + b_j n pi cos(n pi s) ds."""
+        c = x.reshape(N, 2)
+        p = base[:, None] + c.T @ S_
+        dp = c.T @ C_
+        b1, b2 = system.b(p[0], p[1])
+        (d11, d12), (d21, d22) = system.db(p[0], p[1])
+        G = (d11 * dp[0] + d21 * dp[1], d12 * dp[0] + d22 * dp[1])
+        bj = (b1, b2)
+        return np.stack([(S_ * (wq * G[j])[None, :]).sum(1) + (C_ * (wq * bj[j])[None, :]).sum(1)
+                         for j in range(2)], axis=1).ravel()
+
     res = optimize.minimize(effort, x0, jac=effort_grad, method="SLSQP",
-                            constraints=[{"type": "eq", "fun": lambda x: line_integral(system, _Sine(x)) - phase}],
+                            constraints=[{"type": "eq", "fun": lambda x: line_integral(system, _Sine(x)) - phase,
+                                          "jac": phase_jac}],
                             options={"ftol": 1e-14, "maxiter": 500})
     return effort(res.x), res.x.reshape(N, 2), res
 
