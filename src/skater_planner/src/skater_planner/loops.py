@@ -229,7 +229,7 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
         # a circle through base: psi = base + r d (1 - cos 2 pi t) + r t_perp sin 2 pi t, projected
         t = np.linspace(0, 1, 513)
         d = np.asarray(direction, float) / np.linalg.norm(direction)
-        perp = np.array([-d[1], d[0]]) * (1 if phase > 0 else -1) * (1 if system.xi(*(base + radius_hint * d)) > 0 else -1)
+        perp = np.array([d[1], -d[0]]) * (1 if phase > 0 else -1) * (1 if system.xi(*(base + radius_hint * d)) > 0 else -1)
         path = radius_hint * (np.outer(d, 1 - np.cos(2 * np.pi * t)) + np.outer(perp, np.sin(2 * np.pi * t)))
         S = np.sin(np.outer(n, np.pi * t))
         x0 = np.linalg.lstsq(S.T, path.T, rcond=None)[0].ravel()
@@ -259,7 +259,43 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
     def effort_grad(x):
         return ((n * np.pi) ** 2)[:, None].repeat(2, axis=1).ravel() * x
 
+    from .reconstruction import _nodes
+
+    sq, wq = _nodes(16)
+    S_ = np.sin(np.outer(n, np.pi * sq))
+    C_ = np.cos(np.outer(n, np.pi * sq)) * (n * np.pi)[:, None]
+
+    def phase_jac(x):
+        """d phase / d c_nj = int (db/dpsi_j . psi') sin(n pi s) + b_j n pi cos(n pi s) ds."""
+        c = x.reshape(N, 2)
+        p = base[:, None] + c.T @ S_
+        dp = c.T @ C_
+        b1, b2 = system.b(p[0], p[1])
+        (d11, d12), (d21, d22) = system.db(p[0], p[1])
+        G = (d11 * dp[0] + d21 * dp[1], d12 * dp[0] + d22 * dp[1])
+        bj = (b1, b2)
+        return np.stack([(S_ * (wq * G[j])[None, :]).sum(1) + (C_ * (wq * bj[j])[None, :]).sum(1)
+                         for j in range(2)], axis=1).ravel()
+
     res = optimize.minimize(effort, x0, jac=effort_grad, method="SLSQP",
-                            constraints=[{"type": "eq", "fun": lambda x: line_integral(system, _Sine(x)) - phase}],
+                            constraints=[{"type": "eq", "fun": lambda x: line_integral(system, _Sine(x)) - phase,
+                                          "jac": phase_jac}],
                             options={"ftol": 1e-14, "maxiter": 500})
     return effort(res.x), res.x.reshape(N, 2), res
+
+
+def prop4_from_fourier(system: System, base, phase: float, direction, radius_hint: float, harmonics: int = 16):
+    """Prop. 4 extremal through `base`, shooting from the initial guess of the sine-series
+    optimiser (u(0) = psi'(0), lambda from u' = lambda xi J u averaged along the guess).
+    Returns prop4_loop's (OdeLoop, effort, lambda)."""
+    base = np.asarray(base, dtype=float)
+    _, cf, _ = fourier_min_effort(system, base, phase, harmonics=harmonics, direction=direction,
+                                  radius_hint=radius_hint)
+    n = np.arange(1, cf.shape[0] + 1) * np.pi
+    t = np.linspace(0.02, 0.98, 200)
+    U = (cf * n[:, None]).T @ np.cos(np.outer(n, t))
+    Ud = -(cf * (n ** 2)[:, None]).T @ np.sin(np.outer(n, t))
+    P = base[:, None] + cf.T @ np.sin(np.outer(n, t))
+    lam = float(np.median((Ud[1] * U[0] - Ud[0] * U[1]) / (system.xi(P[0], P[1]) * np.sum(U * U, axis=0))))
+    u0 = (cf * n[:, None]).sum(axis=0)
+    return prop4_loop(system, base, phase, guess=(u0[0], u0[1], lam))

@@ -19,14 +19,14 @@ loop and transfer stays in the joint-limit box shrunk by the margin (hard invari
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy import optimize
 
 from .curves import Curve, FourierLoop, Line
-from .loops import Box, best_circle, max_phase_loop, prop4_loop
+from .loops import Box, best_circle, max_phase_loop, prop4_from_fourier
 from .reconstruction import line_integral
 from .script import Script, Segment, time_segment
 from .systems import System, wrap_angle
@@ -252,7 +252,17 @@ class Planner:
         if abs(per) > usable:
             raise PlanError(f"phase per loop {per:.6g} rad exceeds the largest loop's {fam.max_phase:.6g} rad "
                             f"inside the limits with margin {self.config.margin}")
-        loop, amp, repeat_as_segments = fam.loop(per, at)
+        tries = 6 if count is None else 1
+        for attempt in range(tries):
+            try:
+                loop, amp, repeat_as_segments = fam.loop(per, at)
+                break
+            except PlanError:
+                # a Prop. 4 extremal of this phase does not fit the box: more, smaller loops
+                if attempt == tries - 1 or n + 1 > self.config.max_loops:
+                    raise
+                n += 1
+                per = delta / n
         q = loop.start
         segs: List[Segment] = []
         tr = self._seg(Line(at, q), "transfer")
@@ -291,8 +301,9 @@ class Planner:
         if not math.isfinite(target_psi3):
             raise PlanError(f"target psi3 = {target_psi3} is not finite")
         target = psi30 + target_psi3 if relative else float(target_psi3)
-        p1 = self._check_shape(p0 if target_shape is None else target_shape, "target shape", self.box) \
-            if target_shape is not None else self._check_shape(np.clip(p0, self.box.lower, self.box.upper), "target shape", self.box)
+        if target_shape is None:  # keep the start shape (pulled inside the margin if it is in the band)
+            target_shape = np.clip(p0, self.box.lower, self.box.upper)
+        p1 = self._check_shape(target_shape, "target shape", self.box)
         script = Script(p0, psi30)
         seg = self._seg(Line(p0, p1), "move")
         d1 = 0.0
@@ -300,11 +311,13 @@ class Planner:
             script.segments.append(seg)
             d1 = seg.phase
         delta = wrap_angle(target - psi30 - d1)
+        # the free joint is continuous: report the target as the equivalent angle actually reached
+        reached = psi30 + d1 + delta
+        target += 2 * math.pi * round((reached - target) / (2 * math.pi))
         plan_kw = dict(target_psi3=target)
         if abs(delta) > 1e-14:
             n, amp, per = self._loops(script, p1, delta, method)
             plan_kw.update(loop_count=n, loop_amplitude=amp, phase_per_loop=per)
-        # land exactly on target modulo 2 pi: absorb the last rounding in the bookkeeping
         return self._plan(script, method, **plan_kw)
 
     def plan_loops(self, start: Sequence[float], count: int, phase_per_loop: float,
@@ -332,7 +345,9 @@ class Planner:
 
 class _MinEffortFamily:
     """Option (b): Prop. 4 minimum-effort loops (1 s each) through a base point near the corner
-    of the box where |xi| is largest, moved inwards until the extremal fits inside the box."""
+    of the box where |xi| is largest, moved inwards until the extremal fits inside the box.
+    Shooting starts from the sine-series optimiser's loop (the circle guess of prop4_loop can
+    converge to a costlier extremal); the result satisfies Prop. 4 to the ODE tolerance."""
 
     kind = "prop4"
 
@@ -363,7 +378,7 @@ class _MinEffortFamily:
             if not box.contains(base):
                 break
             try:
-                lp, effort, lam = prop4_loop(sysm, base, phase, direction=-self.inward)
+                lp, effort, lam = prop4_from_fourier(sysm, base, phase, -self.inward, r)
             except RuntimeError as e:
                 last = e
                 dist *= 1.3
