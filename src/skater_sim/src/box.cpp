@@ -150,7 +150,7 @@ sc::SensorFrame Box::sample(uint8_t seq_echo, bool anomaly)
     s.pot[i] = pots_[i].sample(q(i + 1), noise_rng_);
   s.encoder = static_cast<uint16_t>(static_cast<uint64_t>(encoder_.count(q(0))) & 0xFFFFU);
   s.motors_enabled = physics_.motorsEnabled();
-  s.fault_latched = flags_ != 0;
+  s.fault_latched = (flags_ & kDisablingFaults) != 0;
   s.estop_active = (flags_ & (sc::fault::kEstopCommand | sc::fault::kEstopButton)) != 0;
   s.seq_anomaly = anomaly;
   return s;
@@ -216,8 +216,10 @@ void Box::handleFrame(const sc::Frame& in, Outbox& out)
   const sc::Result r = sc::decode(in, cmd);
   if (!r.ok())
   {
+    // protocol rule 1: not applied, not answered, counted, informational flag (cleared by the
+    // next valid command), no watchdog feed
     ++bad_frames_;
-    latch(sc::fault::kBadFrame, sc::FaultCode::kBadFrame, out);
+    flags_ |= sc::fault::kBadFrame;
     if (cfg_.lockstep)
       cycle(out);
     return;
@@ -225,18 +227,16 @@ void Box::handleFrame(const sc::Frame& in, Outbox& out)
   const sc::Result s = seq_.check(cmd.seq);
   if (s.code == sc::ErrorCode::kRepeated || s.code == sc::ErrorCode::kOutOfOrder)
   {
-    // a duplicate or stale command: ignored (no answer, no time, no watchdog feed)
+    // rule 5: a duplicate or stale command is ignored (no answer, no time, no watchdog feed)
+    ++bad_frames_;
     flags_ |= sc::fault::kSequence;
     return;
   }
-  const bool anomaly = s.code == sc::ErrorCode::kCounterJump;
-  if (anomaly)
-  {
-    flags_ |= sc::fault::kSequence;
-    if (cfg_.lockstep)
-      for (int k = 0; k < seq_.lastGap(); ++k)
-        cycle(out);  // the driver's lost frames were cycles too
-  }
+  const bool anomaly = s.code == sc::ErrorCode::kCounterJump;  // rule 4: applied, SeqAnomaly
+  if (anomaly && cfg_.lockstep)
+    for (int k = 0; k < seq_.lastGap(); ++k)
+      cycle(out);  // the driver's lost frames were cycles too
+  flags_ &= static_cast<uint16_t>(~(sc::fault::kBadFrame | sc::fault::kSequence));
   seen_command_ = true;
   cycles_since_valid_ = 0;
   ++commands_;
@@ -258,7 +258,7 @@ void Box::handleFrame(const sc::Frame& in, Outbox& out)
       latch(i == 0 ? sc::fault::kPotRange1 : sc::fault::kPotRange2, sc::FaultCode::kPotRange, out);
   sc::SensorFrame answer = sf;
   answer.motors_enabled = physics_.motorsEnabled();
-  answer.fault_latched = flags_ != 0;
+  answer.fault_latched = (flags_ & kDisablingFaults) != 0;
   sc::Frame f;
   if (sc::encode(answer, f).ok())
     sendAnswer(f, out);
@@ -272,8 +272,12 @@ void Box::cycle(Outbox& out)
   ++cycles_;
   ++cycles_since_valid_;
   // watchdog: armed by the first valid command; trips when the silence exceeds its time
-  if (seen_command_ && cycles_since_valid_ * sc::kCommandPeriodUs > uint64_t(cfg_.watchdog_100us) * 100U)
+  if (seen_command_ && cycles_since_valid_ * sc::kCommandPeriodUs > uint64_t(cfg_.watchdog_100us) * 100U &&
+      !(flags_ & sc::fault::kWatchdog))
+  {
     latch(sc::fault::kWatchdog, sc::FaultCode::kWatchdog, out);
+    seq_.reset();  // rule 2: the first command after a watchdog fault resynchronises
+  }
   if (emergency_pending_ && (!emergency_sent_ever_ || cycles_ - last_emergency_cycle_ >= kEmergencyInhibitCycles))
   {
     sc::Emergency e;

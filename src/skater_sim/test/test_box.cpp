@@ -358,6 +358,7 @@ TEST(BoxFaults, EncoderGlitch)
   const auto s = sensors(out);
   EXPECT_EQ(uint16_t(s[0].encoder - before), 7);
   EXPECT_TRUE(box.faultFlags() & sc::fault::kEncoder);
+  EXPECT_EQ(box.state(), sc::BoxState::kFault);  // an encoder fault latches (protocol.md)
   const auto em = decoded<sc::Emergency>(out, sc::MessageKind::kEmergency);
   ASSERT_EQ(em.size(), 1u);
   EXPECT_EQ(em[0].code, sc::FaultCode::kEncoder);
@@ -415,7 +416,8 @@ TEST(BoxFaults, RepeatedAndMalformedCommands)
     for (const auto& h : decoded<sc::Heartbeat>(d.step(), sc::MessageKind::kHeartbeat))
       hb.push_back(h);
   ASSERT_FALSE(hb.empty());
-  EXPECT_EQ(hb[0].bad_frames, 1);
+  EXPECT_EQ(hb[0].bad_frames, 2);  // the duplicate and the short frame (protocol rules 1, 5)
+  EXPECT_FALSE(box.faultFlags() & sc::fault::kBadFrame) << "informational: cleared by a valid command";
 }
 
 TEST(BoxFaults, EstopCommandAndButton)

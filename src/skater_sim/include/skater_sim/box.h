@@ -5,8 +5,9 @@
 //
 // Box is the deterministic core: no threads, no I/O, no clock; frames in, frames out, one
 // cycle() per 400 us. BoxRunner (box_runner.h) puts it on a skater_can::Bus in real time or in
-// lockstep. Fault classes (doc/sim.md): watchdog, e-stops and pot range disable the amplifiers
-// (BoxState::kFault); encoder, sequence and bad-frame flags latch and are reported only.
+// lockstep. Rules: skater_can/doc/protocol.md "Box rules": latched faults (watchdog, e-stops,
+// overcurrent, pot range, encoder, bus error) switch the amplifiers off (BoxState::kFault) until
+// cleared; the sequence and bad-frame flags are informational, cleared by the next valid command.
 #pragma once
 
 #include "skater_sim/physics.h"
@@ -187,6 +188,7 @@ private:
 constexpr uint16_t kDisablingFaults = skater_can::fault::kWatchdog | skater_can::fault::kEstopCommand |
                                       skater_can::fault::kEstopButton | skater_can::fault::kOvercurrent1 |
                                       skater_can::fault::kOvercurrent2 | skater_can::fault::kPotRange1 |
-                                      skater_can::fault::kPotRange2;
+                                      skater_can::fault::kPotRange2 | skater_can::fault::kEncoder |
+                                      skater_can::fault::kBusError;
 
 }  // namespace skater_sim
