@@ -60,7 +60,10 @@ TEST(SimNode, AnswersCommandsAndPublishesGroundTruth)
                                                          last = *m;
                                                          ++n;
                                                        });
-  // the node may still be starting: retry the first exchange
+  // the node may still be starting: wait for its publisher, then retry the first exchange
+  for (int i = 0; i < 200 && ros::ok() && sub.getNumPublishers() == 0; ++i)
+    ros::WallDuration(0.05).sleep();
+  ASSERT_GT(sub.getNumPublishers(), 0u) << "sim node not up";
   sc::SensorFrame s;
   bool first = false;
   for (int i = 0; i < 100 && !first && ros::ok(); ++i)
@@ -76,6 +79,7 @@ TEST(SimNode, AnswersCommandsAndPublishesGroundTruth)
   while (ros::ok() && ros::WallTime::now() < until && (n == 0 || last.cycle < 2500))
   {
     ros::spinOnce();
+    exchange(s, true, 300, 0.05);  // lockstep: time (and ground truth) advances only with commands
     ros::WallDuration(0.01).sleep();
   }
   ASSERT_GT(n, 0) << "no ground truth published";
