@@ -290,13 +290,21 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
         fail(k, "unknown parameter of the sim node");
     }
   }
+  // the cores name their keys relative to their own config: prefix them with the node's
+  const auto rekey = [](const std::invalid_argument& e, const std::string& prefix) {
+    std::string m = e.what();
+    const std::string tag = "parameter '";
+    if (m.rfind(tag, 0) == 0)
+      m.insert(tag.size(), prefix);
+    return std::invalid_argument(m);
+  };
   try
   {
     c.physics.validate();
   }
   catch (const std::invalid_argument& e)
   {
-    throw std::invalid_argument(std::string("~physics: ") + e.what());
+    throw rekey(e, "~physics/");
   }
   try
   {
@@ -304,7 +312,7 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
   }
   catch (const std::invalid_argument& e)
   {
-    throw std::invalid_argument(std::string("~") + e.what());
+    throw rekey(e, "~");
   }
   try
   {
