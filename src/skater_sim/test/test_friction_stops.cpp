@@ -224,6 +224,51 @@ TEST(Motor, RotorInertiaMovesFromBodyToArm)
   EXPECT_NEAR(db.massMatrix(Vec3(0, 2, 4))(0, 0), da.massMatrix(Vec3(0, 2, 4))(0, 0), 1e-15);
 }
 
+// Tether: with the arms held, psi3 is a torsional pendulum, omega = sqrt(k_t / Mq_00).
+TEST(TetherAndTilt, TetherIsATorsionalSpringOnTheWinding)
+{
+  PhysicsConfig cfg = skater_sim::memoIdealConfig(rig());
+  cfg.free_joint.tether_stiffness = 1e-3;
+  cfg.free_joint.tether_neutral = 12.0;  // two turns wound
+  Physics sim(rig(), cfg);
+  sim.reset(Vec3(12.1, 2.0, 4.0));
+  sim.setArmTrajectory([](double, double& a, double& b) { hold(a, b); });
+  const double I = sim.dynamics().massMatrix(sim.state().q)(0, 0);
+  const double w = std::sqrt(cfg.free_joint.tether_stiffness / I);
+  const int n = int(std::round(M_PI / w / cfg.cycle));  // half a period
+  for (int c = 0; c < n; ++c)
+    sim.stepCycle();
+  const double t = n * cfg.cycle;
+  EXPECT_NEAR(sim.state().q(0), 12.0 + 0.1 * std::cos(w * t), 1e-6);
+}
+
+// Tilt: gravity along the tilted plane pulls the system's centre of mass downhill; with some
+// damping the rig settles with its centre of mass pointing along the tilt direction.
+TEST(TetherAndTilt, TiltSettlesTheCentreOfMassDownhill)
+{
+  PhysicsConfig cfg = skater_sim::memoIdealConfig(rig());
+  cfg.free_joint.tilt_angle = 0.02;
+  cfg.free_joint.tilt_direction = 0.7;
+  cfg.free_joint.damping = 0.05;  // about critical for this pendulum
+  Physics sim(rig(), cfg);
+  sim.reset(Vec3(-2.0, 2.0, 4.0));
+  sim.setArmTrajectory([](double, double& a, double& b) { hold(a, b); });
+  for (int c = 0; c < 50000; ++c)  // 20 s
+    sim.stepCycle();
+  const Vec3 s = sim.dynamics().comWeights();
+  const Vec3& q = sim.state().q;
+  const double th[3] = { q(0) + q(1), q(0), q(0) + q(2) };
+  double x = 0, y = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    x += s(i) * std::cos(th[i]);
+    y += s(i) * std::sin(th[i]);
+  }
+  ASSERT_GT(std::hypot(x, y), 1e-3) << "this shape has its centre of mass off the pivot";
+  EXPECT_NEAR(std::remainder(std::atan2(y, x) - 0.7, 2 * M_PI), 0.0, 1e-3);
+  EXPECT_NEAR(sim.velocity()(0), 0.0, 1e-4);
+}
+
 int main(int argc, char** argv)
 {
   ::testing::InitGoogleTest(&argc, argv);
