@@ -16,9 +16,10 @@
 //
 // Integrator: the discrete Lagrangian midpoint rule L_d(q0,q1) = h L((q0+q1)/2, (q1-q0)/h) with
 // discrete Lagrange-d'Alembert forcing (h/2 F on each side), in position-momentum form:
-//   p0 + D1 L_d(q0,q1) + h/2 F = 0  (solved for q1 by Newton),  p1 = D2 L_d(q0,q1) + h/2 F.
-// Without psi3 forces p1_0 = p0_0 to round-off (Noether for the discrete flow); the scheme is
-// symplectic (energy error bounded, O(h^2); order 4 by the Yoshida triple-jump composition).
+//   p0 + D1 L_d(q0,q1) + h/2 F = 0  (solved for q1 by Newton),  p1 = D2 L_d(q0,q1) + h/2 F,
+// the latter evaluated as p0 + (D1 + D2) L_d + h F (the solver residual dropped), so without
+// psi3 forces p1_0 = p0_0 bit for bit (Noether for the discrete flow); the scheme is symplectic
+// (energy error bounded, O(h^2); order 4 by the Yoshida triple-jump composition).
 // Stick-slip: a stuck free joint is the constraint q1_0 = q0_0 with reaction impulse lambda; it
 // holds while |lambda| <= h tau_static, else it slips with kinetic friction -tau_c sign(v).
 #pragma once
@@ -155,10 +156,6 @@ public:
   {
     return cfg_;
   }
-  PhysicsConfig& mutableConfig()
-  {
-    return cfg_;
-  }
   const skater_description::Rig& rig() const
   {
     return rig_;
@@ -221,10 +218,6 @@ public:
   void step(double h);
 
   const State& state() const
-  {
-    return state_;
-  }
-  State& mutableState()
   {
     return state_;
   }
