@@ -350,3 +350,29 @@ TEST(Controller, CalibrationRecoversPotGainAndOffset)
   EXPECT_TRUE(L.ctl->calibrated());
   EXPECT_EQ(L.ctl->mode(), Mode::kHold);
 }
+
+TEST(Controller, MovesAwayFromAStopTheArmRestsAt)
+{
+  ClosedLoop L;
+  L.build();
+  L.box->q(0) = L.model.limits[0].lower;  // resting on the lower stop (inside limit + margin)
+  L.run(0.05);
+  Request r;
+  r.type = Request::kMove;
+  r.target = { { 2.0, L.rec.q[1] } };
+  r.duration = 1.0;
+  ASSERT_EQ(L.reply(L.request(r)), Event::kAccepted);
+  L.run(1.5);
+  EXPECT_EQ(L.ctl->faults(), 0u) << faultNames(L.ctl->faults());
+  EXPECT_NEAR(L.box->q(0), 2.0, 3e-3);
+  // a hold at the stop itself is also allowed (the reference stays where the arm is) ...
+  ClosedLoop H;
+  H.build();
+  H.box->q(1) = H.model.limits[1].upper;
+  H.run(0.05);
+  Request h;
+  h.type = Request::kHold;
+  ASSERT_EQ(H.reply(H.request(h)), Event::kAccepted);
+  H.run(0.5);
+  EXPECT_EQ(H.ctl->faults(), 0u) << faultNames(H.ctl->faults());
+}
