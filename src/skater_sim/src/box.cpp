@@ -60,10 +60,24 @@ void BoxConfig::validate() const
         "(sensors/pot_range_min, 4095]");
 }
 
-Box::Box(const skater_description::Rig& rig, const PhysicsConfig& physics, const BoxConfig& cfg)
-  : physics_(rig, physics), cfg_(cfg), pots_{ { Pot(cfg.pots[0]), Pot(cfg.pots[1]) } }, encoder_(cfg.encoder)
+namespace
 {
-  cfg_.validate();
+skater_can::BoxConfig protocolConfig(const BoxConfig& c)
+{
+  skater_can::BoxConfig p;
+  p.watchdog_100us = c.watchdog_100us;
+  return p;
+}
+}  // namespace
+
+Box::Box(const skater_description::Rig& rig, const PhysicsConfig& physics, const BoxConfig& cfg)
+  : physics_(rig, physics)
+  , cfg_(cfg)
+  , pots_{ { Pot(cfg.pots[0]), Pot(cfg.pots[1]) } }
+  , encoder_(cfg.encoder)
+  , proto_cfg_(protocolConfig((cfg.validate(), cfg)))
+  , proto_(proto_cfg_)
+{
   noise_rng_.seed(cfg.seed);
   fault_rng_.seed(cfg.seed ^ 0x9E3779B97F4A7C15ULL);
   physics_.setMotorsEnabled(false);
@@ -72,11 +86,7 @@ Box::Box(const skater_description::Rig& rig, const PhysicsConfig& physics, const
 
 sc::BoxState Box::state() const
 {
-  if (flags_ & kDisablingFaults)
-    return sc::BoxState::kFault;
-  if (!seen_command_)
-    return sc::BoxState::kInit;
-  return physics_.motorsEnabled() ? sc::BoxState::kEnabled : sc::BoxState::kDisabled;
+  return proto_.state();
 }
 
 void Box::setFaults(const FaultSettings& f)
@@ -89,71 +99,64 @@ void Box::setFaults(const FaultSettings& f)
 
 void Box::encoderGlitch(int64_t n)
 {
-  encoder_.glitch(n);  // the flag travels in the next sensor/heartbeat/emergency frame
-  flags_ |= sc::fault::kEncoder;
-  emergency_pending_ = true;
-  pending_code_ = sc::FaultCode::kEncoder;
+  encoder_.glitch(n);
+  hw_pulse_ |= sc::fault::kEncoder;  // the decoder saw an illegal quadrature transition
 }
 
 void Box::pressEstopButton()
 {
-  flags_ |= sc::fault::kEstopButton;
-  emergency_pending_ = true;
-  pending_code_ = sc::FaultCode::kEstopButton;
-  applyMotors();
+  poll(sc::fault::kEstopButton, pending_);  // the button cuts the amplifiers at once
 }
 
 void Box::resetBox()
 {
-  seq_.reset();
-  seen_command_ = false;
-  enable_cmd_ = false;
-  setpoint_ = { { 0, 0 } };
-  flags_ = 0;
-  cycles_since_valid_ = 0;
-  emergency_pending_ = false;
-  heartbeat_counter_ = 0;
-  emergency_counter_ = 0;
-  bad_frames_ = 0;
+  proto_ = sc::BoxProtocol(proto_cfg_);
+  have_last_seq_ = false;
+  hw_pulse_ = 0;
   delayed_count_ = 0;
+  pending_.clear();
   encoder_.zeroAt(physics_.state().q(0));
   applyMotors();
 }
 
 void Box::applyMotors()
 {
-  const bool on = seen_command_ && enable_cmd_ && !(flags_ & kDisablingFaults);
+  const bool on = proto_.amplifiersOn();
   physics_.setMotorsEnabled(on);
-  physics_.setDacCounts(0, on ? setpoint_[0] : 0);
-  physics_.setDacCounts(1, on ? setpoint_[1] : 0);
+  physics_.setDacCounts(0, on ? proto_.setpoint()[0] : 0);
+  physics_.setDacCounts(1, on ? proto_.setpoint()[1] : 0);
 }
 
-void Box::latch(uint16_t bits, sc::FaultCode code, Outbox& out)
+uint16_t Box::hardwareFaults(const std::array<uint16_t, 2>& pots) const
 {
-  const uint16_t fresh = bits & ~flags_;
-  flags_ |= bits;
-  if (fresh)
-  {
-    emergency_pending_ = true;
-    pending_code_ = code;
-  }
-  applyMotors();
-  (void)out;
+  uint16_t hw = hw_pulse_;
+  // wiring check: an open wiper reads below the wired range
+  if (pots[0] < cfg_.pot_range_min || pots[0] > cfg_.pot_range_max)
+    hw |= sc::fault::kPotRange1;
+  if (pots[1] < cfg_.pot_range_min || pots[1] > cfg_.pot_range_max)
+    hw |= sc::fault::kPotRange2;
+  return hw;
 }
 
-sc::SensorFrame Box::sample(uint8_t seq_echo, bool anomaly)
+sc::BoxSample Box::sample()
 {
-  sc::SensorFrame s;
-  s.seq_echo = seq_echo;
+  sc::BoxSample s;
   const Vec3& q = physics_.state().q;
   for (int i = 0; i < 2; ++i)
     s.pot[i] = pots_[i].sample(q(i + 1), noise_rng_);
   s.encoder = static_cast<uint16_t>(static_cast<uint64_t>(encoder_.count(q(0))) & 0xFFFFU);
-  s.motors_enabled = physics_.motorsEnabled();
-  s.fault_latched = (flags_ & kDisablingFaults) != 0;
-  s.estop_active = (flags_ & (sc::fault::kEstopCommand | sc::fault::kEstopButton)) != 0;
-  s.seq_anomaly = anomaly;
+  s.hw_faults = hardwareFaults(s.pot);
   return s;
+}
+
+void Box::poll(uint16_t hw, Outbox& out)
+{
+  std::array<sc::Frame, 2> frames;
+  const size_t n = proto_.poll(now(), hw, frames);
+  for (size_t i = 0; i < n; ++i)
+    out.push(frames[i]);
+  hw_pulse_ = 0;
+  applyMotors();
 }
 
 void Box::sendAnswer(const sc::Frame& f, Outbox& out)
@@ -204,6 +207,9 @@ void Box::flushDelayed(Outbox& out)
 
 void Box::handleFrame(const sc::Frame& in, Outbox& out)
 {
+  for (int i = 0; i < pending_.count; ++i)
+    out.push(pending_.frames[i]);
+  pending_.clear();
   if (sc::kindOf(in) != sc::MessageKind::kCommand)
     return;  // not for the box (its filter passes only commands; error frames are the bus's)
   if (faults_.drop_rx > 0 && uni_(fault_rng_) < faults_.drop_rx)
@@ -213,96 +219,45 @@ void Box::handleFrame(const sc::Frame& in, Outbox& out)
     return;
   }
   sc::CommandFrame cmd;
-  const sc::Result r = sc::decode(in, cmd);
-  if (!r.ok())
+  const bool decodable = sc::decode(in, cmd).ok();
+  if (decodable && cfg_.lockstep && have_last_seq_)
   {
-    // protocol rule 1: not applied, not answered, counted, informational flag (cleared by the
-    // next valid command), no watchdog feed
-    ++bad_frames_;
-    flags_ |= sc::fault::kBadFrame;
-    if (cfg_.lockstep)
+    // the driver's clock is its seq: a jump of d means d - 1 commands (cycles) were lost
+    const int d = sc::seqDiff(last_seq_, cmd.seq);
+    for (int k = 1; k < d; ++k)
       cycle(out);
-    return;
   }
-  const sc::Result s = seq_.check(cmd.seq);
-  if (s.code == sc::ErrorCode::kRepeated || s.code == sc::ErrorCode::kOutOfOrder)
+  // sample at the command's arrival; the new set-points then act for the coming cycle
+  const sc::BoxSample s = sample();
+  sc::Frame answer;
+  const bool valid = proto_.onFrame(in, now(), s, answer);
+  if (valid)
   {
-    // rule 5: a duplicate or stale command is ignored (no answer, no time, no watchdog feed)
-    ++bad_frames_;
-    flags_ |= sc::fault::kSequence;
-    return;
+    hw_pulse_ = 0;  // latched by onFrame
+    have_last_seq_ = true;
+    last_seq_ = cmd.seq;
+    ++commands_;
+    applyMotors();
+    sendAnswer(answer, out);
   }
-  const bool anomaly = s.code == sc::ErrorCode::kCounterJump;  // rule 4: applied, SeqAnomaly
-  if (anomaly && cfg_.lockstep)
-    for (int k = 0; k < seq_.lastGap(); ++k)
-      cycle(out);  // the driver's lost frames were cycles too
-  flags_ &= static_cast<uint16_t>(~(sc::fault::kBadFrame | sc::fault::kSequence));
-  seen_command_ = true;
-  cycles_since_valid_ = 0;
-  ++commands_;
-  if (cmd.estop)
-    latch(sc::fault::kEstopCommand, sc::FaultCode::kEstopCommand, out);
-  if (cmd.clear_fault && !cmd.enable && flags_ != 0)
-  {
-    flags_ = 0;
-    emergency_pending_ = true;
-    pending_code_ = sc::FaultCode::kCleared;
-  }
-  enable_cmd_ = cmd.enable;
-  setpoint_ = cmd.setpoint;
-  applyMotors();
-  // sample at the command's arrival, then the set-points act for the coming cycle
-  const sc::SensorFrame sf = sample(cmd.seq, anomaly);
-  for (int i = 0; i < 2; ++i)  // wiring check: an open wiper reads below the wired range
-    if (sf.pot[i] < cfg_.pot_range_min || sf.pot[i] > cfg_.pot_range_max)
-      latch(i == 0 ? sc::fault::kPotRange1 : sc::fault::kPotRange2, sc::FaultCode::kPotRange, out);
-  sc::SensorFrame answer = sf;
-  answer.motors_enabled = physics_.motorsEnabled();
-  answer.fault_latched = (flags_ & kDisablingFaults) != 0;
-  sc::Frame f;
-  if (sc::encode(answer, f).ok())
-    sendAnswer(f, out);
-  if (cfg_.lockstep)
+  // lockstep: a valid or malformed command is a cycle of the driver; a repeated or stale one
+  // (decodable but rejected) is not
+  if (cfg_.lockstep && (valid || !decodable))
     cycle(out);
 }
 
 void Box::cycle(Outbox& out)
 {
+  for (int i = 0; i < pending_.count; ++i)
+    out.push(pending_.frames[i]);
+  pending_.clear();
   physics_.stepCycle();
   ++cycles_;
-  ++cycles_since_valid_;
-  // watchdog: armed by the first valid command; trips when the silence exceeds its time
-  if (seen_command_ && cycles_since_valid_ * sc::kCommandPeriodUs > uint64_t(cfg_.watchdog_100us) * 100U &&
-      !(flags_ & sc::fault::kWatchdog))
-  {
-    latch(sc::fault::kWatchdog, sc::FaultCode::kWatchdog, out);
-    seq_.reset();  // rule 2: the first command after a watchdog fault resynchronises
-  }
-  if (emergency_pending_ && (!emergency_sent_ever_ || cycles_ - last_emergency_cycle_ >= kEmergencyInhibitCycles))
-  {
-    sc::Emergency e;
-    e.code = pending_code_;
-    e.fault_flags = flags_ & sc::fault::kDefinedMask;
-    e.counter = emergency_counter_++;
-    sc::Frame f;
-    if (sc::encode(e, f).ok())
-      out.push(f);
-    emergency_pending_ = false;
-    emergency_sent_ever_ = true;
-    last_emergency_cycle_ = cycles_;
-  }
-  if (cycles_ % kHeartbeatCycles == 0)
-  {
-    sc::Heartbeat h;
-    h.counter = heartbeat_counter_++;
-    h.fault_flags = flags_ & sc::fault::kDefinedMask;
-    h.watchdog_100us = cfg_.watchdog_100us;
-    h.state = state();
-    h.bad_frames = bad_frames_;
-    sc::Frame f;
-    if (sc::encode(h, f).ok())
-      out.push(f);
-  }
+  // what the hardware asserts now, read without noise (no draw from the sensor stream)
+  std::array<uint16_t, 2> pots{};
+  for (int i = 0; i < 2; ++i)
+    pots[i] = pots_[i].fault() == PotFault::kDisconnected ? 0 : cfg_.pot_range_min;
+  poll(hardwareFaults(pots), out);  // watchdog, latching, Emergency, Heartbeat
   flushDelayed(out);
 }
 
@@ -318,7 +273,7 @@ GroundTruth Box::groundTruth() const
   g.motors_enabled = physics_.motorsEnabled();
   g.motor_torque = { { physics_.motorTorque(0), physics_.motorTorque(1) } };
   g.stuck = physics_.state().stuck;
-  g.fault_flags = flags_;
+  g.fault_flags = proto_.faultFlags();
   g.state = state();
   g.commands = commands_;
   g.answers = answers_;

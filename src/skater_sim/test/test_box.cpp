@@ -66,6 +66,16 @@ std::vector<T> decoded(const Outbox& out, sc::MessageKind kind)
   return v;
 }
 
+/// Raw frames on the Sensor ID (decodable or not).
+std::vector<sc::Frame> sensorFrames(const Outbox& out)
+{
+  std::vector<sc::Frame> v;
+  for (int i = 0; i < out.count; ++i)
+    if (out.frames[i].canId() == sc::kSensorId)
+      v.push_back(out.frames[i]);
+  return v;
+}
+
 std::vector<sc::SensorFrame> sensors(const Outbox& out)
 {
   return decoded<sc::SensorFrame>(out, sc::MessageKind::kSensor);
@@ -167,7 +177,7 @@ TEST(Box, WatchdogTripsLatchesAndClearsOnlyWhenDisabled)
   EXPECT_EQ(em[0].code, sc::FaultCode::kWatchdog);
   auto s = sensors(out);
   ASSERT_EQ(s.size(), 1u);
-  EXPECT_TRUE(s[0].seq_anomaly);
+  EXPECT_FALSE(s[0].seq_anomaly) << "protocol rule 2: the first command after a watchdog fault resynchronises";
   // still latched while enable is asked for, even with clear_fault
   for (int k = 0; k < 5; ++k)
     d.step(true, 300, 300, true);
@@ -271,29 +281,29 @@ TEST(BoxFaults, DropDuplicateAndCorruptAnswers)
   FaultSettings f;
   f.drop_tx = 1.0;
   faulty.setFaults(f);
-  EXPECT_EQ(df.step().count, 0);
+  EXPECT_EQ(sensorFrames(df.step()).size(), 0u);
   dc.step();
   f = FaultSettings();
   f.duplicate_tx = 1.0;
   faulty.setFaults(f);
-  Outbox& o = df.step();
+  const auto o = sensorFrames(df.step());
   dc.step();
-  ASSERT_EQ(o.count, 2);
-  EXPECT_EQ(o.frames[0], o.frames[1]);
+  ASSERT_EQ(o.size(), 2u);
+  EXPECT_EQ(o[0], o[1]);
   f = FaultSettings();
   f.corrupt_tx = 1.0;
   faulty.setFaults(f);
   int undecodable = 0, altered = 0;
   for (int k = 0; k < 200; ++k)
   {
-    Outbox& bad = df.step();
-    Outbox& good = dc.step();
-    ASSERT_EQ(bad.count, 1);
-    ASSERT_EQ(good.count, 1);
+    const auto bad = sensorFrames(df.step());
+    const auto good = sensorFrames(dc.step());
+    ASSERT_EQ(bad.size(), 1u);
+    ASSERT_EQ(good.size(), 1u);
     sc::SensorFrame s;
-    if (!sc::decode(bad.frames[0], s).ok())
+    if (!sc::decode(bad[0], s).ok())
       ++undecodable;
-    else if (bad.frames[0] != good.frames[0])
+    else if (bad[0] != good[0])
       ++altered;
   }
   EXPECT_GT(undecodable, 50);  // short DLC, reserved bits, ...
@@ -377,8 +387,8 @@ TEST(BoxFaults, BoxResetRestartsCountersAndDisables)
   EXPECT_FALSE(box.motorsOn());
   EXPECT_EQ(box.faultFlags(), 0);
   // the next command resynchronises whatever its seq; the encoder restarted from zero
-  std::vector<sc::Heartbeat> hb;
   Outbox& out = d.step(false);
+  std::vector<sc::Heartbeat> hb = decoded<sc::Heartbeat>(out, sc::MessageKind::kHeartbeat);
   const auto s = sensors(out);
   ASSERT_EQ(s.size(), 1u);
   EXPECT_FALSE(s[0].seq_anomaly);

@@ -1,7 +1,9 @@
 // The interface box (memo 4.1: "routing, the decoding for the optical encoder, the amplifiers,
 // and any filtering for the potentiometers") as the driver sees it on CAN: it answers each
 // command frame with a sensor frame, sends the heartbeat, applies the motor set-points, runs its
-// watchdog and latches faults, and injects faults on request. Protocol and codec: skater_can.
+// watchdog and latches faults, and injects faults on request. The protocol rules themselves
+// (acceptance, watchdog, latching, heartbeat/emergency scheduling) are skater_can::BoxProtocol,
+// shared with the driver's side; this class adds the rig: physics, sensors, box time, faults.
 //
 // Box is the deterministic core: no threads, no I/O, no clock; frames in, frames out, one
 // cycle() per 400 us. BoxRunner (box_runner.h) puts it on a skater_can::Bus in real time or in
@@ -13,6 +15,7 @@
 #include "skater_sim/physics.h"
 #include "skater_sim/sensors.h"
 
+#include <skater_can/box_protocol.h>
 #include <skater_can/codec.h>
 #include <skater_can/frame.h>
 #include <skater_can/protocol.h>
@@ -129,9 +132,10 @@ public:
   {
     return cfg_;
   }
+  /// Latched plus informational fault bits (as in the Heartbeat).
   uint16_t faultFlags() const
   {
-    return flags_;
+    return proto_.faultFlags();
   }
   /// Cycles of box time so far.
   uint64_t cycles() const
@@ -145,11 +149,17 @@ public:
   }
 
 private:
-  void latch(uint16_t bits, skater_can::FaultCode code, Outbox& out);
   void sendAnswer(const skater_can::Frame& f, Outbox& out);
   void flushDelayed(Outbox& out);
   void applyMotors();
-  skater_can::SensorFrame sample(uint8_t seq_echo, bool anomaly);
+  void poll(uint16_t hw, Outbox& out);
+  std::chrono::nanoseconds now() const
+  {
+    return std::chrono::nanoseconds(int64_t(cycles_) * skater_can::kCommandPeriodUs * 1000);
+  }
+  /// Fault bits the hardware asserts now: pots outside the wired range, one-shot pulses.
+  uint16_t hardwareFaults(const std::array<uint16_t, 2>& pots) const;
+  skater_can::BoxSample sample();
 
   Physics physics_;
   BoxConfig cfg_;
@@ -159,20 +169,13 @@ private:
   std::mt19937_64 noise_rng_;
   std::mt19937_64 fault_rng_;
   std::uniform_real_distribution<double> uni_{ 0.0, 1.0 };
-  skater_can::SequenceTracker seq_;
-  bool seen_command_ = false;
-  bool enable_cmd_ = false;
-  std::array<int16_t, 2> setpoint_{ { 0, 0 } };
-  uint16_t flags_ = 0;
+  skater_can::BoxConfig proto_cfg_;
+  skater_can::BoxProtocol proto_;
+  uint16_t hw_pulse_ = 0;  // one-shot hardware faults (button press, encoder glitch)
+  bool have_last_seq_ = false;
+  uint8_t last_seq_ = 0;
+  Outbox pending_;  // frames produced outside handleFrame/cycle (button press)
   uint64_t cycles_ = 0;
-  uint64_t cycles_since_valid_ = 0;
-  uint64_t last_emergency_cycle_ = 0;
-  bool emergency_pending_ = false;
-  skater_can::FaultCode pending_code_ = skater_can::FaultCode::kCleared;
-  bool emergency_sent_ever_ = false;
-  uint8_t heartbeat_counter_ = 0;
-  uint8_t emergency_counter_ = 0;
-  uint16_t bad_frames_ = 0;
   uint64_t commands_ = 0;
   uint64_t answers_ = 0;
   struct Delayed
