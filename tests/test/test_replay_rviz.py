@@ -6,6 +6,7 @@ Robot pixels are found by colour: the arms' material is (0.9, 0.3, 0.2), the wei
 $ROS_HOME/replay_rviz.png for a person to look at.
 """
 import os
+import random
 import subprocess
 import tempfile
 import time
@@ -44,6 +45,26 @@ class ReplayRviz(unittest.TestCase):
             except subprocess.TimeoutExpired:
                 p.kill()
 
+    def start_xvfb(self):
+        """Start Xvfb on a free display; retried, since other X servers may race for one."""
+        rng = random.Random(os.getpid())
+        errors = []
+        for _ in range(8):
+            n = rng.randrange(100, 900)
+            if os.path.exists(f"/tmp/.X{n}-lock") or os.path.exists(f"/tmp/.X11-unix/X{n}"):
+                continue
+            xvfb = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1000x700x24", "-nolisten", "tcp"],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            deadline = time.time() + 15
+            while time.time() < deadline and xvfb.poll() is None:
+                if os.path.exists(f"/tmp/.X11-unix/X{n}"):
+                    self.procs.append(xvfb)
+                    return f":{n}"
+                time.sleep(0.1)
+            xvfb.kill()
+            errors.append(f":{n}: {xvfb.communicate()[1].decode(errors='replace')[-300:]}")
+        self.fail("could not start Xvfb: " + " | ".join(errors))
+
     def screenshot(self, display, out):
         env = dict(os.environ, DISPLAY=display)
         for _ in range(10):  # the server may still be starting up
@@ -58,13 +79,7 @@ class ReplayRviz(unittest.TestCase):
 
     def test_robot_visible(self):
         rospy.init_node("test_replay_rviz")
-        r, w = os.pipe()
-        xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1000x700x24", "-nolisten", "tcp"],
-                                pass_fds=(w,), stderr=subprocess.DEVNULL)
-        self.procs.append(xvfb)
-        os.close(w)
-        display = ":" + os.read(r, 16).decode().strip()
-        os.close(r)
+        display = self.start_xvfb()
         tmp = tempfile.mkdtemp()
         blank = os.path.join(tmp, "blank.png")
         self.screenshot(display, blank)
