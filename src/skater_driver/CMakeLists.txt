@@ -4,7 +4,7 @@ project(skater_driver)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater rosbag roscpp sensor_msgs skater_can
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater rosbag roscpp rosgraph_msgs sensor_msgs skater_can
   skater_description skater_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)

@@ -13,6 +13,7 @@
   <depend>roscpp</depend>
   <depend>rosbag</depend>
   <depend>sensor_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <test_depend>rostest</test_depend>

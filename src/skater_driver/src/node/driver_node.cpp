@@ -9,6 +9,7 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/JointState.h>
 #include <skater_can/candump_log.h>
@@ -190,6 +191,13 @@ public:
     pnh_.param("run_on_receive", run_on_receive_, false);
     pnh_.param<std::string>("interface_name", iface_name_, "");
     if (iface_name_.empty()) iface_name_ = cfg_.bus.rfind("udp://", 0) == 0 ? "udp0" : cfg_.bus;
+    // ~publish_clock (lockstep only): the loop's simulated time becomes ROS time (/clock), and the
+    // driver's messages are stamped with it, so a lockstep run records a bag in simulated time.
+    pnh_.param("publish_clock", publish_clock_, false);
+    if (publish_clock_ && !cfg_.loop.lockstep)
+      throw ConfigError("parameter '" + pnh_.resolveName("publish_clock") + "' = true needs '" +
+                        pnh_.resolveName("clock") + "' = lockstep (real time runs on the wall clock)");
+    clock_epoch_ = ros::Time(ros::WallTime::now().sec, ros::WallTime::now().nsec);
 
     PotCalibration cal;
     cal.arm = cfg_.nominal_pot;
@@ -219,6 +227,7 @@ public:
     loop_.reset(new RtLoop(*controller_, std::move(bus), cfg_.loop));
 
     js_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 50);
+    if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 50);
     cs_pub_ = pnh_.advertise<skater_msgs::ControllerState>("controller_state", 50);
     progress_pub_ = pnh_.advertise<skater_msgs::ScriptProgress>("script_progress", 10, true);
     srv_.push_back(pnh_.advertiseService("move", &DriverNode::move, this));
@@ -243,7 +252,7 @@ public:
 
     loop_->start();
     // the loop sets its warnings before its first cycle
-    for (int i = 0; i < 100 && loop_->cycles() == 0; ++i) ros::Duration(0.01).sleep();
+    for (int i = 0; i < 100 && loop_->cycles() == 0; ++i) ros::WallDuration(0.01).sleep();
     const std::string w = loop_->warnings();
     if (!w.empty()) ROS_WARN("real-time loop: %s", w.c_str());
     ROS_INFO("skater_driver: %s mode at %.0f Hz on %s, SCHED_FIFO %s, mlockall %s", cfg_.loop.lockstep ? "lockstep" : "real-time",
@@ -354,8 +363,14 @@ private:
         recorder_->add(r);
         if (r.cycle % js_every == 0)
         {
+          if (publish_clock_)
+          {
+            rosgraph_msgs::Clock c;
+            c.clock = stampOf(r);
+            clock_pub_.publish(c);
+          }
           sensor_msgs::JointState js;
-          js.header.stamp = ros::Time::now();
+          js.header.stamp = stampOf(r);
           js.name = { "arm1_joint", "arm2_joint", "free_joint" };
           js.position = { r.q[0], r.q[1], r.psi3 };
           js.velocity = { r.qd[0], r.qd[1], r.psi3_dot };
@@ -365,7 +380,7 @@ private:
         if (r.cycle % cs_every == 0)
         {
           skater_msgs::ControllerState m = toMsg(r);
-          m.header.stamp = ros::Time::now();
+          m.header.stamp = stampOf(r);
           cs_pub_.publish(m);
         }
         // script progress: RMS / max tracking error while the script runs
@@ -401,7 +416,7 @@ private:
         progress_.psi3 = r.psi3;
         if (r.cycle % pr_every == 0 && progress_.state != skater_msgs::ScriptProgress::STATE_NONE)
         {
-          progress_.header.stamp = ros::Time::now();
+          progress_.header.stamp = stampOf(r);
           progress_.fraction = progress_.duration > 0 ? std::min(1.0, std::max(0.0, progress_.elapsed / progress_.duration)) : 0.0;
           progress_pub_.publish(progress_);
         }
@@ -411,6 +426,12 @@ private:
   }
 
   bool current(CycleRecord& r) const { return recorder_->latest(r); }
+
+  /// Stamp of a cycle: its loop time on /clock with ~publish_clock, else ROS time now.
+  ros::Time stampOf(const CycleRecord& r) const
+  {
+    return publish_clock_ ? clock_epoch_ + ros::Duration(r.time) : ros::Time::now();
+  }
 
   template <typename Res>
   bool simple(Request::Type t, Res& res, double timeout = 2.0)
@@ -796,7 +817,7 @@ private:
       for (const CycleRecord& r : w.records)
       {
         skater_msgs::ControllerState m = toMsg(r);
-        const ros::Time t = t0 + ros::Duration(r.time - w.records.front().time);
+        const ros::Time t = publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
         m.header.stamp = t;
         m.header.seq = static_cast<uint32_t>(r.cycle);
         bag.write("/skater_driver/samples", t, m);
@@ -912,6 +933,9 @@ private:
   DriverConfig cfg_;
   std::string script_topic_, iface_name_;
   bool run_on_receive_ = false;
+  bool publish_clock_ = false;
+  ros::Time clock_epoch_;
+  ros::Publisher clock_pub_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<RtLoop> loop_;
