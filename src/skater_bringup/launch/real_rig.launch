@@ -1,0 +1,28 @@
+<launch>
+  <!-- The real rig: skater_driver on SocketCAN (can0 by default) in real time + the planner +
+       robot_state_publisher and the view helpers; rviz optional. Bring the interface up first
+       (README "Real hardware"):  sudo ip link set can0 type can bitrate 1000000 restart-ms 100
+                                  sudo ip link set can0 up txqueuelen 1000
+       The box speaks skater_can's protocol (src/skater_can/doc/protocol.md) at 1 Mbit/s. -->
+  <arg name="bus" default="can0"/>
+  <arg name="rviz" default="false"/>
+  <arg name="method" default="sinusoid"/>
+  <arg name="calibration_file" default="$(env HOME)/.ros/skater_calibration.yaml"/>
+  <param name="use_sim_time" value="false"/>
+  <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
+  <node pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true">
+    <rosparam command="load" file="$(find skater_driver)/config/driver.yaml"/>
+    <param name="bus" value="$(arg bus)"/>
+    <param name="clock" value="realtime"/>
+    <param name="calibration_file" value="$(arg calibration_file)"/>
+    <param name="script_topic" value="/planner/script"/>
+    <param name="run_on_receive" value="true"/>
+  </node>
+  <include file="$(find skater_planner)/launch/planner.launch">
+    <arg name="load_description" value="false"/>
+  </include>
+  <param name="planner/method" value="$(arg method)"/>
+  <include file="$(find skater_bringup)/launch/view.launch">
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+</launch>

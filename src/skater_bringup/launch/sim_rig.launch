@@ -1,0 +1,50 @@
+<launch>
+  <!-- The simulated rig: skater_sim (rig physics and the interface box) + skater_driver (the
+       monitor) on the fallback UDP transport + skater_planner + robot_state_publisher and the
+       view helpers; rviz only with rviz:=true (headless by default).
+       clock:=lockstep (default): the box advances one 400 us cycle per command frame, the driver
+       publishes that simulated time on /clock and the whole graph runs on use_sim_time, so an
+       experiment runs as fast as the machine allows and is recorded in simulated time.
+       clock:=realtime: everything on the wall clock (watch it live in rviz).
+       The UDP ports are arguments so several rigs can run on one machine. -->
+  <arg name="mode" default="rig"/>            <!-- rig | memo-ideal (skater_sim doc/sim.md) -->
+  <arg name="clock" default="lockstep"/>      <!-- lockstep | realtime -->
+  <arg name="seed" default="1"/>
+  <arg name="sim_port" default="20110"/>
+  <arg name="driver_port" default="20111"/>
+  <arg name="rviz" default="false"/>
+  <arg name="method" default="sinusoid"/>     <!-- planner method: sinusoid | max_phase | min_effort -->
+  <arg name="calibration_file" default=""/>   <!-- "" = nominal pot map until the calibrate service runs -->
+  <arg name="joint_states_rate" default="250.0"/>
+  <arg name="lockstep" value="$(eval clock == 'lockstep')"/>
+
+  <param name="use_sim_time" value="$(arg lockstep)"/>
+  <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
+
+  <node pkg="skater_sim" type="sim" name="sim" output="screen" required="true">
+    <param name="mode" value="$(arg mode)"/>
+    <param name="clock" value="$(arg clock)"/>
+    <param name="transport" value="udp://127.0.0.1:$(arg sim_port)?local=$(arg driver_port)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+
+  <node pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true">
+    <rosparam command="load" file="$(find skater_driver)/config/driver.yaml"/>
+    <param name="bus" value="udp://127.0.0.1:$(arg driver_port)?local=$(arg sim_port)"/>
+    <param name="clock" value="$(arg clock)"/>
+    <param name="publish_clock" value="$(arg lockstep)"/>
+    <param name="calibration_file" value="$(arg calibration_file)"/>
+    <param name="joint_states_rate" value="$(arg joint_states_rate)"/>
+    <param name="script_topic" value="/planner/script"/>
+    <param name="run_on_receive" value="true"/>
+  </node>
+
+  <include file="$(find skater_planner)/launch/planner.launch">
+    <arg name="load_description" value="false"/>
+  </include>
+  <param name="planner/method" value="$(arg method)"/>
+
+  <include file="$(find skater_bringup)/launch/view.launch">
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+</launch>

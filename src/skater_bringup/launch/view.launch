@@ -1,0 +1,27 @@
+<launch>
+  <!-- What every view of the rig needs (live or replayed): robot_state_publisher from /joint_states
+       (world -> middle_body from the free-joint encoder, arms from the pots; fixed joints latched on
+       /tf_static), the desired-pose ghost (a second robot_state_publisher, tf_prefix "desired", fed
+       by view_helpers from the controller's desired angles and the planner's predicted psi3),
+       the heading trail marker, and rviz with this package's config when rviz:=true. -->
+  <arg name="rviz" default="false"/>
+  <arg name="rviz_config" default="$(find skater_bringup)/rviz/skater_bringup.rviz"/>
+  <arg name="script_topic" default="/planner/script"/>
+  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+    <!-- rsp drops joint states arriving faster than this; /joint_states comes at 250 Hz -->
+    <param name="publish_frequency" value="1000.0"/>
+  </node>
+  <group ns="desired">
+    <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+      <param name="tf_prefix" value="desired"/>
+      <param name="publish_frequency" value="1000.0"/>
+    </node>
+  </group>
+  <!-- desired/world is the world: the ghost stands where the robot stands -->
+  <node name="desired_world" pkg="tf2_ros" type="static_transform_publisher"
+        args="0 0 0 0 0 0 world desired/world"/>
+  <node name="view_helpers" pkg="skater_bringup" type="view_helpers">
+    <param name="script_topic" value="$(arg script_topic)"/>
+  </node>
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)"/>
+</launch>

@@ -1,0 +1,137 @@
+"""The reorientation experiment's closed loop, free of ROS (the node wires it to the planner's
+action, the driver and the encoder).
+
+For each step (a relative change of psi3, e.g. +pi/2 then -pi/4): run the open-loop script the
+planner makes for it, read psi3 from the encoder, and while |error| >= tolerance and fewer than
+max_corrections correction scripts ran, plan the residual from the measured state (the planner's
+correction step: the same four-step plan, from the measured psi3 to the step's absolute target)
+and run it.  `execute(kind, target_mode, target)` runs one script and returns a ScriptResult.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence
+
+RELATIVE, ABSOLUTE = 0, 1
+
+
+def wrap(a: float) -> float:
+    """a wrapped to (-pi, pi] [rad]."""
+    return math.remainder(a, 2 * math.pi)
+
+
+@dataclass
+class ScriptResult:
+    """One script as planned and as run.  Angles [rad], times [s]."""
+
+    kind: str                    #: "open" or "correction"
+    target_psi3: float           #: absolute target of the step
+    start_psi3: float            #: measured at the start
+    predicted_psi3: float        #: planner's predicted final psi3
+    measured_psi3: float         #: encoder after the script and the settle time
+    true_psi3: float = math.nan  #: simulator's ground truth (NaN on the real rig)
+    duration: float = 0.0
+    loop_count: int = 0
+    phase_per_loop: float = 0.0
+    loop_amplitude: float = 0.0
+    min_limit_distance: float = math.nan  #: smallest distance of any knot to the hard joint limits
+    within_limits: bool = True
+    rms_tracking: List[float] = field(default_factory=list)
+    samples_bag: str = ""
+    message: str = ""
+    ok: bool = True              #: the script was planned, accepted and run to its end
+
+    @property
+    def error(self) -> float:
+        return wrap(self.measured_psi3 - self.target_psi3)
+
+    @property
+    def true_error(self) -> float:
+        return wrap(self.true_psi3 - self.target_psi3) if math.isfinite(self.true_psi3) else math.nan
+
+    @property
+    def open_loop_error(self) -> float:
+        """Measured minus predicted: what the model missed [rad]."""
+        return wrap(self.measured_psi3 - self.predicted_psi3)
+
+    def as_dict(self) -> Dict[str, object]:
+        d = asdict(self)
+        d.update(error=self.error, true_error=self.true_error, open_loop_error=self.open_loop_error)
+        return d
+
+
+@dataclass
+class StepResult:
+    delta: float                 #: requested change of psi3 [rad]
+    target_psi3: float           #: absolute target [rad]
+    scripts: List[ScriptResult]
+    tolerance: float
+
+    @property
+    def final(self) -> ScriptResult:
+        return self.scripts[-1]
+
+    @property
+    def converged(self) -> bool:
+        return self.final.ok and abs(self.final.error) < self.tolerance
+
+    @property
+    def corrections(self) -> int:
+        return sum(1 for s in self.scripts if s.kind == "correction")
+
+    def as_dict(self) -> Dict[str, object]:
+        return {"delta": self.delta, "target_psi3": self.target_psi3, "tolerance": self.tolerance,
+                "converged": self.converged, "corrections": self.corrections,
+                "final_error": self.final.error, "final_true_error": self.final.true_error,
+                "open_loop_error": self.scripts[0].error, "open_loop_true_error": self.scripts[0].true_error,
+                "scripts": [s.as_dict() for s in self.scripts]}
+
+
+def check_config(deltas: Sequence[float], tolerance: float, max_corrections: int) -> None:
+    """@throw ValueError naming the bad value and the allowed range."""
+    if len(deltas) == 0:
+        raise ValueError("no steps given: need at least one delta psi3")
+    for d in deltas:
+        if not (math.isfinite(d) and 0.0 < abs(d) <= 100.0):
+            raise ValueError(f"step delta psi3 = {d} rad must be finite with 0 < |delta| <= 100 rad")
+    if not (math.isfinite(tolerance) and 0.0 < tolerance <= 1.0):
+        raise ValueError(f"tolerance = {tolerance} rad must be in (0, 1]")
+    if not (isinstance(max_corrections, int) and 0 <= max_corrections <= 20):
+        raise ValueError(f"max_corrections = {max_corrections!r} must be an integer in [0, 20]")
+
+
+def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], tolerance: float,
+             max_corrections: int, log: Optional[Callable[[str], None]] = None) -> StepResult:
+    """One step: open loop, then corrections until |error| < tolerance or the try limit."""
+    first = execute("open", RELATIVE, delta)
+    step = StepResult(delta, first.target_psi3, [first], tolerance)
+    if log:
+        log(f"step {delta:+.4f} rad: open loop -> error {first.error:+.5f} rad")
+    while step.final.ok and abs(step.final.error) >= tolerance and step.corrections < max_corrections:
+        r = execute("correction", ABSOLUTE, step.target_psi3)
+        step.scripts.append(r)
+        if log:
+            log(f"step {delta:+.4f} rad: correction {step.corrections} -> error {r.error:+.5f} rad")
+    return step
+
+
+def run_experiment(deltas: Sequence[float], execute: Callable[[str, int, float], ScriptResult], tolerance: float,
+                   max_corrections: int, log: Optional[Callable[[str], None]] = None) -> List[StepResult]:
+    check_config(deltas, tolerance, max_corrections)
+    steps = []
+    for d in deltas:
+        s = run_step(d, execute, tolerance, max_corrections, log)
+        steps.append(s)
+        if not s.final.ok:
+            break
+    return steps
+
+
+def knot_limit_distance(positions: Sequence[Sequence[float]], lower: Sequence[float], upper: Sequence[float]) -> float:
+    """Smallest signed distance [rad] of any knot (arm1, arm2) to the box [lower, upper] (< 0: outside)."""
+    best = math.inf
+    for p in positions:
+        for j in range(2):
+            best = min(best, p[j] - lower[j], upper[j] - p[j])
+    return best
