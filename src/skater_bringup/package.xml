@@ -16,6 +16,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
   <exec_depend>skater_msgs</exec_depend>
   <exec_depend>skater_description</exec_depend>
   <exec_depend>skater_sim</exec_depend>

@@ -15,7 +15,9 @@
   <arg name="rviz" default="false"/>
   <arg name="method" default="sinusoid"/>     <!-- planner method: sinusoid | max_phase | min_effort -->
   <arg name="calibration_file" default=""/>   <!-- "" = nominal pot map until the calibrate service runs -->
-  <arg name="joint_states_rate" default="250.0"/>
+  <!-- lockstep runs several times faster than real time: 100 Hz of simulated time keeps every
+       subscriber (rosbag, robot_state_publisher) up; the 2500 Hz data is in the saved samples -->
+  <arg name="joint_states_rate" default="$(eval 100.0 if clock == 'lockstep' else 250.0)"/>
   <arg name="lockstep" value="$(eval clock == 'lockstep')"/>
 
   <param name="use_sim_time" value="$(arg lockstep)"/>
@@ -33,6 +35,8 @@
     <param name="bus" value="udp://127.0.0.1:$(arg driver_port)?local=$(arg sim_port)"/>
     <param name="clock" value="$(arg clock)"/>
     <param name="publish_clock" value="$(arg lockstep)"/>
+    <!-- a box answer may come late on a loaded machine: wait up to 2 s (wall) before a miss -->
+    <param name="lockstep_timeout" value="2.0"/>
     <param name="calibration_file" value="$(arg calibration_file)"/>
     <param name="joint_states_rate" value="$(arg joint_states_rate)"/>
     <param name="script_topic" value="/planner/script"/>

@@ -3,7 +3,8 @@
        (world -> middle_body from the free-joint encoder, arms from the pots; fixed joints latched on
        /tf_static), the desired-pose ghost (a second robot_state_publisher, tf_prefix "desired", fed
        by view_helpers from the controller's desired angles and the planner's predicted psi3),
-       the heading trail marker, and rviz with this package's config when rviz:=true. -->
+       the heading trail marker (view_helpers also puts world -> desired/world on /tf_static:
+       Debian's tf2_ros has no static_transform_publisher binary), and rviz with this package's config when rviz:=true. -->
   <arg name="rviz" default="false"/>
   <arg name="rviz_config" default="$(find skater_bringup)/rviz/skater_bringup.rviz"/>
   <arg name="script_topic" default="/planner/script"/>
@@ -17,9 +18,6 @@
       <param name="publish_frequency" value="1000.0"/>
     </node>
   </group>
-  <!-- desired/world is the world: the ghost stands where the robot stands -->
-  <node name="desired_world" pkg="tf2_ros" type="static_transform_publisher"
-        args="0 0 0 0 0 0 world desired/world"/>
   <node name="view_helpers" pkg="skater_bringup" type="view_helpers">
     <param name="script_topic" value="$(arg script_topic)"/>
   </node>

@@ -1,0 +1,163 @@
+"""Experiment bags -> arrays, and the figures computed from them (no ROS master needed).
+
+Reads an experiment bag (skater_bringup experiment): the driver's full-rate samples
+(/skater_driver/samples, 2500 Hz ControllerState; else the decimated /skater_driver/controller_state),
+the planner's scripts (/planner/script), the simulator's ground truth (/sim/ground_truth) and the
+summary (/experiment/summary).  Script runs are found in the samples as contiguous blocks of
+script_time >= 0 and matched to the scripts in order.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+import numpy as np
+
+
+@dataclass
+class ScriptData:
+    t: np.ndarray            #: knot times from the script start [s]
+    pos: np.ndarray          #: (M, 2) knot positions [rad]
+    vel: np.ndarray          #: (M, 2)
+    psi3: np.ndarray         #: predicted psi3 at the knots [rad]
+    loop_count: int
+    phase_per_loop: float
+    method: str
+    target: float
+
+
+@dataclass
+class Run:
+    """One script as run: samples of its block and the script."""
+
+    script: ScriptData
+    t: np.ndarray            #: bag time of each sample [s since the bag start]
+    script_time: np.ndarray
+    psi3: np.ndarray         #: encoder
+    q: np.ndarray            #: (N, 2)
+
+
+@dataclass
+class Experiment:
+    t0: float
+    samples: Dict[str, np.ndarray]
+    truth: Dict[str, np.ndarray]
+    scripts: List[ScriptData]
+    runs: List[Run] = field(default_factory=list)
+    summary: Optional[dict] = None
+
+
+def _script(msg) -> ScriptData:
+    pts = msg.trajectory.points
+    return ScriptData(np.array([p.time_from_start.to_sec() for p in pts]),
+                      np.array([p.positions[:2] for p in pts]), np.array([p.velocities[:2] for p in pts]),
+                      np.array(msg.predicted_psi3), int(msg.loop_count), float(msg.phase_per_loop), msg.method,
+                      float(msg.target_psi3))
+
+
+def load(bag_path: str) -> Experiment:
+    """@throw ValueError when the bag has no driver samples or controller state."""
+    import rosbag
+    import yaml
+    cols = {k: [] for k in ("t", "cycle", "script_time", "psi3", "q", "qd_des", "q_des", "error", "tau")}
+    cs = {k: [] for k in cols}
+    truth = {k: [] for k in ("t", "psi3", "psi1", "psi2", "L")}
+    scripts, summary = [], None
+    with rosbag.Bag(bag_path) as bag:
+        t0 = bag.get_start_time()
+        for topic, m, t in bag.read_messages(topics=["/skater_driver/samples", "/skater_driver/controller_state",
+                                                     "/planner/script", "/sim/ground_truth", "/experiment/summary"]):
+            if topic in ("/skater_driver/samples", "/skater_driver/controller_state"):
+                d = cols if topic == "/skater_driver/samples" else cs
+                d["t"].append(m.header.stamp.to_sec() - t0)
+                d["cycle"].append(m.cycle)
+                d["script_time"].append(m.script_time)
+                d["psi3"].append(m.psi3)
+                d["q"].append(m.q)
+                d["q_des"].append(m.q_desired)
+                d["qd_des"].append(m.qd_desired)
+                d["error"].append(m.error)
+                d["tau"].append(m.tau)
+            elif topic == "/planner/script":
+                scripts.append(_script(m))
+            elif topic == "/sim/ground_truth":
+                truth["t"].append(m.header.stamp.to_sec() - t0)
+                truth["psi3"].append(m.psi3)
+                truth["psi1"].append(m.psi1)
+                truth["psi2"].append(m.psi2)
+                truth["L"].append(m.angular_momentum)
+            elif topic == "/experiment/summary":
+                summary = yaml.safe_load(m.data)
+    src = cols if cols["t"] else cs
+    if not src["t"]:
+        raise ValueError(f"{bag_path}: no /skater_driver/samples or /skater_driver/controller_state messages")
+    s = {k: np.array(v) for k, v in src.items()}
+    order = np.argsort(s["t"], kind="stable")
+    s = {k: v[order] for k, v in s.items()}
+    tr = {k: np.array(v) for k, v in truth.items()}
+    ex = Experiment(t0, s, tr, scripts, summary=summary)
+    ex.runs = split_runs(s, scripts)
+    return ex
+
+
+def split_runs(s: Dict[str, np.ndarray], scripts: List[ScriptData]) -> List[Run]:
+    """Blocks of script_time >= 0 (a new block when script_time falls back or the gap exceeds 0.1 s)."""
+    on = s["script_time"] >= 0
+    runs, i, n, k = [], 0, len(on), 0
+    while i < n and k < len(scripts):
+        if not on[i]:
+            i += 1
+            continue
+        j = i + 1
+        while j < n and on[j] and s["script_time"][j] >= s["script_time"][j - 1] and s["t"][j] - s["t"][j - 1] < 0.1:
+            j += 1
+        if j - i > 10:
+            runs.append(Run(scripts[k], s["t"][i:j], s["script_time"][i:j], s["psi3"][i:j], s["q"][i:j]))
+            k += 1
+        i = j
+    return runs
+
+
+def loop_boundaries(sc: ScriptData) -> np.ndarray:
+    """Script times [s] at which each loop starts and the last ends (n + 1 values; empty if no loops).
+
+    Every segment starts and ends at rest; the loop segment is the one between the transfer to
+    the loop start q and the return from it, and its turns pass through q."""
+    if sc.loop_count < 1 or len(sc.t) < 3:
+        return np.array([])
+    speed = np.linalg.norm(sc.vel, axis=1)
+    rest = np.where(speed < 1e-9)[0]
+    # segment boundaries: first index of each run of rest knots
+    bounds = [rest[0]] + [rest[k] for k in range(1, len(rest)) if rest[k] != rest[k - 1] + 1]
+    bounds_end = [rest[k] for k in range(len(rest) - 1) if rest[k + 1] != rest[k] + 1] + [rest[-1]]
+    segs = list(zip(bounds_end[:-1], bounds[1:]))
+    if not segs:
+        return np.array([])
+    # the loop segment: the longest one (transfer, loops, return; loops take longest)
+    a, b = max(segs, key=lambda ab: sc.t[ab[1]] - sc.t[ab[0]])
+    q = sc.pos[a]
+    d = np.linalg.norm(sc.pos[a:b + 1] - q, axis=1)
+    mins = [a]
+    for k in range(1, len(d) - 1):
+        if d[k] <= d[k - 1] and d[k] < d[k + 1] and d[k] < 0.05:
+            mins.append(a + k)
+    mins.append(b)
+    times = np.array([sc.t[m] for m in mins])
+    times = np.unique(np.round(times, 9))
+    if len(times) != sc.loop_count + 1:
+        # fall back to equal division of the loop segment
+        times = np.linspace(sc.t[a], sc.t[b], sc.loop_count + 1)
+    return times
+
+
+def per_loop_phases(run: Run) -> List[Dict[str, float]]:
+    """Loop by loop: planner's predicted phase and the measured one (encoder) [rad]."""
+    tb = loop_boundaries(run.script)
+    out = []
+    for k in range(len(tb) - 1):
+        pp = np.interp(tb[k + 1], run.script.t, run.script.psi3) - np.interp(tb[k], run.script.t, run.script.psi3)
+        pm = np.interp(tb[k + 1], run.script_time, run.psi3) - np.interp(tb[k], run.script_time, run.psi3)
+        out.append({"loop": k + 1, "predicted": float(pp), "measured": float(pm)})
+    # what happens after the loops (return segment + coasting) counts too
+    return out
