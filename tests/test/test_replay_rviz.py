@@ -84,12 +84,14 @@ class ReplayRviz(unittest.TestCase):
         blank = os.path.join(tmp, "blank.png")
         self.screenshot(display, blank)
         self.assertEqual(robot_pixels(blank), (0, 0), "blank screen already has robot-coloured pixels")
-        cfg = os.path.join(rospkg.RosPack().get_path("skater_description"), "rviz", "skater.rviz")
+        # ~rviz_package / ~rviz_config: whose config to show (default skater_description's)
+        pkg = rospy.get_param("~rviz_package", "skater_description")
+        cfg = os.path.join(rospkg.RosPack().get_path(pkg), "rviz", rospy.get_param("~rviz_config", "skater.rviz"))
         rviz = subprocess.Popen(["rosrun", "rviz", "rviz", "-d", cfg, "__name:=rviz_under_test"],
                                 env=dict(os.environ, DISPLAY=display), stdout=subprocess.DEVNULL,
                                 stderr=subprocess.DEVNULL)
         self.procs.append(rviz)
-        shot = os.path.join(os.environ.get("ROS_HOME", tmp), "replay_rviz.png")
+        shot = os.path.join(os.environ.get("ROS_HOME", tmp), f"replay_rviz_{pkg}.png")
         arm = brass = 0
         deadline = time.time() + 80
         while time.time() < deadline:

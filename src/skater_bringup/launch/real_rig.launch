@@ -7,6 +7,9 @@
   <arg name="bus" default="can0"/>
   <arg name="rviz" default="false"/>
   <arg name="method" default="sinusoid"/>
+  <!-- planner speed limits (rad/s, rad/s^2; the driver accepts scripts up to 6 rad/s, 100 rad/s^2) -->
+  <arg name="max_velocity" default="2.0"/>
+  <arg name="max_acceleration" default="8.0"/>
   <arg name="calibration_file" default="$(env HOME)/.ros/skater_calibration.yaml"/>
   <param name="use_sim_time" value="false"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
@@ -22,6 +25,8 @@
     <arg name="load_description" value="false"/>
   </include>
   <param name="planner/method" value="$(arg method)"/>
+  <param name="planner/max_velocity" value="$(arg max_velocity)"/>
+  <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
   <include file="$(find skater_bringup)/launch/view.launch">
     <arg name="rviz" value="$(arg rviz)"/>
   </include>

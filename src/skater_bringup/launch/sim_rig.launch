@@ -13,7 +13,10 @@
   <arg name="sim_port" default="20110"/>
   <arg name="driver_port" default="20111"/>
   <arg name="rviz" default="false"/>
-  <arg name="method" default="sinusoid"/>     <!-- planner method: sinusoid | max_phase | min_effort -->
+  <arg name="method" default="sinusoid"/>
+  <!-- planner speed limits (rad/s, rad/s^2; the driver accepts scripts up to 6 rad/s, 100 rad/s^2) -->
+  <arg name="max_velocity" default="2.0"/>
+  <arg name="max_acceleration" default="8.0"/>     <!-- planner method: sinusoid | max_phase | min_effort -->
   <arg name="calibration_file" default=""/>   <!-- "" = nominal pot map until the calibrate service runs -->
   <!-- lockstep runs several times faster than real time: 100 Hz of simulated time keeps every
        subscriber (rosbag, robot_state_publisher) up; the 2500 Hz data is in the saved samples -->
@@ -47,6 +50,8 @@
     <arg name="load_description" value="false"/>
   </include>
   <param name="planner/method" value="$(arg method)"/>
+  <param name="planner/max_velocity" value="$(arg max_velocity)"/>
+  <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
 
   <include file="$(find skater_bringup)/launch/view.launch">
     <arg name="rviz" value="$(arg rviz)"/>

@@ -1,1 +1,113 @@
-"""placeholder"""
+"""Unit tests of skater_bringup's ROS-free core: the closed loop, the view helpers, loop splitting."""
+import math
+import unittest
+
+import numpy as np
+
+from skater_bringup import analysis, experiment, view
+from skater_bringup.experiment import ABSOLUTE, RELATIVE, ScriptResult
+
+
+class FakeRig:
+    """psi3 changes by gain * requested + bias (an uncertain plant), the planner targets exactly."""
+
+    def __init__(self, gain, bias=0.0):
+        self.psi3, self.gain, self.bias, self.calls = 0.3, gain, bias, []
+
+    def execute(self, kind, mode, value):
+        self.calls.append((kind, mode, value))
+        start = self.psi3
+        target = start + value if mode == RELATIVE else value
+        req = experiment.wrap(target - start)
+        self.psi3 = start + self.gain * req + self.bias
+        return ScriptResult(kind, target, start, target, self.psi3)
+
+
+class ClosedLoop(unittest.TestCase):
+    def test_converges_with_identified_gain(self):
+        rig = FakeRig(1.8, 0.002)
+        st = experiment.run_experiment([math.pi / 2, -math.pi / 4], rig.execute, 0.005, 3)
+        for s in st:
+            self.assertTrue(s.converged, [x.error for x in s.scripts])
+            self.assertLessEqual(s.corrections, 3)
+            self.assertAlmostEqual(s.target_psi3, s.scripts[0].target_psi3)
+        self.assertAlmostEqual(st[1].target_psi3, st[0].scripts[0].target_psi3 - math.pi / 4 + st[0].final.error)
+
+    def test_plain_correction_fails_on_a_plant_that_overshoots(self):
+        # gain 1.8: the plain residual overshoots by 80 % each time: |e| shrinks only by 0.8 per try
+        rig = FakeRig(1.8)
+        st = experiment.run_step(1.0, rig.execute, 0.005, 3, adaptive=False)
+        self.assertFalse(st.converged)
+        self.assertEqual(st.corrections, 3)
+        self.assertTrue(all(c[1] == ABSOLUTE for c in rig.calls[1:]))
+
+    def test_exact_plant_needs_no_correction(self):
+        rig = FakeRig(1.0)
+        st = experiment.run_step(-3.0, rig.execute, 0.005, 3)
+        self.assertEqual(st.corrections, 0)
+        self.assertTrue(st.converged)
+
+    def test_gain_is_clamped(self):
+        r = ScriptResult("open", 1.0, 0.0, 1.0, -5.0)
+        r.requested = 1.0
+        self.assertEqual(experiment.identified_gain(r), experiment.GAIN_RANGE[0])
+        r.requested = math.nan
+        self.assertEqual(experiment.identified_gain(r), 1.0)
+
+    def test_bad_config_names_the_value(self):
+        for args, word in ((([], 0.005, 3), "no steps"), (([math.nan], 0.005, 3), "nan"),
+                           (([1.0], 0.0, 3), "tolerance = 0.0"), (([1.0], 0.005, 99), "max_corrections = 99")):
+            with self.assertRaises(ValueError) as c:
+                experiment.check_config(*args)
+            self.assertIn(word, str(c.exception))
+
+    def test_knot_limit_distance(self):
+        d = experiment.knot_limit_distance([(1.0, 2.0), (0.9, 5.0)], (0.848, 0.848), (5.37, 5.37))
+        self.assertAlmostEqual(d, 0.052)
+        self.assertLess(experiment.knot_limit_distance([(0.8, 2.0)], (0.848, 0.848), (5.37, 5.37)), 0)
+
+
+class View(unittest.TestCase):
+    def test_ghost_uses_prediction_only_while_a_script_runs(self):
+        p = view.PredictedHeading([0.0, 1.0, 2.0], [0.0, 0.5, 0.7])
+        self.assertEqual(view.ghost_joint_state((1.0, 2.0), 9.0, -1.0, p), (1.0, 2.0, 9.0))
+        self.assertAlmostEqual(view.ghost_joint_state((1.0, 2.0), 9.0, 1.5, p)[2], 0.6)
+        self.assertEqual(view.ghost_joint_state((1.0, 2.0), 9.0, 1.5, None)[2], 9.0)
+        with self.assertRaises(ValueError):
+            view.PredictedHeading([0.0, 0.0], [1.0, 2.0])
+
+    def test_trail_spirals_outwards(self):
+        t = view.HeadingTrail(0.3, 0.02, 0.01)
+        for a in np.linspace(0.0, 4 * math.pi, 2000):
+            t.add(a)
+        self.assertFalse(t.add(4 * math.pi + 1e-4))  # below the step
+        r = [math.hypot(*p) for p in t.points]
+        self.assertAlmostEqual(r[0], 0.3)
+        self.assertAlmostEqual(r[-1], 0.34, places=4)
+        self.assertTrue(all(b >= a for a, b in zip(r, r[1:])))
+
+
+class Loops(unittest.TestCase):
+    def test_loop_boundaries_split_a_planned_script_into_its_loops(self):
+        from skater_description.model import inertia_coefficients, load_rig
+        from skater_planner.models import default_urdf
+        from skater_planner.planner import Planner, PlannerConfig
+        from skater_planner.systems import SkaterSystem
+        rig = load_rig(default_urdf())
+        sysm = SkaterSystem(inertia_coefficients(rig, "pinned"), "pinned")
+        plan = Planner(sysm, PlannerConfig.from_rig(rig)).plan_reorient([2.0, 4.2, 0.0], 1.5, relative=True)
+        k = plan.knots(sysm)
+        sd = analysis.ScriptData(k["t"], k["pos"], k["vel"], k["psi3"], plan.loop_count, plan.phase_per_loop,
+                                 "sinusoid", plan.target_psi3)
+        tb = analysis.loop_boundaries(sd)
+        self.assertEqual(len(tb), plan.loop_count + 1)
+        run = analysis.Run(sd, k["t"], k["t"], k["psi3"], k["pos"])
+        rows = analysis.per_loop_phases(run)
+        self.assertEqual(len(rows), plan.loop_count)
+        for r in rows:  # the knots' predicted psi3 reproduces the loop's phase (independent: line integral)
+            self.assertAlmostEqual(r["predicted"], plan.phase_per_loop, delta=3e-3)  # boundaries at knot resolution
+            self.assertAlmostEqual(r["measured"], r["predicted"], places=12)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -6,6 +6,15 @@ planner makes for it, read psi3 from the encoder, and while |error| >= tolerance
 max_corrections correction scripts ran, plan the residual from the measured state (the planner's
 correction step: the same four-step plan, from the measured psi3 to the step's absolute target)
 and run it.  `execute(kind, target_mode, target)` runs one script and returns a ScriptResult.
+
+Friction-aware correction (option `adaptive`, the default of the experiment): on the rig's
+physics the planner's frictionless prediction misses by tens of percent, and small correction
+loops even overshoot (Coulomb friction and stiction on the free joint make the transfer segments'
+drifts no longer cancel, and let the body keep angular momentum from loop to loop; see the README).
+The corrections then use a one-parameter model identified on the run itself: the gain
+g = achieved / requested change of psi3 of the previous script of the step (secant method,
+clamped to [0.25, 4]); the next correction asks the planner for residual / g.  The planner
+itself is unchanged (its prediction stays the frictionless one; the gain lives here).
 """
 from __future__ import annotations
 
@@ -26,7 +35,7 @@ class ScriptResult:
     """One script as planned and as run.  Angles [rad], times [s]."""
 
     kind: str                    #: "open" or "correction"
-    target_psi3: float           #: absolute target of the step
+    target_psi3: float           #: absolute target (the step's, once run_step has it)
     start_psi3: float            #: measured at the start
     predicted_psi3: float        #: planner's predicted final psi3
     measured_psi3: float         #: encoder after the script and the settle time
@@ -41,6 +50,8 @@ class ScriptResult:
     samples_bag: str = ""
     message: str = ""
     ok: bool = True              #: the script was planned, accepted and run to its end
+    requested: float = math.nan  #: change of psi3 asked of the planner [rad]
+    gain: float = math.nan       #: identified achieved/requested gain used for this request
 
     @property
     def error(self) -> float:
@@ -101,27 +112,50 @@ def check_config(deltas: Sequence[float], tolerance: float, max_corrections: int
         raise ValueError(f"max_corrections = {max_corrections!r} must be an integer in [0, 20]")
 
 
+GAIN_RANGE = (0.25, 4.0)
+
+
+def identified_gain(prev: ScriptResult) -> float:
+    """achieved / requested change of psi3 of a script, clamped to GAIN_RANGE (1 if undefined)."""
+    if not (math.isfinite(prev.requested) and abs(prev.requested) > 1e-9 and math.isfinite(prev.measured_psi3)):
+        return 1.0
+    g = (prev.measured_psi3 - prev.start_psi3) / prev.requested  # psi3 unwrapped (encoder)
+    return min(max(g, GAIN_RANGE[0]), GAIN_RANGE[1]) if math.isfinite(g) else 1.0
+
+
 def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], tolerance: float,
-             max_corrections: int, log: Optional[Callable[[str], None]] = None) -> StepResult:
-    """One step: open loop, then corrections until |error| < tolerance or the try limit."""
+             max_corrections: int, log: Optional[Callable[[str], None]] = None, adaptive: bool = True) -> StepResult:
+    """One step: open loop, then corrections until |error| < tolerance or the try limit.
+    adaptive: corrections ask for residual / identified gain (RELATIVE); else the planner's
+    plain correction (ABSOLUTE target from the measured state)."""
     first = execute("open", RELATIVE, delta)
+    first.requested = delta
     step = StepResult(delta, first.target_psi3, [first], tolerance)
     if log:
-        log(f"step {delta:+.4f} rad: open loop -> error {first.error:+.5f} rad")
+        log(f"step {delta:+.4f} rad: open loop -> error {first.error:+.5f} rad {first.message}")
     while step.final.ok and abs(step.final.error) >= tolerance and step.corrections < max_corrections:
-        r = execute("correction", ABSOLUTE, step.target_psi3)
+        residual = -step.final.error
+        if adaptive:
+            g = identified_gain(step.final)
+            r = execute("correction", RELATIVE, residual / g)
+            r.requested, r.gain = residual / g, g
+        else:
+            r = execute("correction", ABSOLUTE, step.target_psi3)
+            r.requested, r.gain = residual, 1.0
+        r.target_psi3 = step.target_psi3
         step.scripts.append(r)
         if log:
-            log(f"step {delta:+.4f} rad: correction {step.corrections} -> error {r.error:+.5f} rad")
+            log(f"step {delta:+.4f} rad: correction {step.corrections} -> error {r.error:+.5f} rad {r.message}")
     return step
 
 
 def run_experiment(deltas: Sequence[float], execute: Callable[[str, int, float], ScriptResult], tolerance: float,
-                   max_corrections: int, log: Optional[Callable[[str], None]] = None) -> List[StepResult]:
+                   max_corrections: int, log: Optional[Callable[[str], None]] = None,
+                   adaptive: bool = True) -> List[StepResult]:
     check_config(deltas, tolerance, max_corrections)
     steps = []
     for d in deltas:
-        s = run_step(d, execute, tolerance, max_corrections, log)
+        s = run_step(d, execute, tolerance, max_corrections, log, adaptive)
         steps.append(s)
         if not s.final.ok:
             break

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""rostest: the reorientation experiment end to end on the simulated rig in lockstep (seeded).
+
+Runs `rosrun skater_bringup experiment` against sim_rig.launch (sim + driver + planner + rsp) and
+checks, from its summary.yaml and its bag:
+  ~check = open_loop:  memo-ideal physics, every step's open-loop error (simulator truth, and
+                       the encoder within one count) < 1 % of |delta psi3|;
+  ~check = closed_loop: rig physics, every step ends with |psi3 error| < 5 mrad (encoder and
+                       truth) after at most 3 correction scripts, every script's knots inside
+                       the joint limits;
+and in both cases that the bag holds every recorded topic, the driver's full-rate samples
+without gaps in the cycle counter of each script, and that tf from the recorded /tf and
+/tf_static at sampled /joint_states stamps equals those joint states (tf hygiene: no duplicate
+stamps per frame pair).
+"""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+import rosbag
+import rospy
+import rostest
+import tf2_py
+import yaml
+
+
+def quat_yaw(q):
+    return 2.0 * math.atan2(q.z, q.w)
+
+
+class E2E(unittest.TestCase):
+    def test_experiment(self):
+        rospy.init_node("test_e2e", anonymous=True)
+        check = rospy.get_param("~check")
+        steps = [str(x) for x in rospy.get_param("~steps")]
+        maxc = int(rospy.get_param("~max_corrections", 3))
+        out = tempfile.mkdtemp(prefix="skater_e2e_")
+        cmd = ["rosrun", "skater_bringup", "experiment", "--outdir", out, "--calibrate", "--steps", *steps,
+               "--max-corrections", str(maxc)]
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=900)
+        print(p.stdout)
+        self.assertIn(p.returncode, (0, 1), "experiment failed to run:\n" + p.stdout[-3000:])
+        with open(os.path.join(out, "summary.yaml")) as f:
+            s = yaml.safe_load(f)
+        self.assertEqual(len(s["steps"]), len(steps), "not every step ran")
+        for st in s["steps"]:
+            d = abs(st["delta"])
+            for sc in st["scripts"]:
+                self.assertTrue(sc["ok"], f"script failed: {sc['message']}")
+                self.assertTrue(sc["within_limits"], f"script outside the joint limits: {sc['min_limit_distance']}")
+            if check == "open_loop":
+                o = st["scripts"][0]
+                self.assertLess(abs(o["true_error"]), 0.01 * d, f"step {st['delta']}: open-loop error (truth) "
+                                f"{o['true_error']:+.5f} rad >= 1 % of |delta|")
+                self.assertLess(abs(o["error"]), 0.01 * d + 2 * math.pi / 2000, f"step {st['delta']}: encoder error")
+            else:
+                self.assertLessEqual(st["corrections"], 3)
+                self.assertTrue(st["converged"], f"step {st['delta']}: not converged: error {st['final_error']:+.5f}")
+                self.assertLess(abs(st["final_error"]), 0.005)
+                self.assertLess(abs(st["final_true_error"]), 0.005, "truth error >= 5 mrad")
+        self.check_bag(s["bag"])
+
+    def check_bag(self, path):
+        with rosbag.Bag(path) as bag:
+            topics = bag.get_type_and_topic_info().topics
+            for t in ("/joint_states", "/skater_driver/controller_state", "/planner/script", "/sim/ground_truth",
+                      "/tf", "/tf_static", "/diagnostics", "/skater_driver/samples", "/experiment/summary",
+                      "/planner/reorient/result"):
+                self.assertIn(t, topics, f"{t} missing from the bag")
+            buf = tf2_py.BufferCore(rospy.Duration(10000))
+            seen = {}
+            for topic, m, _ in bag.read_messages(topics=["/tf", "/tf_static"]):
+                for tr in m.transforms:
+                    if topic == "/tf":
+                        key = (tr.header.frame_id, tr.child_frame_id, tr.header.stamp.to_nsec())
+                        self.assertNotIn(key, seen, f"duplicate tf stamp {key}")
+                        seen[key] = True
+                        buf.set_transform(tr, "bag")
+                    else:
+                        buf.set_transform_static(tr, "bag")
+            js = [(m.header.stamp, dict(zip(m.name, m.position))) for _, m, _ in bag.read_messages(topics=["/joint_states"])]
+            cyc = [m.cycle for _, m, _ in bag.read_messages(topics=["/skater_driver/samples"])]
+        self.assertGreater(len(js), 100)
+        d = np.diff(np.array(cyc, dtype=np.int64))
+        self.assertTrue(np.all(d != 0), "duplicate saved samples")
+        self.assertLessEqual(int(np.sum(d != 1)), 40, "saved samples have gaps inside the scripts' windows")
+        n = 0
+        for stamp, q in js[10:-10:max(1, len(js) // 200)]:
+            try:
+                mid = buf.lookup_transform_core("world", "middle_body", stamp).transform.rotation
+                a1 = buf.lookup_transform_core("middle_body", "arm1", stamp).transform.rotation
+                a2 = buf.lookup_transform_core("middle_body", "arm2", stamp).transform.rotation
+            except tf2_py.TransformException:
+                continue  # robot_state_publisher dropped this state (queue of 1): no tf at that stamp
+            n += 1
+            self.assertAlmostEqual(math.remainder(quat_yaw(mid) - q["free_joint"], 2 * math.pi), 0.0, places=6)
+            self.assertAlmostEqual(math.remainder(quat_yaw(a1) - q["arm1_joint"], 2 * math.pi), 0.0, places=6)
+            self.assertAlmostEqual(math.remainder(quat_yaw(a2) - q["arm2_joint"], 2 * math.pi), 0.0, places=6)
+        self.assertGreater(n, 50, "too few joint states have their tf in the bag")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("skater_tests", "test_e2e", E2E, sys.argv)
