@@ -16,4 +16,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/model_topic.test)
   add_rostest(test/replay_tf.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
   add_rostest(test/replay_rviz.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
+  # issue 7, end to end (skater_bringup): lockstep experiments against the simulator, /joint_states
+  # rate in real time, skater_bringup's replay + rviz config under Xvfb
+  add_rostest(test/e2e_memo_ideal.test)
+  add_rostest(test/e2e_rig.test)
+  add_rostest(test/joint_states_hz.test)
+  add_rostest(test/replay_rviz_bringup.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
 endif()
