@@ -67,6 +67,26 @@ class ClosedLoop(unittest.TestCase):
         self.assertLess(experiment.knot_limit_distance([(0.8, 2.0)], (0.848, 0.848), (5.37, 5.37)), 0)
 
 
+class Balanced(unittest.TestCase):
+    def test_balanced_shape_has_the_centre_of_mass_on_the_pivot(self):
+        from skater_description.model import load_rig
+        from skater_planner.models import default_urdf
+        rig = load_rig(default_urdf())
+        lo, hi = (0.898, 0.898), (5.32, 5.32)
+        p = experiment.balanced_shape(rig, (3.846, 2.372), lo, hi)
+        self.assertLess(np.linalg.norm(experiment.mass_moment(rig, *p)), 1e-9)
+        # brute force over the box: the nearest balanced grid point is no nearer
+        g = np.linspace(lo[0], hi[0], 300)
+        pts = [(a, b) for a in g for b in g if np.linalg.norm(experiment.mass_moment(rig, a, b)) < 2e-3]
+        self.assertTrue(pts)
+        d = min(math.hypot(a - 3.846, b - 2.372) for a, b in pts)
+        self.assertLessEqual(math.hypot(p[0] - 3.846, p[1] - 2.372), d + 0.05)  # grid points within 2e-3 kg m: <= 0.045 rad off
+        # the mass moment is an independent sum over the URDF bodies: at psi = 0 the arms point inward
+        m0 = experiment.mass_moment(rig, 0.0, 0.0)
+        exp = sum(b.mass * (np.asarray(b.pivot) + np.asarray(b.com)) for b in (rig.arm1, rig.middle, rig.arm2))
+        self.assertTrue(np.allclose(m0, exp))
+
+
 class View(unittest.TestCase):
     def test_ghost_uses_prediction_only_while_a_script_runs(self):
         p = view.PredictedHeading([0.0, 1.0, 2.0], [0.0, 0.5, 0.7])
