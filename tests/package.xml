@@ -16,7 +16,6 @@
   <test_depend>skater_description</test_depend>
   <test_depend>skater_msgs</test_depend>
   <test_depend>skater_bringup</test_depend>
-  <test_depend>tf2_py</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-matplotlib</test_depend>

@@ -24,7 +24,6 @@ import numpy as np
 import rosbag
 import rospy
 import rostest
-import tf2_py
 import yaml
 
 
@@ -71,36 +70,40 @@ class E2E(unittest.TestCase):
                       "/tf", "/tf_static", "/diagnostics", "/skater_driver/samples", "/experiment/summary",
                       "/planner/reorient/result"):
                 self.assertIn(t, topics, f"{t} missing from the bag")
-            buf = tf2_py.BufferCore(rospy.Duration(10000))
-            seen = {}
+            tf = {}
+            statics = set()
             for topic, m, _ in bag.read_messages(topics=["/tf", "/tf_static"]):
                 for tr in m.transforms:
-                    if topic == "/tf":
-                        key = (tr.header.frame_id, tr.child_frame_id, tr.header.stamp.to_nsec())
-                        self.assertNotIn(key, seen, f"duplicate tf stamp {key}")
-                        seen[key] = True
-                        buf.set_transform(tr, "bag")
-                    else:
-                        buf.set_transform_static(tr, "bag")
-            js = [(m.header.stamp, dict(zip(m.name, m.position))) for _, m, _ in bag.read_messages(topics=["/joint_states"])]
+                    if topic == "/tf_static":
+                        statics.add(tr.child_frame_id)
+                        continue
+                    key = (tr.header.frame_id, tr.child_frame_id, tr.header.stamp.to_nsec())
+                    self.assertNotIn(key, tf, f"duplicate tf stamp {key}")
+                    tf[key] = quat_yaw(tr.transform.rotation)
+            js = [(m.header.stamp.to_nsec(), dict(zip(m.name, m.position)))
+                  for _, m, _ in bag.read_messages(topics=["/joint_states"])]
             cyc = [m.cycle for _, m, _ in bag.read_messages(topics=["/skater_driver/samples"])]
+        self.assertIn("motor1", statics, "fixed frames must be on /tf_static")
+        self.assertFalse({c for (_, c, _) in tf} & statics, "a static frame is also on /tf")
         self.assertGreater(len(js), 100)
         d = np.diff(np.array(cyc, dtype=np.int64))
         self.assertTrue(np.all(d != 0), "duplicate saved samples")
         self.assertLessEqual(int(np.sum(d != 1)), 40, "saved samples have gaps inside the scripts' windows")
+        # tf at the stamps of the recorded joint states equals them (robot_state_publisher keeps a
+        # queue of one, so not every state has its tf: compare where it has)
         n = 0
-        for stamp, q in js[10:-10:max(1, len(js) // 200)]:
-            try:
-                mid = buf.lookup_transform_core("world", "middle_body", stamp).transform.rotation
-                a1 = buf.lookup_transform_core("middle_body", "arm1", stamp).transform.rotation
-                a2 = buf.lookup_transform_core("middle_body", "arm2", stamp).transform.rotation
-            except tf2_py.TransformException:
-                continue  # robot_state_publisher dropped this state (queue of 1): no tf at that stamp
-            n += 1
-            self.assertAlmostEqual(math.remainder(quat_yaw(mid) - q["free_joint"], 2 * math.pi), 0.0, places=6)
-            self.assertAlmostEqual(math.remainder(quat_yaw(a1) - q["arm1_joint"], 2 * math.pi), 0.0, places=6)
-            self.assertAlmostEqual(math.remainder(quat_yaw(a2) - q["arm2_joint"], 2 * math.pi), 0.0, places=6)
-        self.assertGreater(n, 50, "too few joint states have their tf in the bag")
+        for stamp, q in js:
+            # arm2_joint's origin is turned by pi in the URDF (its psi = 0 points inward, -x)
+            for parent, child, joint, off in (("world", "middle_body", "free_joint", 0.0),
+                                              ("middle_body", "arm1", "arm1_joint", 0.0),
+                                              ("middle_body", "arm2", "arm2_joint", math.pi)):
+                yaw = tf.get((parent, child, stamp))
+                if yaw is None:
+                    continue
+                n += 1
+                self.assertAlmostEqual(math.remainder(yaw - q[joint] - off, 2 * math.pi), 0.0, places=9,
+                                       msg=f"{child} at {stamp} ns: tf yaw {yaw} vs joint state {q[joint]}")
+        self.assertGreater(n, 150, "too few joint states have their tf in the bag")
 
 
 if __name__ == "__main__":
