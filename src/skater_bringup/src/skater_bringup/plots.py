@@ -26,6 +26,12 @@ def _decimate(n: int, at_most: int = 20000) -> slice:
     return slice(None, None, max(1, n // at_most))
 
 
+def _crop(ax, ex: Experiment) -> None:
+    """Time axis from 2 s before the first script to 2 s after the last (calibration is left out)."""
+    if ex.runs:
+        ax.set_xlim(ex.runs[0].t[0] - 2.0, ex.runs[-1].t[-1] + 2.0)
+
+
 def fig_joints(ex: Experiment, path: str) -> None:
     plt = _plt()
     s = ex.samples
@@ -38,6 +44,7 @@ def fig_joints(ex: Experiment, path: str) -> None:
         ax[j].grid(alpha=0.3)
     ax[0].legend(loc="upper right")
     ax[1].set_xlabel("time [s]")
+    _crop(ax[1], ex)
     ax[0].set_title("Fig. 4.4: desired and measured joint angles")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -57,6 +64,13 @@ def fig_psi3(ex: Experiment, path: str) -> None:
         ax.plot(tp, r.script.psi3, "C0-", lw=1.5, alpha=0.8, label="planner prediction" if i == 0 else None)
         ax.axhline(r.script.target, color="C2", lw=0.6, ls="--", label="target" if i == 0 else None)
     ax.set_xlabel("time [s]")
+    _crop(ax, ex)
+    if ex.runs:
+        lo, hi = ax.get_xlim()
+        sel = (s["t"] >= lo) & (s["t"] <= hi)
+        if np.any(sel):
+            y0, y1 = float(np.min(s["psi3"][sel])), float(np.max(s["psi3"][sel]))
+            ax.set_ylim(y0 - 0.1 * (y1 - y0 + 0.1), y1 + 0.1 * (y1 - y0 + 0.1))
     ax.set_ylabel("psi3 = free_joint [rad]")
     ax.set_title("Figs. 4.5/4.6: body angle psi3, measured vs the planner's prediction")
     ax.grid(alpha=0.3)
@@ -75,6 +89,7 @@ def fig_tracking(ex: Experiment, path: str) -> None:
         ax.plot(s["t"][k], 1e3 * s["error"][k, j], lw=0.8, label=f"arm{j + 1}")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("desired - measured [mrad]")
+    _crop(ax, ex)
     ax.set_title("tracking error of the sliding-mode joint loops")
     ax.grid(alpha=0.3)
     ax.legend()
