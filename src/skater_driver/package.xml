@@ -13,7 +13,8 @@
   <depend>roscpp</depend>
   <depend>rosbag</depend>
   <depend>sensor_msgs</depend>
-  <depend>rosgraph_msgs</depend>
+  <build_depend>rosgraph_msgs</build_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <test_depend>rostest</test_depend>

@@ -15,11 +15,12 @@
   <arg name="rviz" default="false"/>
   <arg name="method" default="sinusoid"/>     <!-- planner method: sinusoid | max_phase | min_effort -->
   <!-- planner speed limits (rad/s, rad/s^2; the driver accepts scripts up to 6 rad/s, 100 rad/s^2).
-       Faster than the planner's defaults (2, 8): the free joint's Coulomb friction is a fixed torque,
-       the arms' reaction torques grow with the acceleration, so fast loops come closer to the
-       frictionless prediction (open-loop error 27 % at 2/8, 10 % at 5/60 on rig physics; README). -->
-  <arg name="max_velocity" default="5.0"/>
-  <arg name="max_acceleration" default="60.0"/>
+       Rig physics: faster than the planner's defaults (2, 8): the free joint's Coulomb friction is a
+       fixed torque, the arms' reaction torques grow with the acceleration, so fast loops come
+       closer to the frictionless prediction (README, "Accuracy"). Memo-ideal: the defaults (slower
+       scripts are tracked more closely). -->
+  <arg name="max_velocity" default="$(eval 5.0 if mode == 'rig' else 2.0)"/>
+  <arg name="max_acceleration" default="$(eval 60.0 if mode == 'rig' else 8.0)"/>
   <arg name="calibration_file" default=""/>   <!-- "" = nominal pot map until the calibrate service runs -->
   <!-- lockstep runs several times faster than real time: 100 Hz of simulated time keeps every
        subscriber (rosbag, robot_state_publisher) up; the 2500 Hz data is in the saved samples -->
