@@ -18,5 +18,6 @@
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <exec_depend>skater_sim</exec_depend>
+  <test_depend>skater_sim</test_depend>
   <depend>yaml-cpp</depend>
 </package>

@@ -22,3 +22,5 @@ joint_states_rate: 250.0
 controller_state_rate: 50.0
 progress_rate: 10.0
 record_seconds: 60.0
+script_topic: /planner/script
+run_on_receive: true       # run scripts from script_topic at once (not latched ones older than the driver)

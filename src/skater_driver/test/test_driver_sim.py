@@ -16,7 +16,9 @@ import unittest
 import rosbag
 import rospy
 import rostest
-from skater_msgs.msg import JointScript, ScriptProgress, SimGroundTruth
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import JointState
+from skater_msgs.msg import ControllerState, JointScript, ScriptProgress, SimGroundTruth
 from skater_msgs.srv import (DriverCalibrate, DriverCommand, DriverGetState, DriverLoadScript, DriverMove,
                              DriverRunScript, DriverSaveData, SimInjectFault, SimReset)
 from trajectory_msgs.msg import JointTrajectoryPoint
@@ -112,6 +114,25 @@ class DriverSimTest(unittest.TestCase):
         return rows[idx - 1]
 
     # ------------------------------------------------------------------------------------------
+    def test_topics_and_diagnostics(self):
+        js = rospy.wait_for_message("/joint_states", JointState, timeout=10.0)
+        self.assertEqual(list(js.name), ["arm1_joint", "arm2_joint", "free_joint"])
+        self.assertEqual(len(js.position), 3)
+        cs = rospy.wait_for_message(D + "controller_state", ControllerState, timeout=10.0)
+        self.assertEqual(cs.mode, ControllerState.MODE_HOLD)
+        names = set()
+        deadline = time.time() + 10
+        while time.time() < deadline and not {"loop", "can", "safety", "calibration"} <= names:
+            d = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=10.0)
+            for st in d.status:
+                if st.name.startswith("skater_driver"):
+                    names.add(st.name.split(": ")[-1])
+                    if st.name.endswith("loop"):
+                        keys = {kv.key for kv in st.values}
+                        self.assertIn("wake latency p99 [us]", keys)
+                        self.assertIn("sched_fifo", keys)
+        self.assertTrue({"loop", "can", "safety", "calibration"} <= names, names)
+
     def test_move_and_hold(self):
         target = (2.9, 3.1)
         r = self.move(target=target, duration=1.0, wait=True)
@@ -183,6 +204,27 @@ class DriverSimTest(unittest.TestCase):
         self.assertEqual(len(lines), res.frames)
         self.assertGreaterEqual(res.frames, 2 * res.samples - 2)  # a command and its answer per cycle
         self.assertRegex(lines[0], r"^\(\d+\.\d{6}\) \S+ [0-9A-F]{3}#[0-9A-F]*$")
+
+    def test_script_topic_is_run(self):
+        pub = rospy.Publisher("/planner/script", JointScript, queue_size=1, latch=True)
+        s = self.state()
+        js = self.script(s.desired[0], s.desired[1], amp=0.3, seconds=1.5)
+        js.header.stamp = rospy.Time.now()
+        deadline = time.time() + 5
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        before = self.progress.script_id if self.progress else 0
+        pub.publish(js)
+        deadline = time.time() + 60
+        while time.time() < deadline:
+            p = self.progress
+            if p and p.script_id > before and p.state == ScriptProgress.STATE_DONE:
+                break
+            time.sleep(0.02)
+        self.assertGreater(self.progress.script_id, before, "the published script was not loaded")
+        self.assertEqual(self.progress.state, ScriptProgress.STATE_DONE, self.progress.message)
+        self.assertAlmostEqual(self.progress.duration, 1.5, places=6)
+        pub.unregister()
 
     def test_rejected_script_causes_no_motion(self):
         s = self.state()

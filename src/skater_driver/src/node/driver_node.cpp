@@ -186,8 +186,9 @@ public:
     else
       throw ConfigError("no robot description: set 'robot_description' or '~urdf_file'");
     cfg_ = DriverConfig::load(RosParamSource(pnh_), model_);
-    pnh_.param<std::string>("script_topic", script_topic_, "/script");
-    pnh_.param("run_on_receive", run_on_receive_, false);
+    pnh_.param<std::string>("script_topic", script_topic_, "/planner/script");
+    pnh_.param("run_on_receive", run_on_receive_, true);
+    start_stamp_ = ros::Time::now();
     pnh_.param<std::string>("interface_name", iface_name_, "");
     if (iface_name_.empty()) iface_name_ = cfg_.bus.rfind("udp://", 0) == 0 ? "udp0" : cfg_.bus;
 
@@ -754,7 +755,11 @@ private:
       return;
     }
     ROS_INFO("script %u from %s loaded: %.3f s, %u knots", id, script_topic_.c_str(), duration, knots);
-    if (run_on_receive_)
+    // a latched script from before this driver started is loaded, never run on its own
+    if (run_on_receive_ && msg->header.stamp < start_stamp_)
+      ROS_WARN("script %u from %s is older than this driver (latched): loaded, not run (call run_script)", id,
+               script_topic_.c_str());
+    else if (run_on_receive_)
     {
       const std::string e = run(ros::Time(0), id);
       if (!e.empty()) ROS_ERROR("script %u: %s", id, e.c_str());
@@ -911,7 +916,8 @@ private:
   RigModel model_;
   DriverConfig cfg_;
   std::string script_topic_, iface_name_;
-  bool run_on_receive_ = false;
+  bool run_on_receive_ = true;
+  ros::Time start_stamp_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<RtLoop> loop_;
