@@ -24,3 +24,4 @@ progress_rate: 10.0
 record_seconds: 60.0
 script_topic: /planner/script
 run_on_receive: true       # run scripts from script_topic at once (not latched ones older than the driver)
+lockstep_timeout: 0.5      # [s] lockstep only: wall time to wait for an answer before counting it missing

@@ -116,7 +116,7 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   l.cpu = r.integer("cpu", -1, -1, 1023);
   l.lock_memory = r.boolean("lock_memory", true);
   l.spin_us = r.real("spin_us", 0.0, 0.0, 0.9e6 * l.period, "us");
-  l.lockstep_timeout = r.real("lockstep_timeout", 0.05, 1e-4, 10.0, "s");
+  l.lockstep_timeout = r.real("lockstep_timeout", 0.5, 1e-4, 10.0, "s");
 
   ControllerParams& p = c.controller;
   p.period = l.period;

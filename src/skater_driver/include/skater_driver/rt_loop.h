@@ -29,7 +29,7 @@ struct LoopConfig
   int priority = 80;               ///< SCHED_FIFO priority
   int cpu = -1;                    ///< pin to this CPU (-1: no affinity)
   bool lock_memory = true;         ///< mlockall(MCL_CURRENT | MCL_FUTURE)
-  double lockstep_timeout = 0.05;  ///< [s] wait for the box's answer in lockstep mode
+  double lockstep_timeout = 0.5;   ///< [s] wait for the box's answer in lockstep mode (virtual time: a wall-clock stall of the machine is not a lost frame)
   double spin_us = 0.0;            ///< sleep to deadline - spin_us, then busy-wait (0 = off)
   std::size_t record_queue = 16384;  ///< cycles buffered toward the ROS side
 };
