@@ -2,10 +2,11 @@
 """Writes a synthetic experiment bag (/joint_states of the rig) for the replay tests.
 
 usage: make_replay_bag.py OUT.bag [DURATION_S]
-The arms run a loop around (2.0, 4.2) rad and the free joint turns slowly; the same closed-form
-trajectory is importable as `trajectory(t)` so tests can compare tf against it.
+Every joint moves at constant velocity (inside the arm limits for the whole bag), so tf's
+interpolation between any two recorded states is exact: a state that robot_state_publisher drops
+on a loaded machine cannot change the transforms the test expects. The closed-form trajectory is
+importable as `trajectory(t)` so tests can compare tf against it.
 """
-import math
 import sys
 
 T0 = 1000.0  # bag start time [s] (sim time; keeps t > 0 well away from zero stamps)
@@ -14,8 +15,7 @@ RATE = 100.0  # [Hz]
 
 def trajectory(t: float):
     """(psi3, psi1, psi2) at bag-relative time t [s]."""
-    w = 2 * math.pi / 4.0
-    return (0.3 * math.sin(0.5 * t) + 0.05 * t, 2.0 + 0.5 * math.sin(w * t), 4.2 + 0.5 * math.cos(w * t))
+    return (0.2 * t - 1.0, 1.0 + 0.06 * t, 5.0 - 0.06 * t)
 
 
 def main(argv):
