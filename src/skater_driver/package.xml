@@ -2,8 +2,22 @@
 <package format="3">
   <name>skater_driver</name>
   <version>0.1.0</version>
-  <description>The monitor: 2500 Hz sliding-mode joint loops over SocketCAN to the interface box (roscpp).</description>
+  <description>The monitor: 2500 Hz sliding-mode joint loops over CAN to the interface box (ROS-free core library, roscpp node, monitor CLI).</description>
   <maintainer email="skater@example.org">skater team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>eigen</depend>
+  <depend>skater_description</depend>
+  <depend>skater_can</depend>
+  <depend>skater_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>sensor_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <exec_depend>skater_sim</exec_depend>
+  <test_depend>skater_sim</test_depend>
+  <depend>yaml-cpp</depend>
 </package>
