@@ -15,6 +15,7 @@ stamps per frame pair).
 """
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -38,6 +39,8 @@ class E2E(unittest.TestCase):
         steps = [str(x) for x in rospy.get_param("~steps")]
         maxc = int(rospy.get_param("~max_corrections", 3))
         out = tempfile.mkdtemp(prefix="skater_e2e_")
+        if not os.environ.get("SKATER_KEEP_E2E"):  # the bag is ~50 MB: keep it only when asked
+            self.addCleanup(shutil.rmtree, out, True)
         cmd = ["rosrun", "skater_bringup", "experiment", "--outdir", out, "--calibrate", "--steps", *steps,
                "--max-corrections", str(maxc)]
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=900)
