@@ -47,12 +47,19 @@ class ClosedLoop(unittest.TestCase):
         self.assertEqual(st.corrections, 0)
         self.assertTrue(st.converged)
 
-    def test_gain_is_clamped(self):
+    def test_gain_is_clamped_and_weighted_by_size(self):
         r = ScriptResult("open", 1.0, 0.0, 1.0, -5.0)
         r.requested = 1.0
-        self.assertEqual(experiment.identified_gain(r), experiment.GAIN_RANGE[0])
+        self.assertEqual(experiment.identified_gain([r]), experiment.GAIN_RANGE[0])
         r.requested = math.nan
-        self.assertEqual(experiment.identified_gain(r), 1.0)
+        self.assertEqual(experiment.identified_gain([r]), 1.0)
+        big = ScriptResult("open", 1.5, 0.0, 1.5, 1.45)
+        big.requested = 1.5
+        stuck = ScriptResult("correction", 1.5, 1.45, 1.5, 1.45)  # stiction swallowed a tiny request
+        stuck.requested = 0.01
+        neg = ScriptResult("correction", 1.5, 1.45, 1.43, 1.43)
+        neg.requested = -0.02
+        self.assertAlmostEqual(experiment.identified_gain([big, stuck, neg]), (1.45 + 0.0 + 0.02) / 1.53)
 
     def test_bad_config_names_the_value(self):
         for args, word in ((([], 0.005, 3), "no steps"), (([math.nan], 0.005, 3), "nan"),

@@ -12,8 +12,9 @@ physics the planner's frictionless prediction misses by tens of percent, and sma
 loops even overshoot (Coulomb friction and stiction on the free joint make the transfer segments'
 drifts no longer cancel, and let the body keep angular momentum from loop to loop; see the README).
 The corrections then use a one-parameter model identified on the run itself: the gain
-g = achieved / requested change of psi3 of the previous script of the step (secant method,
-clamped to [0.25, 4]); the next correction asks the planner for residual / g.  The planner
+g = sum of the achieved / sum of the requested changes of psi3 over the step's scripts so far
+(a least-squares-like average weighted by size, so a tiny correction that stiction swallowed
+does not dominate; clamped to [0.5, 2]); the next correction asks the planner for residual / g.  The planner
 itself is unchanged (its prediction stays the frictionless one; the gain lives here).
 """
 from __future__ import annotations
@@ -112,15 +113,21 @@ def check_config(deltas: Sequence[float], tolerance: float, max_corrections: int
         raise ValueError(f"max_corrections = {max_corrections!r} must be an integer in [0, 20]")
 
 
-GAIN_RANGE = (0.25, 4.0)
+GAIN_RANGE = (0.5, 2.0)
 
 
-def identified_gain(prev: ScriptResult) -> float:
-    """achieved / requested change of psi3 of a script, clamped to GAIN_RANGE (1 if undefined)."""
-    if not (math.isfinite(prev.requested) and abs(prev.requested) > 1e-9 and math.isfinite(prev.measured_psi3)):
+def identified_gain(scripts: Sequence[ScriptResult]) -> float:
+    """sum achieved / sum requested change of psi3 (unwrapped, encoder) over `scripts`, the sign
+    of each request folded in, clamped to GAIN_RANGE (1 if undefined)."""
+    num = den = 0.0
+    for r in scripts:
+        if math.isfinite(r.requested) and abs(r.requested) > 1e-9 and math.isfinite(r.measured_psi3):
+            sgn = 1.0 if r.requested > 0 else -1.0
+            num += sgn * (r.measured_psi3 - r.start_psi3)
+            den += abs(r.requested)
+    if den <= 0.0 or not math.isfinite(num):
         return 1.0
-    g = (prev.measured_psi3 - prev.start_psi3) / prev.requested  # psi3 unwrapped (encoder)
-    return min(max(g, GAIN_RANGE[0]), GAIN_RANGE[1]) if math.isfinite(g) else 1.0
+    return min(max(num / den, GAIN_RANGE[0]), GAIN_RANGE[1])
 
 
 def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], tolerance: float,
@@ -136,7 +143,7 @@ def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], t
     while step.final.ok and abs(step.final.error) >= tolerance and step.corrections < max_corrections:
         residual = -step.final.error
         if adaptive:
-            g = identified_gain(step.final)
+            g = identified_gain(step.scripts)
             r = execute("correction", RELATIVE, residual / g)
             r.requested, r.gain = residual / g, g
         else:
