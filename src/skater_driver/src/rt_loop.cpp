@@ -281,7 +281,9 @@ void RtLoop::run()
       if (sent_any)
       {
         const int64_t deadline = wake + static_cast<int64_t>(cfg_.lockstep_timeout * 1e9);
-        while (!in.have_sensor && !stop_.load(std::memory_order_relaxed))
+        // a stale answer (an earlier seq, e.g. after a timeout) is counted and skipped: keep
+        // waiting for the answer to this command, so one late frame cannot shift every later one
+        while (!(in.have_sensor && in.sequence_ok) && !stop_.load(std::memory_order_relaxed))
         {
           const int64_t left = deadline - monotonicNs();
           if (left <= 0) break;
