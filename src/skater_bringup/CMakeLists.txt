@@ -9,7 +9,7 @@ catkin_package()
 
 catkin_install_python(PROGRAMS nodes/experiment nodes/view_helpers nodes/live_view scripts/plot_experiment
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY config doc launch rviz
+install(DIRECTORY launch rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
