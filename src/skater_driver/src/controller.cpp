@@ -51,6 +51,16 @@ void Controller::applyMaps(const std::array<PotMap, 2>& maps)
   }
 }
 
+void Controller::retireScript()
+{
+  if (!script_) return;
+  Event re;
+  re.type = Event::kRetired;
+  re.script = script_;
+  pushEvent(re);
+  script_ = nullptr;
+}
+
 void Controller::pushEvent(const Event& e)
 {
   const std::size_t n = (ev_head_ + 1) % ev_.size();
@@ -119,14 +129,7 @@ void Controller::handle(const Request& r)
       clear_fault_left_ = p_.clear_fault_cycles;
       return;  // answered by step() once the latch clears or the attempt times out
     case Request::kDisable:
-      if (script_)
-      {
-        Event re;
-        re.type = Event::kRetired;
-        re.script = script_;
-        pushEvent(re);
-        script_ = nullptr;
-      }
+      retireScript();
       mode_ = Mode::kIdle;
       break;
     case Request::kHold:
@@ -135,14 +138,7 @@ void Controller::handle(const Request& r)
       else enterHold();
       break;
     case Request::kAbort:
-      if (script_)
-      {
-        Event re;
-        re.type = Event::kRetired;
-        re.script = script_;
-        pushEvent(re);
-        script_ = nullptr;
-      }
+      retireScript();
       if (mode_ == Mode::kCalibrate)
       {
         hold_ = q_;
@@ -164,14 +160,7 @@ void Controller::handle(const Request& r)
         ok = ok && r.target[j] >= model_.limits[j].lower + p_.safety.limit_margin &&
              r.target[j] <= model_.limits[j].upper - p_.safety.limit_margin;
       if (!ok) { reject(Event::kBadTarget); break; }
-      if (script_)
-      {
-        Event re;
-        re.type = Event::kRetired;
-        re.script = script_;
-        pushEvent(re);
-        script_ = nullptr;
-      }
+      retireScript();
       const bool tracking = mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript;
       move_from_ = tracking ? last_ref_.q : q_;
       if (!tracking) allowFrom(q_);
@@ -205,13 +194,7 @@ void Controller::handle(const Request& r)
         if (r.script) pushEvent(re);
         return;
       }
-      if (script_)
-      {
-        Event re;
-        re.type = Event::kRetired;
-        re.script = script_;
-        pushEvent(re);
-      }
+      retireScript();
       enterHold();  // wait for the start time holding the current reference
       script_ = r.script;
       script_id_ = r.id;
@@ -223,14 +206,7 @@ void Controller::handle(const Request& r)
     case Request::kCalibrate:
       if (faulted) { reject(Event::kFaultLatched); break; }
       if (!have_state_) { reject(Event::kNotCalibrated); break; }
-      if (script_)
-      {
-        Event re;
-        re.type = Event::kRetired;
-        re.script = script_;
-        pushEvent(re);
-        script_ = nullptr;
-      }
+      retireScript();
       hold_ = q_;
       cal_arm_ = 0;
       cal_stop_ = 0;
@@ -508,14 +484,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   last_faults_ = safety_.latched();
   if (safety_.latched())
   {
-    if (script_)
-    {
-      Event ev;
-      ev.type = Event::kRetired;
-      ev.script = script_;
-      pushEvent(ev);
-      script_ = nullptr;
-    }
+    retireScript();
     mode_ = Mode::kIdle;
   }
   const bool enable = mode_ != Mode::kIdle && safety_.latched() == 0 && have_state_;

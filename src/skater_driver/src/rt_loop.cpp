@@ -155,6 +155,15 @@ void RtLoop::pushFrame(const skater_can::Frame& f, bool tx)
   if (!frames_.push(r)) counters_.frames_dropped.fetch_add(1, std::memory_order_relaxed);
 }
 
+bool RtLoop::noteBusEvent(const skater_can::ReceiveResult& rr, bool& bus_off)
+{
+  using skater_can::BusEvent;
+  counters_.bus_events.fetch_add(1, std::memory_order_relaxed);
+  if (rr.event == BusEvent::kBusOff || rr.event == BusEvent::kInterfaceDown) bus_off = true;
+  if (rr.event == BusEvent::kRestarted || rr.event == BusEvent::kReopened) bus_off = false;
+  return rr.status != skater_can::ReceiveStatus::kError;
+}
+
 void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t expect_seq)
 {
   using namespace skater_can;
@@ -264,13 +273,7 @@ void RtLoop::run()
         const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
         if (rr.status == ReceiveStatus::kTimeout) break;
         if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in, last_sent);
-        else
-        {
-          counters_.bus_events.fetch_add(1, std::memory_order_relaxed);
-          if (rr.event == BusEvent::kBusOff || rr.event == BusEvent::kInterfaceDown) bus_off = true;
-          if (rr.event == BusEvent::kRestarted || rr.event == BusEvent::kReopened) bus_off = false;
-          if (rr.status == ReceiveStatus::kError) break;
-        }
+        else if (!noteBusEvent(rr, bus_off)) break;
       }
       in.time = (wake - t0_ns_.load(std::memory_order_relaxed)) * 1e-9;
     }
@@ -290,13 +293,7 @@ void RtLoop::run()
           const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(left));
           if (rr.status == ReceiveStatus::kTimeout) break;
           if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in, last_sent);
-          else
-          {
-            counters_.bus_events.fetch_add(1, std::memory_order_relaxed);
-            if (rr.event == BusEvent::kBusOff || rr.event == BusEvent::kInterfaceDown) bus_off = true;
-            if (rr.event == BusEvent::kRestarted || rr.event == BusEvent::kReopened) bus_off = false;
-            if (rr.status == ReceiveStatus::kError) break;
-          }
+          else if (!noteBusEvent(rr, bus_off)) break;
         }
         // anything else already queued (heartbeats) without waiting
         for (int k = 0; k < 8; ++k)

@@ -196,6 +196,8 @@ public:
 
 private:
   void pushEvent(const Event& e);
+  /// Hands the active script (if any) back to the non-RT side (Event::kRetired); no script after.
+  void retireScript();
   void applyMaps(const std::array<PotMap, 2>& maps);
   void enterHold();
   void allowFrom(const std::array<double, 2>& q);

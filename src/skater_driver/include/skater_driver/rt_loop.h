@@ -101,6 +101,8 @@ private:
   void run();
   void setupThread();
   void processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t expect_seq);
+  /// Counts a bus event and tracks bus-off; false when receiving should stop this cycle.
+  bool noteBusEvent(const skater_can::ReceiveResult& rr, bool& bus_off);
   void pushFrame(const skater_can::Frame& f, bool tx);
 
   Controller& ctl_;
