@@ -68,10 +68,7 @@ class TestGeneral(unittest.TestCase):
     def test_step3_with_issue3_planner(self):
         """planar='issue3': steps 3-4 use the smooth timed scripts of the planar planner (issue 3)
         for the planar restrictions; the independent 3-D integration still lands on the target."""
-        try:
-            pl = GeneralPlanner(self.model, planar="issue3")
-        except ImportError as e:  # pragma: no cover
-            self.skipTest(f"skater_planner.planner (issue 3) not importable: {e}")
+        pl = GeneralPlanner(self.model, planar="issue3")  # the planar planner is in the workspace
         rng = np.random.default_rng(31)
         st, tg = random_configs(self.model, 2, rng), random_configs(self.model, 2, rng)
         plans = [pl.plan(*(a[i] for a in st), *(a[i] for a in tg), method="euler") for i in range(2)]

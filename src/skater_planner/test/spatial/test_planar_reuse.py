@@ -21,11 +21,8 @@ from skater_planner.spatial.planar import PlanarLoops, _K
 
 class TestPlanarReuse(unittest.TestCase):
     def test_issue3_planner_script_in_3d(self):
-        try:
-            from skater_planner.planner import Planner, PlannerConfig
-            from skater_planner.systems import SkaterSystem
-        except ImportError as e:  # pragma: no cover
-            self.skipTest(f"planar planner (issue 3) not importable: {e}")
+        from skater_planner.planner import Planner, PlannerConfig
+        from skater_planner.systems import SkaterSystem
         m = appb.example_satellite_1()
         nA, _ = m.planar_axes()
         k = _K(m.planar_k(nA))
