@@ -1,6 +1,8 @@
 // Parameter reading and validation (config.h).
 #include "skater_driver/config.h"
 
+#include <skater_can/protocol.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -174,7 +176,8 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   cp.timeout = r.real("calibration/timeout", 30.0, 0.1, 600.0, "s");
   c.calibration_file = r.str("calibration_file", "");
 
-  const double pg = r.real("pot/gain", 5.93 / 4095.0, -1.0, 1.0, "rad/count");
+  const double pg = r.real("pot/gain", 5.93 / skater_can::kAdcMax,  // nominal pot span over the 12-bit ADC (DBC)
+                            -1.0, 1.0, "rad/count");
   if (pg == 0.0) throw ConfigError("parameter '" + r.resolve("pot/gain") + "' = 0 must be non-zero");
   const double po = r.real("pot/offset", 0.2, -10.0, 10.0, "rad");
   for (auto& m : c.nominal_pot)
