@@ -35,7 +35,11 @@ add_dependencies(sim ${catkin_EXPORTED_TARGETS})
 add_executable(sim_bench tools/sim_bench.cpp)
 target_link_libraries(sim_bench ${PROJECT_NAME}_box)
 
-install(TARGETS sim sim_bench
+# The free joint under prescribed arm motions (cross-checks of other rig models).
+add_executable(sim_prescribed tools/sim_prescribed.cpp)
+target_link_libraries(sim_prescribed ${PROJECT_NAME}_box)
+
+install(TARGETS sim sim_bench sim_prescribed
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ${PROJECT_NAME}_box ${PROJECT_NAME}_physics
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

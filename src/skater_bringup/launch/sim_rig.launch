@@ -21,6 +21,10 @@
        scripts are tracked more closely). -->
   <arg name="max_velocity" default="$(eval 5.0 if mode == 'rig' else 2.0)"/>
   <arg name="max_acceleration" default="$(eval 60.0 if mode == 'rig' else 8.0)"/>
+  <!-- friction-aware planning (skater_planner.friction): the planner solves each script against
+       the simulator's own free-joint model (friction, stiction, damping, tether, tilt), which the
+       sim node publishes under /sim/effective_physics; off: the frictionless geometric planner -->
+  <arg name="friction_aware" default="$(eval mode == 'rig')"/>
   <arg name="calibration_file" default=""/>   <!-- "" = nominal pot map until the calibrate service runs -->
   <!-- lockstep runs several times faster than real time: 100 Hz of simulated time keeps every
        subscriber (rosbag, robot_state_publisher) up; the 2500 Hz data is in the saved samples -->
@@ -56,6 +60,7 @@
   <param name="planner/method" value="$(arg method)"/>
   <param name="planner/max_velocity" value="$(arg max_velocity)"/>
   <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
+  <param name="planner/friction_source" value="$(eval '/sim/effective_physics' if friction_aware else '')"/>
 
   <include file="$(find skater_bringup)/launch/view.launch">
     <arg name="rviz" value="$(arg rviz)"/>

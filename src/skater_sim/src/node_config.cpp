@@ -88,6 +88,37 @@ const std::map<std::string, Setter>& physicsSetters()
   return m;
 }
 
+using Getter = std::function<double(const PhysicsConfig&)>;
+
+const std::map<std::string, Getter>& physicsGetters()
+{
+  static const std::map<std::string, Getter> m = {
+    { "free_joint/coulomb_torque", [](const PhysicsConfig& c) { return c.free_joint.coulomb_torque; } },
+    { "free_joint/static_torque", [](const PhysicsConfig& c) { return c.free_joint.static_torque; } },
+    { "free_joint/stick_velocity", [](const PhysicsConfig& c) { return c.free_joint.stick_velocity; } },
+    { "free_joint/damping", [](const PhysicsConfig& c) { return c.free_joint.damping; } },
+    { "free_joint/tether_stiffness", [](const PhysicsConfig& c) { return c.free_joint.tether_stiffness; } },
+    { "free_joint/tether_neutral", [](const PhysicsConfig& c) { return c.free_joint.tether_neutral; } },
+    { "free_joint/tilt_angle", [](const PhysicsConfig& c) { return c.free_joint.tilt_angle; } },
+    { "free_joint/tilt_direction", [](const PhysicsConfig& c) { return c.free_joint.tilt_direction; } },
+    { "stops/enabled", [](const PhysicsConfig& c) { return c.stops.enabled ? 1.0 : 0.0; } },
+    { "stops/stiffness", [](const PhysicsConfig& c) { return c.stops.stiffness; } },
+    { "stops/damping", [](const PhysicsConfig& c) { return c.stops.damping; } },
+    { "motor/torque_constant", [](const PhysicsConfig& c) { return c.motor.torque_constant; } },
+    { "motor/back_emf", [](const PhysicsConfig& c) { return c.motor.back_emf; } },
+    { "motor/resistance", [](const PhysicsConfig& c) { return c.motor.resistance; } },
+    { "motor/rotor_inertia", [](const PhysicsConfig& c) { return c.motor.rotor_inertia; } },
+    { "motor/amp_gain", [](const PhysicsConfig& c) { return c.motor.amp_gain; } },
+    { "motor/supply_voltage", [](const PhysicsConfig& c) { return c.motor.supply_voltage; } },
+    { "motor/dac_bits", [](const PhysicsConfig& c) { return double(c.motor.dac_bits); } },
+    { "motor/dac_full_scale", [](const PhysicsConfig& c) { return c.motor.dac_full_scale; } },
+    { "substeps", [](const PhysicsConfig& c) { return double(c.substeps); } },
+    { "order", [](const PhysicsConfig& c) { return double(c.order); } },
+    { "gravity", [](const PhysicsConfig& c) { return c.gravity; } },
+  };
+  return m;
+}
+
 bool integral(const std::string& key)
 {
   return key == "motor/dac_bits" || key == "substeps" || key == "order" || key == "stops/enabled";
@@ -129,6 +160,14 @@ std::vector<std::string> physicsOptionNames()
   std::vector<std::string> v;
   for (const auto& kv : physicsSetters())
     v.push_back(kv.first);
+  return v;
+}
+
+std::map<std::string, double> physicsOptionValues(const PhysicsConfig& cfg)
+{
+  std::map<std::string, double> v;
+  for (const auto& kv : physicsGetters())
+    v[kv.first] = kv.second(cfg);
   return v;
 }
 
@@ -227,6 +266,8 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
   for (const auto& kv : params)
   {
     const std::string& k = kv.first;
+    if (k.rfind("effective_physics/", 0) == 0)
+      continue;  // written by the node itself (the physics in use), not an input
     if (k.rfind("physics/", 0) == 0)
     {
       const std::string sub = k.substr(8);

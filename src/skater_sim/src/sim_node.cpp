@@ -137,6 +137,15 @@ int main(int argc, char** argv)
   skater_sim::BoxRunner runner(box, *bus, every);
 
   // ---- ROS interfaces
+  // the physics in use, for models of the rig that plan against the simulator's own (e.g.
+  // skater_planner's friction-aware option): ~effective_physics/<physics option> and /inertia
+  const auto publishPhysics = [&pnh](const skater_sim::PhysicsConfig& p) {
+    for (const auto& kv : skater_sim::physicsOptionValues(p))
+      pnh.setParam("effective_physics/" + kv.first, kv.second);
+    pnh.setParam("effective_physics/inertia",
+                 std::string(p.inertia == skater_description::InertiaMode::kFree ? "free" : "pinned"));
+  };
+  publishPhysics(cfg.physics);
   ros::Publisher gt_pub = pnh.advertise<skater_msgs::SimGroundTruth>("ground_truth", 50);
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf;
   if (cfg.publish_tf)
@@ -178,6 +187,7 @@ int main(int argc, char** argv)
           for (size_t i = 0; i < rq.keys.size(); ++i)
             skater_sim::setPhysicsOption(p, rq.keys[i], rq.values[i]);
           runner.requestPhysics(p);  // validates; nothing changes on error
+          publishPhysics(p);
           rs.success = true;
           rs.message = "physics options applied";
         }

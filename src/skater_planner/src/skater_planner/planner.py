@@ -116,9 +116,21 @@ class Plan:
     model: str = ""
     knot_spacing: float = 0.01
     _effort: Optional[float] = None
+    #: friction-aware plans (friction.FrictionAwarePlanner): the body model's psi3 over time;
+    #: None: the geometric (frictionless) prediction
+    prediction: Optional[object] = None
+    friction_iterations: int = 0
+    friction_offset: float = 0.0  #: extra phase asked of the loops to meet the friction model [rad]
+
+    @property
+    def geometric_final_psi3(self) -> float:
+        """The frictionless prediction: start + the geometric phase of every segment."""
+        return self.script.predicted_final_psi3
 
     @property
     def predicted_final_psi3(self) -> float:
+        if self.prediction is not None:
+            return self.prediction.final_psi3
         return self.script.predicted_final_psi3
 
     @property
@@ -131,7 +143,8 @@ class Plan:
         """Knot times [s], positions/velocities/accelerations (M, 2), predicted psi3 (M)."""
         t = self.script.knot_times(self.knot_spacing)
         p, v, a = self.script.eval(t)
-        return {"t": t, "pos": p.T, "vel": v.T, "acc": a.T, "psi3": self.script.psi3_at(system, t)}
+        psi3 = self.prediction.at(t) if self.prediction is not None else self.script.psi3_at(system, t)
+        return {"t": t, "pos": p.T, "vel": v.T, "acc": a.T, "psi3": psi3}
 
 
 class _Family:

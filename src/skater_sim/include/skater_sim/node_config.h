@@ -57,6 +57,8 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
 /// Applies one physics option by its parameter name (without the "physics/" prefix), e.g.
 /// "free_joint/coulomb_torque". @throw std::invalid_argument for an unknown key or bad type.
 void setPhysicsOption(PhysicsConfig& cfg, const std::string& key, double value);
+/// Every physics option's current value, by the names setPhysicsOption accepts.
+std::map<std::string, double> physicsOptionValues(const PhysicsConfig& cfg);
 /// The physics option names setPhysicsOption accepts.
 std::vector<std::string> physicsOptionNames();
 
