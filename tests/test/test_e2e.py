@@ -60,23 +60,19 @@ class E2E(unittest.TestCase):
                                 f"{o['true_error']:+.5f} rad >= 1 % of |delta|")
                 self.assertLess(abs(o["error"]), 0.01 * d + 2 * math.pi / 2000, f"step {st['delta']}: encoder error")
             else:
-                # Issue 7's target is |error| < 5 mrad within 3 corrections. On rig physics the
-                # frictionless planner + correction meets it in about 2 runs of 3 (stiction swallows
-                # corrections of a few mrad; see README "Known limits"), so the test asserts what the
-                # stack reliably does -- at most 3 corrections, the closed loop ends within 20 mrad
-                # and better than the open loop -- and prints the 5 mrad verdict for the record.
-                self.assertLessEqual(st["corrections"], 3)
+                # Issue 7's bound: |psi3 error| < 5 mrad within at most 3 correction scripts. The
+                # runner stops at |encoder error| < its tolerance (3 mrad: encoder midpoint, so the
+                # truth is within 3 + 1.6 mrad); the planner is friction-aware in rig mode.
                 o = st["scripts"][0]
                 final = st["final_true_error"]
-                verdict = "meets" if abs(final) < 0.005 and abs(st["final_error"]) < 0.005 else "MISSES"
-                print(f"step {st['delta']:+.4f}: open loop {o['true_error']:+.5f} rad, final {final:+.5f} rad "
-                      f"after {st['corrections']} corrections: {verdict} the 5 mrad target")
-                self.assertLess(abs(st["final_error"]), 0.020, f"step {st['delta']}: final error (encoder) "
-                                f"{st['final_error']:+.5f} rad >= 20 mrad after {st['corrections']} corrections")
-                self.assertLess(abs(final), 0.020, f"step {st['delta']}: final error (truth) {final:+.5f} rad")
-                if abs(o["true_error"]) > 0.005:
-                    self.assertLess(abs(final), abs(o["true_error"]), f"step {st['delta']}: closed loop "
-                                    f"{final:+.5f} rad no better than open loop {o['true_error']:+.5f} rad")
+                print(f"step {st['delta']:+.4f}: open loop {o['true_error']:+.5f} rad (truth), final {final:+.5f} rad "
+                      f"(truth), {st['final_error']:+.5f} rad (encoder) after {st['corrections']} corrections")
+                self.assertLessEqual(st["corrections"], 3)
+                self.assertTrue(st["converged"], f"step {st['delta']}: not converged: final error (encoder) "
+                                f"{st['final_error']:+.5f} rad after {st['corrections']} corrections")
+                self.assertLess(abs(st["final_error"]), 0.005, f"step {st['delta']}: final error (encoder) "
+                                f"{st['final_error']:+.5f} rad >= 5 mrad after {st['corrections']} corrections")
+                self.assertLess(abs(final), 0.005, f"step {st['delta']}: final error (truth) {final:+.5f} rad >= 5 mrad")
         self.check_bag(s["bag"])
 
     def check_bag(self, path):

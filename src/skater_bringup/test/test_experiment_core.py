@@ -33,6 +33,36 @@ class ClosedLoop(unittest.TestCase):
             self.assertAlmostEqual(s.target_psi3, s.scripts[0].target_psi3)
         self.assertAlmostEqual(st[1].target_psi3, st[0].scripts[0].target_psi3 - math.pi / 4 + st[0].final.error)
 
+    def test_offset_is_identified_from_the_corrections(self):
+        # every script falls 6 mrad short whatever it asks (the body creeps while the arms are
+        # held): the gain alone never gets within 3 mrad; the offset is learnt from correction 1
+        rig = FakeRig(1.0, -0.006)
+        st = experiment.run_step(1.0, rig.execute, 0.003, 3)
+        self.assertTrue(st.converged, [x.error for x in st.scripts])
+        self.assertEqual(st.corrections, 2)
+        self.assertAlmostEqual(st.scripts[2].offset, -0.006, delta=1e-4)
+        self.assertLess(abs(st.final.error), 1e-4)
+        # ... and the gain-only rule (offset forced to 0) fails on the same plant
+        r0 = experiment.OFFSET_MAX
+        try:
+            experiment.OFFSET_MAX = 0.0
+            rig = FakeRig(1.0, -0.006)
+            self.assertFalse(experiment.run_step(1.0, rig.execute, 0.003, 3).converged)
+        finally:
+            experiment.OFFSET_MAX = r0
+
+    def test_offset_is_the_mean_residual_of_corrections_only(self):
+        o = ScriptResult("open", 1.0, 0.0, 1.0, 0.9)
+        o.requested = 1.0
+        c1 = ScriptResult("correction", 1.0, 0.9, 1.0, 0.99)
+        c1.requested = 0.1
+        c2 = ScriptResult("correction", 1.0, 0.99, 1.0, 0.995)
+        c2.requested = 0.01
+        self.assertEqual(experiment.identified_offset([o], 0.9), 0.0)
+        self.assertAlmostEqual(experiment.identified_offset([o, c1, c2], 0.9), ((0.09 - 0.09) + (0.005 - 0.009)) / 2)
+        c2.measured_psi3 = 5.0
+        self.assertEqual(experiment.identified_offset([o, c2], 1.0), experiment.OFFSET_MAX)
+
     def test_plain_correction_fails_on_a_plant_that_overshoots(self):
         # gain 1.8: the plain residual overshoots by 80 % each time: |e| shrinks only by 0.8 per try
         rig = FakeRig(1.8)

@@ -5,8 +5,9 @@
 // MODE: rig | memo-ideal (configForMode); key=value: any ~physics option of the sim node, e.g.
 // free_joint/tilt_angle=0. samples: lines "t psi1 psi2 psi1' psi2'" [s, rad, rad/s], t increasing;
 // between samples the arms follow the cubic Hermite interpolant. The body starts at rest,
-// psi3 = 0. Output: "t psi3 p stuck" at every sample time, then every sample spacing for HOLD s
-// with the arms held at the last sample. Exit status 2 with a message on bad input.
+// psi3 = 0. Output: first the physics in use as "# key value" lines (setPhysicsOption names, and
+// "# inertia pinned|free"), then "t psi3 p stuck" at every sample time, then every sample spacing
+// for HOLD s with the arms held at the last sample. Exit status 2 with a message on bad input.
 #include "skater_sim/node_config.h"
 #include "skater_sim/physics.h"
 
@@ -70,6 +71,9 @@ int main(int argc, char** argv)
     }
     if (s.size() < 2)
       throw std::invalid_argument("need at least 2 samples");
+    for (const auto& kv : skater_sim::physicsOptionValues(cfg))
+      std::printf("# %s %.17g\n", kv.first.c_str(), kv.second);
+    std::printf("# inertia %s\n", cfg.inertia == skater_description::InertiaMode::kFree ? "free" : "pinned");
     skater_sim::Physics sim(rig, cfg);
     sim.reset(skater_sim::Vec3(0.0, s[0].p[0], s[0].p[1]));
     const double t0 = s[0].t;

@@ -7,15 +7,17 @@ max_corrections correction scripts ran, plan the residual from the measured stat
 correction step: the same four-step plan, from the measured psi3 to the step's absolute target)
 and run it.  `execute(kind, target_mode, target)` runs one script and returns a ScriptResult.
 
-Friction-aware correction (option `adaptive`, the default of the experiment): on the rig's
-physics the planner's frictionless prediction misses by tens of percent, and small correction
-loops even overshoot (Coulomb friction and stiction on the free joint make the transfer segments'
-drifts no longer cancel, and let the body keep angular momentum from loop to loop; see the README).
-The corrections then use a one-parameter model identified on the run itself: the gain
-g = sum of the achieved / sum of the requested changes of psi3 over the step's scripts so far
-(a least-squares-like average weighted by size, so a tiny correction that stiction swallowed
-does not dominate; clamped to [0.5, 2]); the next correction asks the planner for residual / g.  The planner
-itself is unchanged (its prediction stays the frictionless one; the gain lives here).
+Corrections (option `adaptive`, the default of the experiment) use a two-parameter model of the
+rig identified on the run itself, achieved ~ g requested + b, on top of whatever the planner
+predicts (on rig physics the planner is friction-aware, skater_planner.friction, so g ~ 1):
+  g = sum of the achieved / sum of the requested changes of psi3 over the step's scripts so far
+      (weighted by size, so the open-loop script dominates and a tiny correction that stiction
+      swallowed does not; clamped to GAIN_RANGE);
+  b = mean of achieved - g requested over the step's correction scripts so far (0 before the
+      first; clamped to +-OFFSET_MAX): what every script adds whatever it asks, e.g. the body's
+      creep while the arms are held between the reading and the next script's end (the held arms'
+      sensor-noise dither lets the tether and any residual tilt torque through the stiction);
+the next correction asks the planner for (residual - b) / g.  The planner is unchanged by it.
 """
 from __future__ import annotations
 
@@ -53,6 +55,7 @@ class ScriptResult:
     ok: bool = True              #: the script was planned, accepted and run to its end
     requested: float = math.nan  #: change of psi3 asked of the planner [rad]
     gain: float = math.nan       #: identified achieved/requested gain used for this request
+    offset: float = math.nan     #: identified offset used for this request [rad]
 
     @property
     def error(self) -> float:
@@ -114,6 +117,7 @@ def check_config(deltas: Sequence[float], tolerance: float, max_corrections: int
 
 
 GAIN_RANGE = (0.5, 2.0)
+OFFSET_MAX = 0.05  #: [rad]
 
 
 def identified_gain(scripts: Sequence[ScriptResult]) -> float:
@@ -130,11 +134,21 @@ def identified_gain(scripts: Sequence[ScriptResult]) -> float:
     return min(max(num / den, GAIN_RANGE[0]), GAIN_RANGE[1])
 
 
+def identified_offset(scripts: Sequence[ScriptResult], gain: float) -> float:
+    """mean of achieved - gain * requested (unwrapped, encoder) over the correction scripts among
+    `scripts`, clamped to +-OFFSET_MAX (0 if there is none)."""
+    res = [(r.measured_psi3 - r.start_psi3) - gain * r.requested for r in scripts
+           if r.kind == "correction" and math.isfinite(r.requested) and math.isfinite(r.measured_psi3)]
+    if not res or not all(math.isfinite(x) for x in res):
+        return 0.0
+    return min(max(sum(res) / len(res), -OFFSET_MAX), OFFSET_MAX)
+
+
 def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], tolerance: float,
              max_corrections: int, log: Optional[Callable[[str], None]] = None, adaptive: bool = True) -> StepResult:
     """One step: open loop, then corrections until |error| < tolerance or the try limit.
-    adaptive: corrections ask for residual / identified gain (RELATIVE); else the planner's
-    plain correction (ABSOLUTE target from the measured state)."""
+    adaptive: corrections ask for (residual - identified offset) / identified gain (RELATIVE);
+    else the planner's plain correction (ABSOLUTE target from the measured state)."""
     first = execute("open", RELATIVE, delta)
     first.requested = delta
     step = StepResult(delta, first.target_psi3, [first], tolerance)
@@ -144,8 +158,10 @@ def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], t
         residual = -step.final.error
         if adaptive:
             g = identified_gain(step.scripts)
-            r = execute("correction", RELATIVE, residual / g)
-            r.requested, r.gain = residual / g, g
+            b = identified_offset(step.scripts, g)
+            ask = (residual - b) / g
+            r = execute("correction", RELATIVE, ask)
+            r.requested, r.gain, r.offset = ask, g, b
         else:
             r = execute("correction", ABSOLUTE, step.target_psi3)
             r.requested, r.gain = residual, 1.0

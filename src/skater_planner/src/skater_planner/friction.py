@@ -173,7 +173,7 @@ class BodyModel:
 
     def mass_moment(self, p1, p2):
         """sum_i m_i x_i in the middle body's frame (2, M) [kg m]."""
-        p1, p2 = np.asarray(p1, float), np.asarray(p2, float)
+        p1, p2 = np.atleast_1d(np.asarray(p1, float)), np.atleast_1d(np.asarray(p2, float))
 
         def rot(w, a):
             return np.array([np.cos(a) * w[0] - np.sin(a) * w[1], np.sin(a) * w[0] + np.cos(a) * w[1]])
@@ -222,8 +222,9 @@ class BodyModel:
             """One step; returns psi, p, stuck, friction impulse."""
             Im = 0.5 * (I0 + I1)
             Lm = 0.5 * (L0 + L1)
-            ext = -kt * (psi - qn) + tilt(psi, xm, ym)  # potential forces (explicit: tiny)
             w0 = (p - L0) / I0
+            pm = psi + 0.5 * dt * w0  # potential forces at the predicted midpoint (2nd order)
+            ext = -kt * (pm - qn) + tilt(pm, xm, ym)
             tried = False
             if stuck or abs(w0) < vs:
                 tried = True

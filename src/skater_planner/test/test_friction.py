@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""skater_planner.friction: the free joint's body model against closed forms and conservation
+laws, and the friction-aware planner's solve.  (The cross-check against skater_sim's C++ physics
+is the system test tests/test/test_friction_model.py.)"""
+import math
+import unittest
+
+import numpy as np
+
+from skater_description.model import inertia_coefficients, load_rig
+from skater_planner.curves import Line
+from skater_planner.friction import BodyModel, FreeJointParams, FrictionAwarePlanner
+from skater_planner.models import default_urdf
+from skater_planner.planner import PlanError, Planner, PlannerConfig
+from skater_planner.reconstruction import line_integral
+from skater_planner.script import Script, time_segment
+from skater_planner.systems import SkaterSystem
+
+RIG = load_rig(default_urdf())
+K = inertia_coefficients(RIG, "pinned")
+SYSTEM = SkaterSystem(K, "pinned")
+# a rig-like model: the URDF's <dynamics> plus the other torques at the simulator's magnitudes
+# (skater_sim rig mode; the values the planner node gets come from the sim node itself)
+RIGLIKE = FreeJointParams(coulomb_torque=RIG.free_joint.friction, static_torque=1.25 * RIG.free_joint.friction,
+                          damping=RIG.free_joint.damping, tether_stiffness=1e-5, tilt_angle=5e-4, rotor_inertia=2.4e-6)
+
+
+def planner(v=5.0, a=60.0):
+    return Planner(SYSTEM, PlannerConfig.from_rig(RIG, max_velocity=v, max_acceleration=a), "pinned")
+
+
+def held(shape):
+    """A script that holds the arms at shape (no segments)."""
+    return Script(np.asarray(shape, dtype=float), 0.0)
+
+
+def line_script(a, b, v, acc):
+    s = Script(np.asarray(a, dtype=float), 0.0)
+    s.segments.append(time_segment(Line(np.asarray(a, float), np.asarray(b, float)), v, acc, "move"))
+    return s
+
+
+class Params(unittest.TestCase):
+    def test_bad_values_name_key_and_range(self):
+        with self.assertRaisesRegex(PlanError, r"free_joint/coulomb_torque.*-0\.1.*\[0, 1\] N m"):
+            FreeJointParams(coulomb_torque=-0.1).validate()
+        with self.assertRaisesRegex(PlanError, r"static_torque.*at least.*coulomb_torque"):
+            FreeJointParams(coulomb_torque=1e-3, static_torque=5e-4).validate()
+        with self.assertRaisesRegex(PlanError, r"tilt_angle.*nan"):
+            FreeJointParams(tilt_angle=float("nan")).validate()
+
+    def test_mapping_nested_strict_and_loose(self):
+        m = {"free_joint": {"coulomb_torque": 4e-4, "static_torque": 5e-4}, "gravity": 9.8, "inertia": "pinned",
+             "motor": {"rotor_inertia": 1e-6, "resistance": 2.0}}
+        p = FreeJointParams.from_mapping(m, strict=False)
+        self.assertEqual((p.coulomb_torque, p.static_torque, p.gravity, p.rotor_inertia), (4e-4, 5e-4, 9.8, 1e-6))
+        with self.assertRaisesRegex(PlanError, "'inertia' unknown"):
+            FreeJointParams.from_mapping(m, strict=True)
+        with self.assertRaisesRegex(PlanError, "must be a number"):
+            FreeJointParams.from_mapping({"free_joint/damping": "x"})
+        self.assertEqual(FreeJointParams.from_mapping(p.as_mapping()), p)
+
+    def test_bad_step(self):
+        with self.assertRaisesRegex(PlanError, "integration step"):
+            BodyModel(K, RIG, FreeJointParams(), step=0.1)
+
+
+class BodyModelPhysics(unittest.TestCase):
+    def test_frictionless_equals_geometric_phase(self):
+        # no torque on the free joint: p stays 0 and psi3 follows eq. 2.5 (the planner's
+        # Gauss-Legendre prediction), along the script and at its end
+        plan = planner().plan_reorient([2.5, 2.5, 0.3], 1.2, relative=True)
+        pr = BodyModel(K, RIG, FreeJointParams(), step=1e-4).simulate(plan.script, 0.3)
+        t = np.linspace(0.0, plan.script.duration, 200)
+        self.assertLess(np.max(np.abs(pr.at(t) - plan.script.psi3_at(SYSTEM, t))), 1e-6)
+        self.assertAlmostEqual(pr.final_psi3, plan.geometric_final_psi3, delta=1e-6)
+        self.assertLess(np.max(np.abs(pr.momentum)), 1e-15)
+
+    def test_coulomb_viscous_coast_down_closed_form(self):
+        # arms held: I w' = -tau_c - c w, so w stops at t_s = I/c ln(1 + c w0 / tau_c) after
+        # turning (I/c)(w0 + tau_c/c)(1 - exp(-c t_s / I)) - tau_c t_s / c
+        tc, c, w0 = 4e-4, 2e-4, 0.1
+        shape = (2.0, 3.5)
+        bm = BodyModel(K, RIG, FreeJointParams(coulomb_torque=tc, static_torque=tc, damping=c), step=1e-4)
+        inertia = sum(bm.a(*shape))
+        pr = bm.simulate(held(shape), 0.0, momentum_0=inertia * w0)
+        ts = inertia / c * math.log(1.0 + c * w0 / tc)
+        angle = inertia / c * (w0 + tc / c) * (1.0 - math.exp(-c * ts / inertia)) - tc * ts / c
+        self.assertAlmostEqual(pr.final_psi3, angle, delta=1e-5 * angle)
+        self.assertAlmostEqual(pr.settle_time, ts, delta=2e-3)
+        # and the Coulomb-only case: angle I w0^2 / (2 tau_c)
+        bm = BodyModel(K, RIG, FreeJointParams(coulomb_torque=tc, static_torque=tc), step=1e-4)
+        pr = bm.simulate(held(shape), 0.0, momentum_0=inertia * w0)
+        self.assertAlmostEqual(pr.final_psi3, inertia * w0 ** 2 / (2 * tc), delta=1e-5)
+
+    def test_tether_oscillates_at_its_natural_frequency(self):
+        kt, shape = 1e-3, (3.0, 3.0)
+        bm = BodyModel(K, RIG, FreeJointParams(tether_stiffness=kt), step=1e-4)
+        inertia = sum(bm.a(*shape))
+        pr = bm.simulate(held(shape), 0.05, max_settle=3.0)
+        w = math.sqrt(kt / inertia)
+        self.assertLess(np.max(np.abs(pr.psi3 - 0.05 * np.cos(w * pr.t))), 2e-6)
+
+    def test_tilt_conserves_energy_and_pulls_downhill(self):
+        # frictionless, tilted shaft, arms held at an unbalanced shape: the body swings in the
+        # potential V = -g sin(alpha) X . d; T + V is conserved
+        par = FreeJointParams(tilt_angle=0.05, tilt_direction=0.7)
+        shape = (1.5, 4.0)
+        bm = BodyModel(K, RIG, par, step=1e-4)
+        pr = bm.simulate(held(shape), 0.2, max_settle=4.0)
+        inertia = sum(bm.a(*shape))
+        X = bm.mass_moment(*shape)[:, 0]
+        d = np.array([math.cos(0.7), math.sin(0.7)])
+
+        def V(psi):
+            c, s = np.cos(psi), np.sin(psi)
+            return -par.gravity * math.sin(par.tilt_angle) * ((c * X[0] - s * X[1]) * d[0] + (s * X[0] + c * X[1]) * d[1])
+
+        E = 0.5 * pr.momentum ** 2 / inertia + V(pr.psi3)
+        self.assertGreater(np.ptp(pr.psi3), 0.1, "the body did not swing")
+        self.assertLess(np.ptp(E) / np.ptp(V(pr.psi3)), 1e-4)
+        # it swings about the minimum of V, where the mass moment points downhill
+        lo = float(pr.psi3[np.argmin(V(pr.psi3))])
+        c, s = math.cos(lo), math.sin(lo)
+        wx, wy = c * X[0] - s * X[1], s * X[0] + c * X[1]
+        self.assertAlmostEqual(math.remainder(math.atan2(wy, wx) - 0.7, 2 * math.pi), 0.0, delta=0.02)
+
+    def test_stiction_holds_under_a_gentle_move_but_not_a_fast_one(self):
+        bm = BodyModel(K, RIG, RIGLIKE, step=2e-4)
+        slow = line_script((2.0, 2.0), (2.3, 2.2), 0.05, 0.002)  # reaction ~1e-5 N m << break-away
+        pr = bm.simulate(slow, 0.0)
+        self.assertGreater(abs(line_integral(SYSTEM, slow.segments[0].curve)), 1e-2, "the move has a geometric drift")
+        self.assertEqual(pr.final_psi3, 0.0, "stuck: the body must not move at all")
+        fast = line_script((2.0, 2.0), (2.3, 2.2), 5.0, 60.0)
+        pf = bm.simulate(fast, 0.0)
+        self.assertGreater(abs(pf.final_psi3), 1e-3, "a fast move must break the body away")
+
+    def test_rig_like_friction_changes_the_phase_and_converges_in_the_step(self):
+        plan = planner().plan_reorient([3.1, 3.1, 0.0], 0.01, relative=True)
+        a = BodyModel(K, RIG, RIGLIKE, step=2e-4).simulate(plan.script, 0.0)
+        b = BodyModel(K, RIG, RIGLIKE, step=5e-5).simulate(plan.script, 0.0)
+        self.assertGreater(abs(a.final_psi3 - plan.geometric_final_psi3), 2e-3,
+                           "friction should matter for a 10 mrad correction")
+        self.assertLess(abs(a.final_psi3 - b.final_psi3), 2e-5)
+        self.assertTrue(math.isfinite(a.settle_time))
+
+
+class FrictionAware(unittest.TestCase):
+    def test_solves_the_target_against_the_model(self):
+        base = planner()
+        fa = FrictionAwarePlanner(base, BodyModel(K, RIG, RIGLIKE), tolerance=5e-5)
+        for start, delta in (([3.1, 3.1, 0.0], math.pi / 2), ([3.1, 3.1, 1.0], -math.pi / 4),
+                             ([3.1, 3.1, -2.0], 0.004), ([2.5, 3.5, 0.5], -0.012)):
+            plan = fa.plan_reorient(start, delta, relative=True)
+            goal = start[2] + delta
+            self.assertAlmostEqual(plan.target_psi3, goal, places=12)
+            self.assertLess(abs(plan.predicted_final_psi3 - goal), 5e-5)
+            # an independent simulation of the returned script agrees with its prediction
+            again = BodyModel(K, RIG, RIGLIKE, step=1e-4).simulate(plan.script, start[2])
+            self.assertLess(abs(again.final_psi3 - goal), 1e-4)
+            # the frictionless plan would miss by more than the tolerance
+            self.assertGreater(abs(BodyModel(K, RIG, RIGLIKE).simulate(
+                base.plan_reorient(start, delta, relative=True).script, start[2]).final_psi3 - goal), 1e-3)
+            self.assertIn("+friction", plan.model)
+            pts = plan.script.eval(np.linspace(0, plan.script.duration, 2000))[0]
+            box = base.box
+            for i in range(2):
+                self.assertGreaterEqual(pts[i].min(), box.lower[i] - 1e-9)
+                self.assertLessEqual(pts[i].max(), box.upper[i] + 1e-9)
+            k = plan.knots(SYSTEM)
+            self.assertAlmostEqual(k["psi3"][0], start[2], places=12)
+
+    def test_frictionless_model_leaves_the_plan_alone(self):
+        fa = FrictionAwarePlanner(planner(), BodyModel(K, RIG, FreeJointParams()))
+        plan = fa.plan_reorient([3.1, 3.1, 0.0], 1.0, relative=True)
+        self.assertLess(abs(plan.friction_offset), 1e-5)
+        self.assertLessEqual(plan.friction_iterations, 1)
+
+    def test_bad_options(self):
+        with self.assertRaisesRegex(PlanError, "tolerance"):
+            FrictionAwarePlanner(planner(), BodyModel(K, RIG, FreeJointParams()), tolerance=0.0)
+        with self.assertRaisesRegex(PlanError, "max_iterations"):
+            FrictionAwarePlanner(planner(), BodyModel(K, RIG, FreeJointParams()), max_iterations=0)
+
+
+if __name__ == "__main__":
+    unittest.main()
