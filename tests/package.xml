@@ -16,6 +16,8 @@
   <test_depend>skater_description</test_depend>
   <test_depend>skater_msgs</test_depend>
   <test_depend>skater_bringup</test_depend>
+  <test_depend>skater_planner</test_depend>
+  <test_depend>skater_sim</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-matplotlib</test_depend>

@@ -21,7 +21,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_sweep.py)
   catkin_add_nosetests(test/test_unicycle.py)
   catkin_add_nosetests(test/test_cli.py)
+  catkin_add_nosetests(test/test_friction.py)
   add_rostest(test/planner_node.test)
+  add_rostest(test/planner_friction.test)
 endif()
 
 # ---- 3-D planner (issue 8, memo ch. 5): skater_planner.spatial -- spatial engineer's block ----
