@@ -8,3 +8,9 @@ settle_time: 0.5        # s after the script before measuring psi3
 measure_timeout: 5.0    # s to wait for the arms to report the final shape
 arrival_tolerance: 0.02 # rad
 feedback_rate: 10.0     # Hz
+# friction-aware planning (doc/planner.md): "" = geometric only; else a namespace with a free-joint
+# model in skater_sim's key names, e.g. /sim/effective_physics (the simulator's own) or ~friction
+friction_source: ""
+friction_wait: 30.0        # s to wait for that namespace
+friction_step: 2.0e-4      # s, integration step of the body model
+friction_tolerance: 5.0e-5 # rad, on the model's final psi3

@@ -152,12 +152,15 @@ def loop_boundaries(sc: ScriptData) -> np.ndarray:
 
 
 def per_loop_phases(run: Run) -> List[Dict[str, float]]:
-    """Loop by loop: planner's predicted phase and the measured one (encoder) [rad]."""
+    """Loop by loop [rad]: the planner's prediction (the script's predicted psi3: friction-aware
+    when the planner is), the frictionless geometric phase of the loop (phase_per_loop) and the
+    measured one (encoder)."""
     tb = loop_boundaries(run.script)
     out = []
     for k in range(len(tb) - 1):
         pp = np.interp(tb[k + 1], run.script.t, run.script.psi3) - np.interp(tb[k], run.script.t, run.script.psi3)
         pm = np.interp(tb[k + 1], run.script_time, run.psi3) - np.interp(tb[k], run.script_time, run.psi3)
-        out.append({"loop": k + 1, "predicted": float(pp), "measured": float(pm)})
+        out.append({"loop": k + 1, "predicted": float(pp), "frictionless": float(run.script.phase_per_loop),
+                    "measured": float(pm)})
     # what happens after the loops (return segment + coasting) counts too
     return out
