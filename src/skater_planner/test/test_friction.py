@@ -150,7 +150,8 @@ class FrictionAware(unittest.TestCase):
         base = planner()
         fa = FrictionAwarePlanner(base, BodyModel(K, RIG, RIGLIKE), tolerance=5e-5)
         for start, delta in (([3.1, 3.1, 0.0], math.pi / 2), ([3.1, 3.1, 1.0], -math.pi / 4),
-                             ([3.1, 3.1, -2.0], 0.004), ([2.5, 3.5, 0.5], -0.012)):
+                             ([3.1, 3.1, -2.0], 0.004), ([2.5, 3.5, 0.5], -0.012),
+                             ([3.1, 3.1, 0.0], 3.14), ([3.1, 3.1, 0.0], -3.14)):
             plan = fa.plan_reorient(start, delta, relative=True)
             goal = start[2] + delta
             self.assertAlmostEqual(plan.target_psi3, goal, places=12)

@@ -319,7 +319,9 @@ class FrictionAwarePlanner:
         while best[0] > self.tolerance and it < self.max_iterations:
             it += 1
             try:
-                plan = self.planner.plan_reorient(start, goal + x1, target_shape, method, relative=False)
+                # the same way round as the base plan (goal is its unwrapped target)
+                plan = self.planner.plan_reorient(start, goal + x1, target_shape, method, relative=False,
+                                                  shorter_way=False)
             except PlanError:
                 x1 = 0.5 * (x0 + x1)  # too far (a loop too large): step back
                 continue
@@ -330,8 +332,7 @@ class FrictionAwarePlanner:
             if f1 == f0:
                 break
             x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
-            # the missing phase must keep its sign (the planner plans the shorter way round)
-            if abs(x1) > 0.5 * math.pi:
+            if abs(x1) > 0.5 * math.pi:  # a friction offset is never this large: keep the step sane
                 x1 = math.copysign(0.5 * math.pi, x1)
         err, plan, pr, off = best
         if err > max(10 * self.tolerance, 1e-3):

@@ -303,9 +303,10 @@ class Planner:
         return self._plan(script, "move")
 
     def plan_reorient(self, start: Sequence[float], target_psi3: float, target_shape: Optional[Sequence[float]] = None,
-                      method: Optional[str] = None, relative: bool = False) -> Plan:
+                      method: Optional[str] = None, relative: bool = False, shorter_way: bool = True) -> Plan:
         """Memo sec. 3.3 steps 1-4: start (psi1, psi2, psi3) [rad] to psi3 = target (absolute, or
-        start + target if relative), ending in target_shape (default: the start shape).
+        start + target if relative), ending in target_shape (default: the start shape); the
+        shorter way round unless shorter_way is False (then exactly target - start).
         @throw PlanError for a NaN/inf, a shape outside the limits, or no room for the loops."""
         method = method or self.config.method
         if method not in METHODS:
@@ -323,7 +324,7 @@ class Planner:
         if seg is not None:
             script.segments.append(seg)
             d1 = seg.phase
-        delta = wrap_angle(target - psi30 - d1)
+        delta = wrap_angle(target - psi30 - d1) if shorter_way else target - psi30 - d1
         # the free joint is continuous: report the target as the equivalent angle actually reached
         reached = psi30 + d1 + delta
         target += 2 * math.pi * round((reached - target) / (2 * math.pi))
