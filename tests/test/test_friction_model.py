@@ -96,6 +96,11 @@ class FrictionModelVsSimulator(unittest.TestCase):
         cases = [([3.1, 3.1, 0.0], math.pi / 2), ([2.5, 2.5, 0.0], -0.5)]
         self.compare("memo-ideal", [], cases, tol_final=1e-7, tol_path=1e-7)
 
+    def test_memo_ideal_with_a_heavy_rotor(self):
+        # the rotors turn with the arms (k11, k33 + J_r, k22 - 2 J_r): a large J_r makes a slip visible
+        cases = [([3.1, 3.1, 0.0], math.pi / 2), ([2.5, 3.5, 0.0], -0.5)]
+        self.compare("memo-ideal", ["motor/rotor_inertia=1e-3"], cases, tol_final=1e-7, tol_path=1e-7)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -69,6 +69,9 @@ int main(int argc, char** argv)
         throw std::invalid_argument("sample times must increase (t = " + std::to_string(x.t) + ")");
       s.push_back(x);
     }
+    if (!std::cin.eof())
+      throw std::invalid_argument("sample line " + std::to_string(s.size() + 1) +
+                                  " is not 't psi1 psi2 psi1_dot psi2_dot' (5 numbers)");
     if (s.size() < 2)
       throw std::invalid_argument("need at least 2 samples");
     for (const auto& kv : skater_sim::physicsOptionValues(cfg))

@@ -119,11 +119,6 @@ class FreeJointParams:
     def as_mapping(self) -> Dict[str, float]:
         return {k: float(getattr(self, f)) for k, f in PARAM_KEYS.items()}
 
-    @property
-    def frictionless(self) -> bool:
-        return self.coulomb_torque == 0.0 and self.static_torque == 0.0 and self.damping == 0.0 and \
-            self.tether_stiffness == 0.0 and self.tilt_angle == 0.0
-
 
 @dataclass
 class BodyPrediction:
@@ -157,7 +152,7 @@ class BodyModel:
         jr = params.rotor_inertia
         # direct drive: each rotor turns with its arm (as skater_sim's RigDynamics)
         self.k11, self.k12, self.k13 = k.k11 + jr, k.k12, k.k13
-        self.k22, self.k23, self.k33 = k.k22 - 2 * jr, k.k23, k.k33
+        self.k22, self.k23, self.k33 = k.k22 - 2 * jr, k.k23, k.k33 + jr
         # sum m_i x_i in the middle frame = W0 + R(psi1) W1 + R(psi2) W3  (then R(psi3) to world)
         self.w0 = rig.middle.mass * np.asarray(rig.middle.com[:2], float) + \
             rig.arm1.mass * np.asarray(rig.arm1.pivot[:2], float) + rig.arm2.mass * np.asarray(rig.arm2.pivot[:2], float)
@@ -243,7 +238,7 @@ class BodyModel:
                 # kinetic friction would reverse the motion: it stops within this step
                 lam = (L1 - p) - ext * dt
                 if abs(lam) <= dt * ts_:
-                    return psi + 0.5 * dt * w0, L1, True, lam
+                    return psi, L1, True, lam  # as skater_sim: the stuck step has no increment
             wm = (0.5 * (p + p1) - Lm) / Im
             return psi + dt * wm, p1, False, -tc * d * dt
 
@@ -269,6 +264,9 @@ class BodyModel:
             run = run + 1 if stuck else 0
             if run >= 2:  # stuck with the arms at rest: stays stuck
                 settle = t - T
+                break
+            if ts_ == 0.0 and abs(p) < 1e-15 and kt == 0.0 and not has_tilt:
+                settle = t - T  # no friction to stick, nothing left to move it: at rest
                 break
         return BodyPrediction(np.concatenate([ts, extra_t]), np.concatenate([out_psi, extra_psi]),
                               np.concatenate([out_p, extra_p]), T, settle, impulse)
@@ -320,8 +318,9 @@ class FrictionAwarePlanner:
             it += 1
             try:
                 # the same way round as the base plan (goal is its unwrapped target)
+                # and with the base plan's loop count: the phase is then continuous in the offset
                 plan = self.planner.plan_reorient(start, goal + x1, target_shape, method, relative=False,
-                                                  shorter_way=False)
+                                                  shorter_way=False, loop_count=base.loop_count)
             except PlanError:
                 x1 = 0.5 * (x0 + x1)  # too far (a loop too large): step back
                 continue
@@ -335,9 +334,10 @@ class FrictionAwarePlanner:
             if abs(x1) > 0.5 * math.pi:  # a friction offset is never this large: keep the step sane
                 x1 = math.copysign(0.5 * math.pi, x1)
         err, plan, pr, off = best
-        if err > max(10 * self.tolerance, 1e-3):
+        limit = 10 * self.tolerance
+        if err > limit:
             raise PlanError(f"friction-aware planning did not converge: simulated final psi3 misses the target by "
-                            f"{err:.3g} rad after {it} iterations (tolerance {self.tolerance:g} rad)")
+                            f"{err:.3g} rad after {it} iterations (accepted up to {limit:g} rad = 10 x tolerance)")
         plan.target_psi3 = goal
         return self._attach(plan, pr, goal, it, off)
 

@@ -303,10 +303,12 @@ class Planner:
         return self._plan(script, "move")
 
     def plan_reorient(self, start: Sequence[float], target_psi3: float, target_shape: Optional[Sequence[float]] = None,
-                      method: Optional[str] = None, relative: bool = False, shorter_way: bool = True) -> Plan:
+                      method: Optional[str] = None, relative: bool = False, shorter_way: bool = True,
+                      loop_count: Optional[int] = None) -> Plan:
         """Memo sec. 3.3 steps 1-4: start (psi1, psi2, psi3) [rad] to psi3 = target (absolute, or
         start + target if relative), ending in target_shape (default: the start shape); the
-        shorter way round unless shorter_way is False (then exactly target - start).
+        shorter way round unless shorter_way is False (then exactly target - start); loop_count
+        fixes the number of loops (default: as few as fit).
         @throw PlanError for a NaN/inf, a shape outside the limits, or no room for the loops."""
         method = method or self.config.method
         if method not in METHODS:
@@ -330,7 +332,9 @@ class Planner:
         target += 2 * math.pi * round((reached - target) / (2 * math.pi))
         plan_kw = dict(target_psi3=target)
         if abs(delta) > 1e-14:
-            n, amp, per = self._loops(script, p1, delta, method)
+            if loop_count is not None and not (isinstance(loop_count, int) and 1 <= loop_count <= self.config.max_loops):
+                raise PlanError(f"loop count {loop_count!r} must be an integer in [1, {self.config.max_loops}]")
+            n, amp, per = self._loops(script, p1, delta, method, count=loop_count)
             plan_kw.update(loop_count=n, loop_amplitude=amp, phase_per_loop=per)
         return self._plan(script, method, **plan_kw)
 
