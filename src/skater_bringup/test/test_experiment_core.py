@@ -166,5 +166,37 @@ class Loops(unittest.TestCase):
             self.assertAlmostEqual(r["measured"], r["predicted"], places=12)
 
 
+class MeasuredArmsModel(unittest.TestCase):
+    def test_model_on_measured_arms_reproduces_the_model_on_the_same_path(self):
+        # "measured" arms = the planned path sampled at 2500 Hz; "truth" = the body model on the
+        # planned script: driving the model with the samples must give the same change of psi3
+        from skater_description.model import inertia_coefficients, load_rig
+        from skater_planner.friction import BodyModel, FreeJointParams
+        from skater_planner.models import default_urdf
+        from skater_planner.planner import Planner, PlannerConfig
+        from skater_planner.systems import SkaterSystem
+        rig = load_rig(default_urdf())
+        k = inertia_coefficients(rig, "pinned")
+        sysm = SkaterSystem(k, "pinned")
+        body = BodyModel(k, rig, FreeJointParams(coulomb_torque=4e-4, static_torque=5e-4, damping=2e-5))
+        plan = Planner(sysm, PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)).plan_reorient(
+            [3.1, 3.1, 0.2], 0.3, relative=True)
+        truth = body.simulate(plan.script, 0.2)
+        t = np.arange(0.0, plan.script.duration, 4e-4)
+        q = plan.script.eval(t)[0].T
+        kn = plan.knots(sysm)
+        sd = analysis.ScriptData(kn["t"], kn["pos"], kn["vel"], kn["psi3"], plan.loop_count, plan.phase_per_loop,
+                                 "sinusoid", plan.target_psi3)
+        run = analysis.Run(sd, 10.0 + t, t, np.zeros_like(t), q)
+        ex = analysis.Experiment(0.0, {}, {"t": 10.0 + truth.t, "psi3": truth.psi3}, [sd], [run])
+        rows = analysis.model_on_measured_arms(ex, body)
+        self.assertEqual(len(rows), 1)
+        self.assertAlmostEqual(rows[0]["truth"], truth.final_psi3 - 0.2, places=12)
+        self.assertLess(abs(rows[0]["model_measured_arms"] - rows[0]["truth"]), 2e-4)
+        self.assertGreater(abs(rows[0]["truth"] - 0.3), 1e-3, "friction should move it off the geometric 0.3")
+        with self.assertRaises(ValueError):
+            analysis.MeasuredArms([0.0, 0.0, 1.0], np.zeros((3, 2)))
+
+
 if __name__ == "__main__":
     unittest.main()

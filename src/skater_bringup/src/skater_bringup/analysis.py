@@ -164,3 +164,50 @@ def per_loop_phases(run: Run) -> List[Dict[str, float]]:
                     "measured": float(pm)})
     # what happens after the loops (return segment + coasting) counts too
     return out
+
+
+class MeasuredArms:
+    """A script view (duration, eval) of measured arm angles: linear interpolation of the samples,
+    velocities by central differences smoothed over `smooth` samples (the pots are noisy)."""
+
+    def __init__(self, t: np.ndarray, q: np.ndarray, smooth: int = 10) -> None:
+        t = np.asarray(t, dtype=float) - float(t[0])
+        q = np.asarray(q, dtype=float).reshape(len(t), 2).T
+        if len(t) < 3 or np.any(np.diff(t) <= 0):
+            raise ValueError("measured arms need at least 3 samples at increasing times")
+        v = np.gradient(q, t, axis=1)
+        if smooth > 1:
+            k = np.ones(smooth) / smooth
+            v = np.array([np.convolve(x, k, mode="same") for x in v])
+        self.t, self.q, self.v = t, q, v
+        self.duration = float(t[-1])
+
+    def eval(self, tt):
+        tt = np.atleast_1d(np.asarray(tt, dtype=float))
+        p = np.array([np.interp(tt, self.t, self.q[0]), np.interp(tt, self.t, self.q[1])])
+        v = np.array([np.interp(tt, self.t, self.v[0]), np.interp(tt, self.t, self.v[1])])
+        return p, v, np.zeros_like(p)
+
+
+def model_on_measured_arms(ex: Experiment, body) -> List[Dict[str, float]]:
+    """Per script run with simulator truth: the change of psi3 [rad] that the truth shows (from the
+    run's start to the time the model's body comes to rest after it), the script's own prediction,
+    and `body` (skater_planner.friction.BodyModel) driven by the *measured* arm angles from the
+    truth at the start.  The last minus the truth is what the body model misses with the arms'
+    tracking taken out (creep, the pots' errors)."""
+    rows = []
+    if len(ex.truth.get("t", [])) < 2:
+        return rows
+    tt, tp = ex.truth["t"], ex.truth["psi3"]
+    for i, r in enumerate(ex.runs):
+        if len(r.t) < 3:
+            continue
+        psi0 = float(np.interp(r.t[0], tt, tp))
+        pr = body.simulate(MeasuredArms(r.t, r.q), psi0)
+        t_end = r.t[0] + pr.duration + (pr.settle_time if math.isfinite(pr.settle_time) else 0.0)
+        if i + 1 < len(ex.runs):
+            t_end = min(t_end, ex.runs[i + 1].t[0])
+        rows.append({"script": i + 1, "truth": float(np.interp(t_end, tt, tp)) - psi0,
+                     "predicted": float(r.script.psi3[-1] - r.script.psi3[0]),
+                     "model_measured_arms": pr.final_psi3 - psi0})
+    return rows
