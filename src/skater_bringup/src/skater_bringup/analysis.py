@@ -83,6 +83,7 @@ def load(bag_path: str) -> Experiment:
                 scripts.append(_script(m))
             elif topic == "/sim/ground_truth":
                 truth["t"].append(m.header.stamp.to_sec() - t0)
+                truth.setdefault("sim_time", []).append(m.sim_time)
                 truth["psi3"].append(m.psi3)
                 truth["psi1"].append(m.psi1)
                 truth["psi2"].append(m.psi2)
@@ -96,9 +97,34 @@ def load(bag_path: str) -> Experiment:
     order = np.argsort(s["t"], kind="stable")
     s = {k: v[order] for k, v in s.items()}
     tr = {k: np.array(v) for k, v in truth.items()}
+    if len(tr.get("sim_time", [])):
+        # the sim node stamps with its ROS clock, which lags the driver's /clock by up to seconds
+        # in lockstep; the box's own time is exact: put it on the driver's clock (constant offset;
+        # the least-lagged stamp bounds it to a few ms)
+        tr["t"] = tr["sim_time"] + float(np.max(tr["t"] - tr["sim_time"]))
+        tr["t"] = tr["t"] + clock_offset(tr["t"], tr["psi3"], s["t"], s["psi3"])
     ex = Experiment(t0, s, tr, scripts, summary=summary)
     ex.runs = split_runs(s, scripts)
     return ex
+
+
+def clock_offset(t_truth, psi_truth, t_enc, psi_enc, span: float = 2.0, step: float = 2e-3) -> float:
+    """Shift [s] to add to t_truth that best lines the truth up with the encoder (least squares of
+    the difference over the encoder samples, grid of `step` within +-span): the encoder is on the
+    driver's clock, exact to the cycle; 0 when there is too little motion to tell."""
+    t_truth, psi_truth = np.asarray(t_truth, float), np.asarray(psi_truth, float)
+    t_enc, psi_enc = np.asarray(t_enc, float), np.asarray(psi_enc, float)
+    if len(t_truth) < 10 or len(t_enc) < 10 or np.ptp(psi_enc) < 0.01:
+        return 0.0
+    sel = slice(None, None, max(1, len(t_enc) // 20000))
+    te, pe = t_enc[sel], psi_enc[sel]
+    best, arg = math.inf, 0.0
+    for d in np.arange(-span, span + step / 2, step):
+        r = np.interp(te, t_truth + d, psi_truth) - pe
+        v = float(np.mean((r - np.median(r)) ** 2))  # the encoder's floor offset is a constant
+        if v < best:
+            best, arg = v, float(d)
+    return arg
 
 
 def split_runs(s: Dict[str, np.ndarray], scripts: List[ScriptData]) -> List[Run]:
@@ -202,12 +228,15 @@ def model_on_measured_arms(ex: Experiment, body) -> List[Dict[str, float]]:
     for i, r in enumerate(ex.runs):
         if len(r.t) < 3:
             continue
-        psi0 = float(np.interp(r.t[0], tt, tp))
+        # the truth's clock is good to ~0.2 s only (the sim node's stamps): read it where the body
+        # is at rest, just before the run and once the model's body has stopped after it
+        t_tr = tt
+        psi0 = float(np.interp(r.t[0] - 0.2, t_tr, tp))
         pr = body.simulate(MeasuredArms(r.t, r.q), psi0)
-        t_end = r.t[0] + pr.duration + (pr.settle_time if math.isfinite(pr.settle_time) else 0.0)
+        t_end = r.t[0] + pr.duration + (pr.settle_time if math.isfinite(pr.settle_time) else 0.0) + 0.2
         if i + 1 < len(ex.runs):
             t_end = min(t_end, ex.runs[i + 1].t[0])
-        rows.append({"script": i + 1, "truth": float(np.interp(t_end, tt, tp)) - psi0,
+        rows.append({"script": i + 1, "truth": float(np.interp(t_end, t_tr, tp)) - psi0,
                      "predicted": float(r.script.psi3[-1] - r.script.psi3[0]),
                      "model_measured_arms": pr.final_psi3 - psi0})
     return rows
