@@ -74,6 +74,30 @@ class E2E(unittest.TestCase):
                                 f"{st['final_error']:+.5f} rad >= 5 mrad after {st['corrections']} corrections")
                 self.assertLess(abs(final), 0.005, f"step {st['delta']}: final error (truth) {final:+.5f} rad >= 5 mrad")
         self.check_bag(s["bag"])
+        self.check_plots(s["bag"], out, check == "closed_loop" and bool(s.get("friction_model")))
+
+    def check_plots(self, bag, out, friction):
+        """plot_experiment on the recorded bag: the figures, and (friction-aware runs) the friction
+        model re-run on the measured arm angles reproduces the simulator's change of psi3 per
+        script (what is left of the open-loop error once the arms' tracking is taken out)."""
+        p = subprocess.run(["rosrun", "skater_bringup", "plot_experiment", bag, "--outdir", out],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        print(p.stdout)
+        self.assertEqual(p.returncode, 0, p.stdout[-2000:])
+        for f in ("fig4_4_joints.png", "fig4_5_psi3.png", "tracking_error.png", "shape_path.png"):
+            self.assertGreater(os.path.getsize(os.path.join(out, f)), 10000, f)
+        if not friction:
+            return
+        lines = p.stdout.split("friction model on the measured arms")[1].split("\n\n")[0].splitlines()[1:]
+        rows = [[float(x) for x in ln.split()] for ln in lines if ln.strip()]
+        self.assertGreaterEqual(len(rows), 2)
+        for script, truth, predicted, model, _, miss in rows:
+            # seen: 0.03-3.5 mrad (the body creeps a little while the model's has stopped)
+            self.assertLess(abs(miss), 0.008, f"script {int(script)}: the friction model on the measured arms "
+                            f"misses the truth by {miss:+.5f} rad")
+        # the first (+90 deg) script's open-loop error is the arms' tracking: the model on the
+        # measured arms explains it, on the planned ones it does not
+        self.assertLess(abs(rows[0][5]), 0.5 * abs(rows[0][4]), f"script 1: {rows[0]}")
 
     def check_bag(self, path):
         with rosbag.Bag(path) as bag:

@@ -166,6 +166,17 @@ class Loops(unittest.TestCase):
             self.assertAlmostEqual(r["measured"], r["predicted"], places=12)
 
 
+class ClockOffset(unittest.TestCase):
+    def test_finds_the_lag_of_the_truth_stamps(self):
+        te = np.arange(0.0, 10.0, 4e-4)
+        g = lambda t: 0.3 * np.sin(2.0 * t) + 0.05 * t
+        enc = np.floor(g(te) / 3.1e-3) * 3.1e-3  # quantised like the encoder
+        tt = np.arange(0.0, 10.0, 0.02)
+        truth = g(tt + 0.137)  # stamps 0.137 s late
+        self.assertAlmostEqual(analysis.clock_offset(tt, truth, te, enc), 0.137, delta=0.004)
+        self.assertEqual(analysis.clock_offset(tt, np.zeros_like(tt), te, np.zeros_like(te)), 0.0)
+
+
 class MeasuredArmsModel(unittest.TestCase):
     def test_model_on_measured_arms_reproduces_the_model_on_the_same_path(self):
         # "measured" arms = the planned path sampled at 2500 Hz; "truth" = the body model on the
