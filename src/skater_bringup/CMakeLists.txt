@@ -7,7 +7,7 @@ catkin_python_setup()
 
 catkin_package()
 
-catkin_install_python(PROGRAMS nodes/experiment nodes/view_helpers nodes/live_view scripts/plot_experiment
+catkin_install_python(PROGRAMS nodes/experiment nodes/view_helpers nodes/live_view scripts/plot_experiment scripts/identify_friction
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

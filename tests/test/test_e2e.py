@@ -95,9 +95,31 @@ class E2E(unittest.TestCase):
             # seen: 0.03-3.5 mrad (the body creeps a little while the model's has stopped)
             self.assertLess(abs(miss), 0.008, f"script {int(script)}: the friction model on the measured arms "
                             f"misses the truth by {miss:+.5f} rad")
+        self.check_identification(bag, out)
         # the first (+90 deg) script's open-loop error is the arms' tracking: the model on the
         # measured arms explains it, on the planned ones it does not
         self.assertLess(abs(rows[0][5]), 0.5 * abs(rows[0][4]), f"script 1: {rows[0]}")
+
+    def check_identification(self, bag, out):
+        """identify_friction on the recorded bag, from a prior with twice the friction torques,
+        recovers the simulator's Coulomb torque (the one the summary recorded)."""
+        with open(os.path.join(out, "summary.yaml")) as f:
+            true = yaml.safe_load(f)["friction_model"]
+        prior = dict(true)
+        prior["free_joint/coulomb_torque"] *= 2.0
+        prior["free_joint/static_torque"] *= 2.0
+        pp, fit = os.path.join(out, "prior.yaml"), os.path.join(out, "fit.yaml")
+        with open(pp, "w") as f:
+            yaml.safe_dump(prior, f)
+        p = subprocess.run(["rosrun", "skater_bringup", "identify_friction", bag, "--prior", pp, "--out", fit],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        print(p.stdout)
+        self.assertEqual(p.returncode, 0, p.stdout[-2000:])
+        with open(fit) as f:
+            got = yaml.safe_load(f)
+        rel = got["free_joint/coulomb_torque"] / true["free_joint/coulomb_torque"] - 1.0
+        self.assertLess(abs(rel), 0.2, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m vs the "
+                        f"simulator's {true['free_joint/coulomb_torque']:.4g} N m")
 
     def check_bag(self, path):
         with rosbag.Bag(path) as bag:

@@ -208,6 +208,38 @@ class MeasuredArmsModel(unittest.TestCase):
         with self.assertRaises(ValueError):
             analysis.MeasuredArms([0.0, 0.0, 1.0], np.zeros((3, 2)))
 
+    def test_identify_friction_recovers_the_coulomb_torque(self):
+        from skater_description.model import inertia_coefficients, load_rig
+        from skater_planner.friction import BodyModel, FreeJointParams
+        from skater_planner.models import default_urdf
+        from skater_planner.planner import Planner, PlannerConfig
+        from skater_planner.systems import SkaterSystem
+        rig = load_rig(default_urdf())
+        k = inertia_coefficients(rig, "pinned")
+        sysm = SkaterSystem(k, "pinned")
+        true = dict(coulomb_torque=4e-4, static_torque=5e-4, damping=2e-5)
+        truth_body = BodyModel(k, rig, FreeJointParams(**true))
+        pl = Planner(sysm, PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0))
+        runs, measured, off = [], [], 0.0
+        for start, d in (([3.1, 3.1, 0.2], 1.2), ([3.1, 3.1, 1.4], -0.5)):
+            plan = pl.plan_reorient(start, d, relative=True)
+            t = np.arange(0.0, plan.script.duration, 4e-4)
+            kn = plan.knots(sysm)
+            sd = analysis.ScriptData(kn["t"], kn["pos"], kn["vel"], kn["psi3"], 1, 0.0, "sinusoid", 0.0)
+            runs.append(analysis.Run(sd, off + t, t, np.full(t.size, start[2]), plan.script.eval(t)[0].T))
+            measured.append((start[2], truth_body.simulate(plan.script, start[2]).final_psi3 - start[2]))
+            off += 100.0
+        ex = analysis.Experiment(0.0, {}, {}, [r.script for r in runs], runs)
+
+        def make(scale):
+            return BodyModel(k, rig, FreeJointParams(coulomb_torque=8e-4 * scale, static_torque=1e-3 * scale,
+                                                     damping=2e-5))
+        fit = analysis.identify_friction(ex, make, measured)
+        self.assertAlmostEqual(8e-4 * fit["scale"], 4e-4, delta=0.02 * 4e-4)
+        self.assertLess(fit["rms"], 0.2 * fit["rms_prior"])
+        with self.assertRaises(ValueError):
+            analysis.identify_friction(ex, make, [None, None])
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -240,3 +240,47 @@ def model_on_measured_arms(ex: Experiment, body) -> List[Dict[str, float]]:
                      "predicted": float(r.script.psi3[-1] - r.script.psi3[0]),
                      "model_measured_arms": pr.final_psi3 - psi0})
     return rows
+
+
+def measured_changes(ex: Experiment, half_count: float = 0.0) -> List[Optional[tuple]]:
+    """Per run: (psi3 at its start, the change of psi3) [rad] the encoder saw, from its first
+    sample of the run (+ half_count) to the summary's reading after the run (the experiment's
+    measured_psi3, taken once the body had stopped); None where the summary lacks it."""
+    scripts = [sc for st in (ex.summary or {}).get("steps", []) for sc in st.get("scripts", [])]
+    out: List[Optional[tuple]] = []
+    for i, r in enumerate(ex.runs):
+        m = scripts[i].get("measured_psi3") if i < len(scripts) else None
+        start = float(r.psi3[0]) + half_count
+        out.append((start, float(m) - start) if m is not None and math.isfinite(m) else None)
+    return out
+
+
+def identify_friction(ex: Experiment, make_body, measured: Sequence[Optional[tuple]],
+                      bounds=(0.05, 20.0)) -> Dict[str, object]:
+    """One-parameter fit of the free joint's friction from a recorded run: the scale s on the
+    Coulomb and break-away torques (their ratio kept) for which the body model driven by the
+    measured arm angles, from each script's measured start (the tether and tilt torques depend on
+    the heading), best reproduces the measured change of psi3 of every script (least squares).
+    make_body(s) -> BodyModel; measured: measured_changes().  Returns scale, per-script rows, the
+    rms residual at the fit and at s = 1."""
+    from scipy import optimize
+    use = [(i, r, m) for i, (r, m) in enumerate(zip(ex.runs, measured)) if m is not None and len(r.t) >= 3]
+    if not use:
+        raise ValueError("no script run with a measured change of psi3 to fit")
+    arms = [MeasuredArms(r.t, r.q) for _, r, _ in use]
+    starts = [m[0] for _, _, m in use]
+    target = np.array([m[1] for _, _, m in use])
+
+    def model(scale):
+        body = make_body(scale)
+        return np.array([body.simulate(a, p0).final_psi3 - p0 for a, p0 in zip(arms, starts)])
+
+    cost = lambda ls: float(np.sum((model(math.exp(ls)) - target) ** 2))
+    res = optimize.minimize_scalar(cost, bounds=(math.log(bounds[0]), math.log(bounds[1])), method="bounded",
+                                   options={"xatol": 1e-3})
+    scale = math.exp(res.x)
+    fit, at_one = model(scale), model(1.0)
+    rows = [{"script": i + 1, "measured": float(t), "model_prior": float(p0), "model_fit": float(f)}
+            for (i, _, _), t, p0, f in zip(use, target, at_one, fit)]
+    return {"scale": scale, "rows": rows, "rms": float(np.sqrt(np.mean((fit - target) ** 2))),
+            "rms_prior": float(np.sqrt(np.mean((at_one - target) ** 2)))}
