@@ -11,6 +11,10 @@
   <arg name="max_velocity" default="2.0"/>
   <arg name="max_acceleration" default="8.0"/>
   <arg name="calibration_file" default="$(env HOME)/.ros/skater_calibration.yaml"/>
+  <!-- friction-aware planning: a free-joint model in skater_sim's key names, e.g. the file that
+       skater_bringup's identify_friction wrote from an earlier run (README "Real hardware");
+       "" = the frictionless geometric planner -->
+  <arg name="friction_file" default=""/>
   <param name="use_sim_time" value="false"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
   <node pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true">
@@ -27,6 +31,10 @@
   <param name="planner/method" value="$(arg method)"/>
   <param name="planner/max_velocity" value="$(arg max_velocity)"/>
   <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
+  <group if="$(eval friction_file != '')">
+    <rosparam command="load" file="$(arg friction_file)" ns="planner/friction"/>
+    <param name="planner/friction_source" value="~friction"/>
+  </group>
   <include file="$(find skater_bringup)/launch/view.launch">
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
