@@ -14,4 +14,13 @@ install(DIRECTORY launch rviz
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_experiment_core.py)
+  # every launch file parses and names existing packages/nodes (default args; real_rig also with
+  # a friction file, the group that is off by default; replay needs a bag name, not the bag)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/sim_rig.launch)
+  roslaunch_add_file_check(launch/sim_rig.launch mode:=memo-ideal)
+  roslaunch_add_file_check(launch/view.launch)
+  roslaunch_add_file_check(launch/real_rig.launch)
+  roslaunch_add_file_check(launch/real_rig.launch friction_file:=${CMAKE_CURRENT_SOURCE_DIR}/test/friction_example.yaml)
+  roslaunch_add_file_check(launch/replay.launch bag:=experiment.bag)
 endif()

@@ -28,4 +28,5 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>roslaunch</test_depend>
 </package>

@@ -76,7 +76,7 @@ class DriverSimTest(unittest.TestCase):
         time.sleep(0.3)
         r = self.reset()
         self.assertTrue(r.success, r.message)
-        self.assertEqual(self.state().faults, 0)
+        self.assert_cleared()
         self.assertTrue(self.hold().success)
         r = self.move(target=(2.5, 3.5), duration=0.8, wait=True)  # a known start for every test
         self.assertTrue(r.success, r.message)
@@ -89,6 +89,14 @@ class DriverSimTest(unittest.TestCase):
         with rosbag.Bag(r.bag_file) as b:
             rows = [m for _, m, _ in b.read_messages(topics=["/skater_driver/samples"])]
         return r, rows
+
+    def assert_cleared(self, timeout=1.0):
+        """After an accepted reset the state shows no fault: get_state reads the loop's last
+        published snapshot, which can be one cycle older than the reset's answer, so poll."""
+        deadline = time.time() + timeout
+        while time.time() < deadline and self.state().faults != 0:
+            time.sleep(0.01)
+        self.assertEqual(self.state().faults, 0, "faults %s after an accepted reset" % self.state().fault_names)
 
     def wait_fault(self, bit, timeout=20.0):
         deadline = time.time() + timeout
@@ -255,7 +263,7 @@ class DriverSimTest(unittest.TestCase):
         self.assertFalse(self.truth.motors_enabled)
         r = self.reset()
         self.assertTrue(r.success, r.message)
-        self.assertEqual(self.state().faults, 0)
+        self.assert_cleared()
 
     def check_injected(self, bit, inject, clear, persistent=True):
         inject()
@@ -269,7 +277,7 @@ class DriverSimTest(unittest.TestCase):
         time.sleep(0.3)
         r = self.reset()
         self.assertTrue(r.success, r.message)
-        self.assertEqual(self.state().faults, 0)
+        self.assert_cleared()
 
     def test_injected_pot_disconnect(self):
         self.check_injected(FAULT_POT, lambda: self.sim_fault(pot2=SimInjectFault._request_class.POT_DISCONNECTED),
