@@ -111,15 +111,15 @@ class Balanced(unittest.TestCase):
         rig = load_rig(default_urdf())
         lo, hi = (0.898, 0.898), (5.32, 5.32)
         p = experiment.balanced_shape(rig, (3.846, 2.372), lo, hi)
-        self.assertLess(np.linalg.norm(experiment.mass_moment(rig, *p)), 1e-9)
+        self.assertLess(np.linalg.norm(rig.mass_moment(*p)), 1e-9)
         # brute force over the box: the nearest balanced grid point is no nearer
         g = np.linspace(lo[0], hi[0], 300)
-        pts = [(a, b) for a in g for b in g if np.linalg.norm(experiment.mass_moment(rig, a, b)) < 2e-3]
+        pts = [(a, b) for a in g for b in g if np.linalg.norm(rig.mass_moment(a, b)) < 2e-3]
         self.assertTrue(pts)
         d = min(math.hypot(a - 3.846, b - 2.372) for a, b in pts)
         self.assertLessEqual(math.hypot(p[0] - 3.846, p[1] - 2.372), d + 0.05)  # grid points within 2e-3 kg m: <= 0.045 rad off
         # the mass moment is an independent sum over the URDF bodies: at psi = 0 the arms point inward
-        m0 = experiment.mass_moment(rig, 0.0, 0.0)
+        m0 = rig.mass_moment(0.0, 0.0)
         exp = sum(b.mass * (np.asarray(b.pivot) + np.asarray(b.com)) for b in (rig.arm1, rig.middle, rig.arm2))
         self.assertTrue(np.allclose(m0, exp))
 

@@ -194,18 +194,6 @@ def knot_limit_distance(positions: Sequence[Sequence[float]], lower: Sequence[fl
     return best
 
 
-def mass_moment(rig, psi1: float, psi2: float):
-    """sum_i m_i x_i of the three bodies in the middle body's frame [kg m] at shape (psi1, psi2):
-    the lever of the shaft tilt's gravity torque (skater_sim doc/sim.md, "Shaft tilt")."""
-    import numpy as np
-    tot = rig.middle.mass * np.asarray(rig.middle.com, dtype=float)
-    for body, a in ((rig.arm1, psi1), (rig.arm2, psi2)):
-        c, s = math.cos(a), math.sin(a)
-        com = np.asarray(body.com, dtype=float)
-        tot = tot + body.mass * (np.asarray(body.pivot, dtype=float) + np.array([c * com[0] - s * com[1], s * com[0] + c * com[1]]))
-    return tot
-
-
 def balanced_shape(rig, near, lower, upper):
     """The shape nearest `near` (inside [lower, upper]) whose centre of mass is on the pivot:
     there a tilted shaft exerts no torque for any heading, so the body stays where the script
@@ -218,9 +206,9 @@ def balanced_shape(rig, near, lower, upper):
     best = None
     for start in (near, 0.5 * (np.asarray(lower) + np.asarray(upper))):
         r = optimize.minimize(lambda p: float(np.sum((p - near) ** 2)), start, method="SLSQP",
-                              constraints=[{"type": "eq", "fun": lambda p: mass_moment(rig, p[0], p[1]) / ml}],
+                              constraints=[{"type": "eq", "fun": lambda p: rig.mass_moment(p[0], p[1]) / ml}],
                               bounds=list(zip(lower, upper)), options={"ftol": 1e-14, "maxiter": 200})
-        if r.success and np.linalg.norm(mass_moment(rig, *r.x)) / ml < 1e-8:
+        if r.success and np.linalg.norm(rig.mass_moment(*r.x)) / ml < 1e-8:
             if best is None or np.sum((r.x - near) ** 2) < np.sum((best - near) ** 2):
                 best = r.x
     if best is None:

@@ -81,6 +81,21 @@ class Rig:
     def total_mass(self) -> float:
         return self.arm1.mass + self.middle.mass + self.arm2.mass
 
+    def mass_moment(self, psi1, psi2) -> np.ndarray:
+        """sum_i m_i x_i of the three bodies in the middle body's frame [kg m] at shape
+        (psi1, psi2): (2,) for scalars, (2, M) for arrays of M shapes.  Its length times
+        g sin(tilt) is the gravity torque of a tilted shaft (skater_sim doc/sim.md, "Shaft tilt");
+        zero on the balanced shapes."""
+        p1, p2 = np.asarray(psi1, dtype=float), np.asarray(psi2, dtype=float)
+        col = (2,) + (1,) * np.broadcast(p1, p2).ndim
+        tot = self.middle.mass * np.asarray(self.middle.com, dtype=float).reshape(col)
+        for body, a in ((self.arm1, p1), (self.arm2, p2)):
+            c, s = np.cos(a), np.sin(a)
+            com = np.asarray(body.com, dtype=float)
+            tot = tot + body.mass * (np.asarray(body.pivot, dtype=float).reshape(col) +
+                                     np.array([c * com[0] - s * com[1], s * com[0] + c * com[1]]))
+        return tot
+
 
 @dataclass(frozen=True)
 class KCoefficients:

@@ -26,6 +26,7 @@ simulator's own model) or one identified on a rig.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, fields
 from typing import Dict, Mapping, Optional, Sequence
@@ -151,29 +152,16 @@ class BodyModel:
         self.step = float(step)
         jr = params.rotor_inertia
         # direct drive: each rotor turns with its arm (as skater_sim's RigDynamics)
-        self.k11, self.k12, self.k13 = k.k11 + jr, k.k12, k.k13
-        self.k22, self.k23, self.k33 = k.k22 - 2 * jr, k.k23, k.k33 + jr
-        # sum m_i x_i in the middle frame = W0 + R(psi1) W1 + R(psi2) W3  (then R(psi3) to world)
-        self.w0 = rig.middle.mass * np.asarray(rig.middle.com[:2], float) + \
-            rig.arm1.mass * np.asarray(rig.arm1.pivot[:2], float) + rig.arm2.mass * np.asarray(rig.arm2.pivot[:2], float)
-        self.w1 = rig.arm1.mass * np.asarray(rig.arm1.com[:2], float)
-        self.w3 = rig.arm2.mass * np.asarray(rig.arm2.com[:2], float)
+        self.k = dataclasses.replace(k, k11=k.k11 + jr, k22=k.k22 - 2 * jr, k33=k.k33 + jr)
+        self.rig = rig
 
     def a(self, p1, p2):
-        c1, c2, c12 = np.cos(p1), np.cos(p2), np.cos(p1 - p2)
-        a1 = self.k11 + self.k12 * c1 + self.k13 * c12
-        a2 = self.k12 * c1 + self.k22 + self.k23 * c2
-        a3 = self.k13 * c12 + self.k23 * c2 + self.k33
-        return a1, a2, a3
+        """(a1, a2, a3) of Prop. 2 with the rotors [kg m^2]."""
+        return self.k.a(p1, p2)
 
     def mass_moment(self, p1, p2):
-        """sum_i m_i x_i in the middle body's frame (2, M) [kg m]."""
-        p1, p2 = np.atleast_1d(np.asarray(p1, float)), np.atleast_1d(np.asarray(p2, float))
-
-        def rot(w, a):
-            return np.array([np.cos(a) * w[0] - np.sin(a) * w[1], np.sin(a) * w[0] + np.cos(a) * w[1]])
-
-        return self.w0[:, None] + rot(self.w1, p1) + rot(self.w3, p2)
+        """sum_i m_i x_i in the middle body's frame (2, M) [kg m] (Rig.mass_moment)."""
+        return self.rig.mass_moment(np.atleast_1d(p1), np.atleast_1d(p2))
 
     def simulate(self, script, psi3_0: float = 0.0, momentum_0: float = 0.0, max_settle: float = 30.0) -> BodyPrediction:
         """psi3 while the arms run `script` (skater_planner Script: eval(t) -> pos, vel, acc)
