@@ -5,6 +5,8 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 namespace skater_sim
 {
@@ -57,71 +59,61 @@ long asInt(const std::string& key, const ParamValue& v)
   return long(d);
 }
 
-using Setter = std::function<void(PhysicsConfig&, double)>;
-
-const std::map<std::string, Setter>& physicsSetters()
+/// One physics option: read and write it as a double; integral for int and bool fields.
+struct Option
 {
-  static const std::map<std::string, Setter> m = {
-    { "free_joint/coulomb_torque", [](PhysicsConfig& c, double v) { c.free_joint.coulomb_torque = v; } },
-    { "free_joint/static_torque", [](PhysicsConfig& c, double v) { c.free_joint.static_torque = v; } },
-    { "free_joint/stick_velocity", [](PhysicsConfig& c, double v) { c.free_joint.stick_velocity = v; } },
-    { "free_joint/damping", [](PhysicsConfig& c, double v) { c.free_joint.damping = v; } },
-    { "free_joint/tether_stiffness", [](PhysicsConfig& c, double v) { c.free_joint.tether_stiffness = v; } },
-    { "free_joint/tether_neutral", [](PhysicsConfig& c, double v) { c.free_joint.tether_neutral = v; } },
-    { "free_joint/tilt_angle", [](PhysicsConfig& c, double v) { c.free_joint.tilt_angle = v; } },
-    { "free_joint/tilt_direction", [](PhysicsConfig& c, double v) { c.free_joint.tilt_direction = v; } },
-    { "stops/enabled", [](PhysicsConfig& c, double v) { c.stops.enabled = v != 0.0; } },
-    { "stops/stiffness", [](PhysicsConfig& c, double v) { c.stops.stiffness = v; } },
-    { "stops/damping", [](PhysicsConfig& c, double v) { c.stops.damping = v; } },
-    { "motor/torque_constant", [](PhysicsConfig& c, double v) { c.motor.torque_constant = v; } },
-    { "motor/back_emf", [](PhysicsConfig& c, double v) { c.motor.back_emf = v; } },
-    { "motor/resistance", [](PhysicsConfig& c, double v) { c.motor.resistance = v; } },
-    { "motor/rotor_inertia", [](PhysicsConfig& c, double v) { c.motor.rotor_inertia = v; } },
-    { "motor/amp_gain", [](PhysicsConfig& c, double v) { c.motor.amp_gain = v; } },
-    { "motor/supply_voltage", [](PhysicsConfig& c, double v) { c.motor.supply_voltage = v; } },
-    { "motor/dac_bits", [](PhysicsConfig& c, double v) { c.motor.dac_bits = int(v); } },
-    { "motor/dac_full_scale", [](PhysicsConfig& c, double v) { c.motor.dac_full_scale = v; } },
-    { "substeps", [](PhysicsConfig& c, double v) { c.substeps = int(v); } },
-    { "order", [](PhysicsConfig& c, double v) { c.order = int(v); } },
-    { "gravity", [](PhysicsConfig& c, double v) { c.gravity = v; } },
+  std::function<double(const PhysicsConfig&)> get;
+  std::function<void(PhysicsConfig&, double)> set;
+  bool integral;
+};
+
+/// field: a generic lambda returning a reference to the option's member of a (const) config.
+template <typename Field>
+Option option(Field field)
+{
+  using T = std::decay_t<decltype(field(std::declval<PhysicsConfig&>()))>;
+  return { [field](const PhysicsConfig& c) { return double(field(c)); },
+           [field](PhysicsConfig& c, double v) { field(c) = static_cast<T>(v); },  // bool: v != 0
+           !std::is_floating_point<T>::value };
+}
+
+#define SKATER_OPTION(member) option([](auto& c) -> auto& { return c.member; })
+
+const std::map<std::string, Option>& physicsOptions()
+{
+  static const std::map<std::string, Option> m = {
+    { "free_joint/coulomb_torque", SKATER_OPTION(free_joint.coulomb_torque) },
+    { "free_joint/static_torque", SKATER_OPTION(free_joint.static_torque) },
+    { "free_joint/stick_velocity", SKATER_OPTION(free_joint.stick_velocity) },
+    { "free_joint/damping", SKATER_OPTION(free_joint.damping) },
+    { "free_joint/tether_stiffness", SKATER_OPTION(free_joint.tether_stiffness) },
+    { "free_joint/tether_neutral", SKATER_OPTION(free_joint.tether_neutral) },
+    { "free_joint/tilt_angle", SKATER_OPTION(free_joint.tilt_angle) },
+    { "free_joint/tilt_direction", SKATER_OPTION(free_joint.tilt_direction) },
+    { "stops/enabled", SKATER_OPTION(stops.enabled) },
+    { "stops/stiffness", SKATER_OPTION(stops.stiffness) },
+    { "stops/damping", SKATER_OPTION(stops.damping) },
+    { "motor/torque_constant", SKATER_OPTION(motor.torque_constant) },
+    { "motor/back_emf", SKATER_OPTION(motor.back_emf) },
+    { "motor/resistance", SKATER_OPTION(motor.resistance) },
+    { "motor/rotor_inertia", SKATER_OPTION(motor.rotor_inertia) },
+    { "motor/amp_gain", SKATER_OPTION(motor.amp_gain) },
+    { "motor/supply_voltage", SKATER_OPTION(motor.supply_voltage) },
+    { "motor/dac_bits", SKATER_OPTION(motor.dac_bits) },
+    { "motor/dac_full_scale", SKATER_OPTION(motor.dac_full_scale) },
+    { "substeps", SKATER_OPTION(substeps) },
+    { "order", SKATER_OPTION(order) },
+    { "gravity", SKATER_OPTION(gravity) },
   };
   return m;
 }
 
-using Getter = std::function<double(const PhysicsConfig&)>;
-
-const std::map<std::string, Getter>& physicsGetters()
-{
-  static const std::map<std::string, Getter> m = {
-    { "free_joint/coulomb_torque", [](const PhysicsConfig& c) { return c.free_joint.coulomb_torque; } },
-    { "free_joint/static_torque", [](const PhysicsConfig& c) { return c.free_joint.static_torque; } },
-    { "free_joint/stick_velocity", [](const PhysicsConfig& c) { return c.free_joint.stick_velocity; } },
-    { "free_joint/damping", [](const PhysicsConfig& c) { return c.free_joint.damping; } },
-    { "free_joint/tether_stiffness", [](const PhysicsConfig& c) { return c.free_joint.tether_stiffness; } },
-    { "free_joint/tether_neutral", [](const PhysicsConfig& c) { return c.free_joint.tether_neutral; } },
-    { "free_joint/tilt_angle", [](const PhysicsConfig& c) { return c.free_joint.tilt_angle; } },
-    { "free_joint/tilt_direction", [](const PhysicsConfig& c) { return c.free_joint.tilt_direction; } },
-    { "stops/enabled", [](const PhysicsConfig& c) { return c.stops.enabled ? 1.0 : 0.0; } },
-    { "stops/stiffness", [](const PhysicsConfig& c) { return c.stops.stiffness; } },
-    { "stops/damping", [](const PhysicsConfig& c) { return c.stops.damping; } },
-    { "motor/torque_constant", [](const PhysicsConfig& c) { return c.motor.torque_constant; } },
-    { "motor/back_emf", [](const PhysicsConfig& c) { return c.motor.back_emf; } },
-    { "motor/resistance", [](const PhysicsConfig& c) { return c.motor.resistance; } },
-    { "motor/rotor_inertia", [](const PhysicsConfig& c) { return c.motor.rotor_inertia; } },
-    { "motor/amp_gain", [](const PhysicsConfig& c) { return c.motor.amp_gain; } },
-    { "motor/supply_voltage", [](const PhysicsConfig& c) { return c.motor.supply_voltage; } },
-    { "motor/dac_bits", [](const PhysicsConfig& c) { return double(c.motor.dac_bits); } },
-    { "motor/dac_full_scale", [](const PhysicsConfig& c) { return c.motor.dac_full_scale; } },
-    { "substeps", [](const PhysicsConfig& c) { return double(c.substeps); } },
-    { "order", [](const PhysicsConfig& c) { return double(c.order); } },
-    { "gravity", [](const PhysicsConfig& c) { return c.gravity; } },
-  };
-  return m;
-}
+#undef SKATER_OPTION
 
 bool integral(const std::string& key)
 {
-  return key == "motor/dac_bits" || key == "substeps" || key == "order" || key == "stops/enabled";
+  const auto it = physicsOptions().find(key);
+  return it != physicsOptions().end() && it->second.integral;
 }
 
 }  // namespace
@@ -158,7 +150,7 @@ ParamValue ParamValue::ofString(const std::string& v)
 std::vector<std::string> physicsOptionNames()
 {
   std::vector<std::string> v;
-  for (const auto& kv : physicsSetters())
+  for (const auto& kv : physicsOptions())
     v.push_back(kv.first);
   return v;
 }
@@ -166,15 +158,15 @@ std::vector<std::string> physicsOptionNames()
 std::map<std::string, double> physicsOptionValues(const PhysicsConfig& cfg)
 {
   std::map<std::string, double> v;
-  for (const auto& kv : physicsGetters())
-    v[kv.first] = kv.second(cfg);
+  for (const auto& kv : physicsOptions())
+    v[kv.first] = kv.second.get(cfg);
   return v;
 }
 
 void setPhysicsOption(PhysicsConfig& cfg, const std::string& key, double value)
 {
-  const auto it = physicsSetters().find(key);
-  if (it == physicsSetters().end())
+  const auto it = physicsOptions().find(key);
+  if (it == physicsOptions().end())
   {
     std::string names;
     for (const auto& n : physicsOptionNames())
@@ -184,7 +176,7 @@ void setPhysicsOption(PhysicsConfig& cfg, const std::string& key, double value)
   if (!std::isfinite(value) || (integral(key) && value != std::floor(value)))
     throw std::invalid_argument("physics option '" + key + "' = " + str(value) + " is not a valid " +
                                 (integral(key) ? "integer" : "number"));
-  it->second(cfg, value);
+  it->second.set(cfg, value);
 }
 
 void validateInitialState(const Vec3& q, const Vec3& qd, const skater_description::Rig& rig)
@@ -271,7 +263,7 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
     if (k.rfind("physics/", 0) == 0)
     {
       const std::string sub = k.substr(8);
-      if (!physicsSetters().count(sub))
+      if (!physicsOptions().count(sub))
         fail(k, "unknown physics option; known: physics/{" + [] {
           std::string n;
           for (const auto& s : physicsOptionNames())
