@@ -139,11 +139,22 @@ int main(int argc, char** argv)
   // ---- ROS interfaces
   // the physics in use, for models of the rig that plan against the simulator's own (e.g.
   // skater_planner's friction-aware option): ~effective_physics/<physics option> and /inertia
+  // (one setParam of the whole tree: a reader never sees half of an update)
   const auto publishPhysics = [&pnh](const skater_sim::PhysicsConfig& p) {
+    XmlRpc::XmlRpcValue tree;
     for (const auto& kv : skater_sim::physicsOptionValues(p))
-      pnh.setParam("effective_physics/" + kv.first, kv.second);
-    pnh.setParam("effective_physics/inertia",
-                 std::string(p.inertia == skater_description::InertiaMode::kFree ? "free" : "pinned"));
+    {
+      XmlRpc::XmlRpcValue* node = &tree;
+      std::string key = kv.first;
+      for (auto slash = key.find('/'); slash != std::string::npos; slash = key.find('/'))
+      {
+        node = &(*node)[key.substr(0, slash)];
+        key = key.substr(slash + 1);
+      }
+      (*node)[key] = kv.second;
+    }
+    tree["inertia"] = std::string(p.inertia == skater_description::InertiaMode::kFree ? "free" : "pinned");
+    pnh.setParam("effective_physics", tree);
   };
   publishPhysics(cfg.physics);
   ros::Publisher gt_pub = pnh.advertise<skater_msgs::SimGroundTruth>("ground_truth", 50);
