@@ -177,6 +177,18 @@ class ClockOffset(unittest.TestCase):
         self.assertEqual(analysis.clock_offset(tt, np.zeros_like(tt), te, np.zeros_like(te)), 0.0)
 
 
+class _Samples:
+    """a script view of given samples and velocities (linear interpolation)"""
+
+    def __init__(self, t, q, v):
+        self.t, self.q, self.v, self.duration = t, q, v, float(t[-1])
+
+    def eval(self, tt):
+        tt = np.atleast_1d(tt)
+        p = np.array([np.interp(tt, self.t, x) for x in self.q])
+        return p, np.array([np.interp(tt, self.t, x) for x in self.v]), np.zeros_like(p)
+
+
 class MeasuredArmsModel(unittest.TestCase):
     def test_model_on_measured_arms_reproduces_the_model_on_the_same_path(self):
         # "measured" arms = the planned path sampled at 2500 Hz; "truth" = the body model on the
@@ -208,6 +220,39 @@ class MeasuredArmsModel(unittest.TestCase):
         with self.assertRaises(ValueError):
             analysis.MeasuredArms([0.0, 0.0, 1.0], np.zeros((3, 2)))
 
+    def test_pot_noise_does_not_bias_the_model_on_measured_arms(self):
+        # a +90 deg script's path sampled at 2500 Hz with the simulated pots' noise (0.6 count
+        # rms, then rounded to the 1.45 mrad count): Coulomb friction rectifies the velocity noise
+        # of a raw or moving-averaged gradient (-9 mrad here with 10 samples); the low-passed
+        # estimate stays within 2 mrad of the model on the clean path, over five noise draws
+        from skater_description.model import inertia_coefficients, load_rig
+        from skater_planner.friction import BodyModel, FreeJointParams
+        from skater_planner.models import default_urdf
+        from skater_planner.planner import Planner, PlannerConfig
+        from skater_planner.systems import SkaterSystem
+        rig = load_rig(default_urdf())
+        k = inertia_coefficients(rig, "pinned")
+        body = BodyModel(k, rig, FreeJointParams(coulomb_torque=4e-4, static_torque=5e-4, damping=2e-5))
+        plan = Planner(SkaterSystem(k, "pinned"), PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)
+                       ).plan_reorient([3.1, 3.1, 0.2], math.pi / 2, relative=True)
+        t = np.arange(0.0, plan.script.duration, 4e-4)
+        q = plan.script.eval(t)[0].T
+        clean = body.simulate(analysis.MeasuredArms(t, q), 0.2).final_psi3
+        self.assertAlmostEqual(clean, body.simulate(plan.script, 0.2).final_psi3, delta=1e-3)  # 0.4 mrad: the filter
+        count = 5.93 / 4095  # 1.45e-3 rad: the nominal pot map (skater_driver config/driver.yaml)
+        rng = np.random.default_rng(5)
+        misses, raw = [], []
+        for _ in range(5):
+            noisy = np.round((q + rng.normal(0.0, 0.6 * count, q.shape)) / count) * count
+            misses.append(body.simulate(analysis.MeasuredArms(t, noisy), 0.2).final_psi3 - clean)
+            g = np.gradient(noisy, t, axis=0)  # the naive estimate, for contrast
+            g = np.array([np.convolve(x, np.ones(10) / 10, mode="same") for x in g.T])
+            raw.append(body.simulate(_Samples(t, noisy.T, g), 0.2).final_psi3 - clean)
+        self.assertLess(max(abs(m) for m in misses), 2e-3, misses)
+        self.assertGreater(abs(np.mean(raw)), 2 * max(abs(m) for m in misses), "the naive estimate should be biased")
+        with self.assertRaises(ValueError):
+            analysis.MeasuredArms(t, q, cutoff=0.0)
+
     def test_identify_friction_recovers_the_coulomb_torque(self):
         from skater_description.model import inertia_coefficients, load_rig
         from skater_planner.friction import BodyModel, FreeJointParams
@@ -235,7 +280,9 @@ class MeasuredArmsModel(unittest.TestCase):
             return BodyModel(k, rig, FreeJointParams(coulomb_torque=8e-4 * scale, static_torque=1e-3 * scale,
                                                      damping=2e-5))
         fit = analysis.identify_friction(ex, make, measured)
-        self.assertAlmostEqual(8e-4 * fit["scale"], 4e-4, delta=0.02 * 4e-4)
+        # 3 % off (2.8 % seen): the measured-arms filter rounds the planned velocity corners, which
+        # moves these scripts by < 0.5 mrad, and psi3 is not very sensitive to the torque
+        self.assertAlmostEqual(8e-4 * fit["scale"], 4e-4, delta=0.04 * 4e-4)
         self.assertLess(fit["rms"], 0.2 * fit["rms_prior"])
         with self.assertRaises(ValueError):
             analysis.identify_friction(ex, make, [None, None])

@@ -193,20 +193,36 @@ def per_loop_phases(run: Run) -> List[Dict[str, float]]:
 
 
 class MeasuredArms:
-    """A script view (duration, eval) of measured arm angles: linear interpolation of the samples,
-    velocities by central differences smoothed over `smooth` samples (the pots are noisy)."""
+    """A script view (duration, eval) of measured arm angles, for the body model.
 
-    def __init__(self, t: np.ndarray, q: np.ndarray, smooth: int = 10) -> None:
-        t = np.asarray(t, dtype=float) - float(t[0])
+    The pots' noise (0.6 count rms + a 1.45 mrad count on the simulated box) differentiated at
+    2500 Hz is a velocity noise of ~1 rad/s, and Coulomb friction rectifies it: the model's body
+    then turns several mrad less than on the clean path (-9 mrad on a +90 deg script with a
+    10-sample moving average of the gradient; the unit test shows it).  So the samples are put
+    on a uniform grid and low-passed without phase lag (Butterworth, order 2, forward and
+    backward) at `cutoff` Hz before the velocities are taken: the scripts' own content is a few
+    Hz (loops of ~1 s at <= 60 rad/s^2), which a 30 Hz zero-phase filter passes to 1e-6 (on a clean +90 deg path the model moves
+    0.4 mrad, the noise bias is < 0.6 mrad: 10 Hz and 60 Hz are worse, see the unit test)."""
+
+    def __init__(self, t: np.ndarray, q: np.ndarray, cutoff: float = 30.0) -> None:
+        from scipy import signal
+        t = np.asarray(t, dtype=float) - float(np.asarray(t, dtype=float)[0])
         q = np.asarray(q, dtype=float).reshape(len(t), 2).T
         if len(t) < 3 or np.any(np.diff(t) <= 0):
             raise ValueError("measured arms need at least 3 samples at increasing times")
-        v = np.gradient(q, t, axis=1)
-        if smooth > 1:
-            k = np.ones(smooth) / smooth
-            v = np.array([np.convolve(x, k, mode="same") for x in v])
-        self.t, self.q, self.v = t, q, v
-        self.duration = float(t[-1])
+        if not cutoff > 0.0:
+            raise ValueError(f"cutoff {cutoff} Hz: must be > 0")
+        dt = float(np.median(np.diff(t)))
+        grid = np.linspace(0.0, t[-1], int(round(t[-1] / dt)) + 1)
+        qg = np.array([np.interp(grid, t, x) for x in q])
+        wn = cutoff * 2.0 * dt  # of Nyquist
+        if wn < 1.0 and len(grid) > 9:
+            b, a = signal.butter(2, wn)
+            # pad by reflection about the end values (the arms are at rest there)
+            qg = signal.filtfilt(b, a, qg, axis=1, padtype="odd", padlen=min(len(grid) - 1, int(3.0 / (cutoff * dt))))
+        self.t, self.q = grid, qg
+        self.v = np.gradient(qg, grid, axis=1)
+        self.duration = float(grid[-1])
 
     def eval(self, tt):
         tt = np.atleast_1d(np.asarray(tt, dtype=float))
