@@ -9,6 +9,8 @@ gains: {lambda: 20.0, phi: 4.0, k_switch: 40.0, k_pe: 200.0}   # doc/control.md
 feed_forward: true
 velocity_cutoff_hz: 40.0
 free_velocity_cutoff_hz: 30.0
+hold: {quiet_band: 0.002, wake_band: 0.004, quiet_velocity: 0.01, stiffness: 25.0, damping: 10.0, filter_hz: 5.0,
+       settle_time: 0.1}   # quiet hold (doc/control.md); quiet_band 0: off
 motor: {torque_constant: 0.0435, back_emf: 0.0435, resistance: 2.0, amp_gain: 3.0, supply_voltage: 24.0}
 encoder_counts_per_rev: 2000
 pot: {gain: 0.0014481074481074481, offset: 0.2}   # nominal map (5.93 rad over 4095 counts from 0.2 rad)

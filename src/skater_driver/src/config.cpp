@@ -165,6 +165,13 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   sl.max_duration = r.real("script/max_duration", 600.0, 0.01, 86400.0, "s");
   sl.sample_period = l.period;
   p.script_start_tolerance = sl.start_tolerance;
+  p.hold.quiet_band = r.real("hold/quiet_band", 0.002, 0.0, 0.1, "rad (0: off)");
+  p.hold.wake_band = r.real("hold/wake_band", 2.0 * p.hold.quiet_band, p.hold.quiet_band, 0.2, "rad (>= hold/quiet_band)");
+  p.hold.quiet_velocity = r.real("hold/quiet_velocity", 0.01, 0.0, 1.0, "rad/s");
+  p.hold.stiffness = r.real("hold/stiffness", 25.0, 0.0, 1e4, "1/s^2");
+  p.hold.damping = r.real("hold/damping", 10.0, 0.0, 0.5 * rate, "1/s");
+  p.hold.filter_hz = r.real("hold/filter_hz", 5.0, 0.1, 0.45 * rate, "Hz");
+  p.hold.settle_cycles = static_cast<int>(std::lround(r.real("hold/settle_time", 0.1, 0.0, 10.0, "s") * rate));
 
   CalibrationParams& cp = p.calibration;
   cp.speed = r.real("calibration/speed", 0.4, 0.01, 3.0, "rad/s");

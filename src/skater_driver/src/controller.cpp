@@ -24,6 +24,7 @@ Controller::Controller(const RigModel& model, const ControllerParams& p, const P
   : model_(model), dyn_(model), p_(p), safety_(p.safety), maps_(cal.arm), calibrated_(cal.fitted)
 {
   for (auto& v : vel_) v = VelocityEstimator(p.velocity_cutoff_hz);
+  for (auto& v : vel_slow_) v = VelocityEstimator(p.hold.filter_hz);
   vel_free_ = VelocityEstimator(p.free_velocity_cutoff_hz);
   applyMaps(cal.arm);
   clear_fault_left_ = p.clear_fault_cycles;
@@ -46,7 +47,9 @@ void Controller::applyMaps(const std::array<PotMap, 2>& maps)
     {
       q_[j] = maps_[j].angle(pot_[j]);
       vel_[j].reset(q_[j]);
+      vel_slow_[j].reset(q_[j]);
       qd_[j] = 0.0;
+      q_lp_[j] = q_[j];
     }
   }
 }
@@ -393,7 +396,12 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     for (int j = 0; j < 2; ++j) q_[j] = maps_[j].angle(pot_[j]);
     if (!have_state_)
     {
-      for (int j = 0; j < 2; ++j) vel_[j].reset(q_[j]);
+      for (int j = 0; j < 2; ++j)
+      {
+        vel_[j].reset(q_[j]);
+        vel_slow_[j].reset(q_[j]);
+      }
+      q_lp_ = q_;
       vel_free_.reset(psi3);
       hold_ = q_;
       last_ref_.q = q_;
@@ -401,7 +409,15 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     }
     else
     {
-      for (int j = 0; j < 2; ++j) qd_[j] = vel_[j].update(q_[j], sensor_dt_);
+      const double a = 1.0 - std::exp(-2.0 * M_PI * p_.hold.filter_hz * sensor_dt_);
+      for (int j = 0; j < 2; ++j)
+      {
+        qd_[j] = vel_[j].update(q_[j], sensor_dt_);
+        // slow estimate: the filtered differentiator on the low-passed angle (second order:
+        // on the raw angle its high-frequency gain would pass the pots' noise at 0.03 rad/s)
+        q_lp_[j] += a * (q_[j] - q_lp_[j]);
+        qd_slow_[j] = vel_slow_[j].update(q_lp_[j], sensor_dt_);
+      }
       psi3_dot_ = vel_free_.update(psi3, sensor_dt_);
     }
     psi3_ = psi3;
@@ -427,6 +443,30 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
       SlidingModeGains g = p_.gains[j];
       g.tau_max = tau_max[j];
       out[j] = slidingModeLaw(g, r.q[j], r.qd[j], q_[j], qd_[j], tau_eq(j), red(j));
+      joint_inertia_[j] = red(j);
+    }
+  }
+  // 3b. quiet hold: an arm settled on its hold reference gets a soft PD on filtered signals
+  for (int j = 0; j < 2; ++j)
+  {
+    const double e_lp = r.q[j] - q_lp_[j], e = std::abs(e_lp);
+    if (mode_ != Mode::kHold || !(p_.hold.quiet_band > 0.0) || (quiet_[j] && e > p_.hold.wake_band))
+    {
+      quiet_[j] = false;
+      quiet_count_[j] = 0;
+    }
+    else if (!quiet_[j])
+    {
+      const bool in = e < p_.hold.quiet_band && std::abs(qd_slow_[j]) < p_.hold.quiet_velocity;
+      quiet_count_[j] = in ? quiet_count_[j] + 1 : 0;
+      quiet_[j] = quiet_count_[j] >= p_.hold.settle_cycles;
+    }
+    if (quiet_[j])
+    {
+      out[j].tau_eq = 0.0;
+      out[j].tau_fb = joint_inertia_[j] * (p_.hold.stiffness * e_lp - p_.hold.damping * qd_slow_[j]);
+      out[j].tau = std::max(-tau_max[j], std::min(tau_max[j], out[j].tau_fb));
+      out[j].saturated = false;
     }
   }
   // 4. safety (latches and zeroes the motors in this cycle)
@@ -497,7 +537,8 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   cmd.clear_fault = !enable && !cmd.estop && clear_fault_left_ > 0;
   if (clear_fault_left_ > 0) --clear_fault_left_;
   if (clear_fault_left_ == 0) startup_ = false;
-  for (int j = 0; j < 2; ++j) cmd.setpoint[j] = enable ? torqueToDac(out[j].tau, qd_[j]) : 0;
+  for (int j = 0; j < 2; ++j)
+    cmd.setpoint[j] = enable ? torqueToDac(out[j].tau, quiet_[j] ? qd_slow_[j] : qd_[j]) : 0;
   last_ref_ = r;
   // 6. record
   rec.cycle = cycle_;

@@ -52,11 +52,69 @@ TEST(Controller, IdleUntilCommandedThenMovesAndHolds)
   }
   L.run(0.5);
   EXPECT_EQ(L.ctl->mode(), Mode::kHold);
-  // stated: tracking error during a 1 s move < 0.01 rad, hold error < 2e-3 rad (pot quantum 1.4e-3)
+  // stated: tracking error during a 1 s move < 0.01 rad; hold error <= the quiet hold's wake band
+  // (4 mrad; the law alone holds to < 2 mrad, pot quantum 1.4 mrad)
   EXPECT_LT(max_e, 0.01);
-  EXPECT_NEAR(L.box->q(0), 3.0, 2e-3);
-  EXPECT_NEAR(L.box->q(1), 2.4, 2e-3);
+  EXPECT_NEAR(L.box->q(0), 3.0, L.params.hold.wake_band);
+  EXPECT_NEAR(L.box->q(1), 2.4, L.params.hold.wake_band);
   EXPECT_EQ(L.ctl->faults(), 0u);
+}
+
+TEST(Controller, QuietHoldLetsASettledArmGoAndWakesWhenPushed)
+{
+  ClosedLoop L;
+  L.startHolding();
+  const std::array<double, 2> ref{ { L.rec.q_d[0], L.rec.q_d[1] } };
+  // settled: both motors at 0 V after the settle time, still "hold" (tracking, faults armed)
+  L.run(0.3);
+  EXPECT_EQ(L.ctl->mode(), Mode::kHold);
+  EXPECT_TRUE(L.ctl->quiet(0));
+  EXPECT_TRUE(L.ctl->quiet(1));
+  EXPECT_TRUE(L.cmd.enable);
+  // only the damping on the slow velocity estimate: torques under 1 mN m (the law's are ~10 mN m)
+  double tau_q = 0.0;
+  for (int i = 0; i < 2500; ++i)
+  {
+    L.cycle();
+    tau_q = std::max({ tau_q, std::abs(L.rec.tau[0]), std::abs(L.rec.tau[1]) });
+    ASSERT_TRUE(L.ctl->quiet(0) && L.ctl->quiet(1)) << "woke at cycle " << i;
+  }
+  EXPECT_LT(tau_q, 1e-3);
+  // pushed 20 mrad (> wake_band): arm 0 wakes, is driven back inside the quiet band and let go
+  // again (arm 1 may wake too: the return reacts on it through the free body)
+  L.box->q(0) += 0.02;
+  bool woke = false;
+  for (int i = 0; i < 2500; ++i)
+  {
+    L.cycle();
+    woke = woke || !L.ctl->quiet(0);
+  }
+  EXPECT_TRUE(woke);
+  EXPECT_TRUE(L.ctl->quiet(0));
+  EXPECT_TRUE(L.ctl->quiet(1));
+  EXPECT_NEAR(L.box->q(0), ref[0], L.params.hold.wake_band);
+  EXPECT_NEAR(L.box->q(1), ref[1], L.params.hold.wake_band);
+  // a move wakes both at once
+  Request m;
+  m.type = Request::kMove;
+  m.target = { { ref[0] + 0.2, ref[1] } };
+  m.duration = 0.5;
+  ASSERT_EQ(L.reply(L.request(m)), Event::kAccepted);
+  L.cycle();
+  EXPECT_FALSE(L.ctl->quiet(0));
+  EXPECT_FALSE(L.ctl->quiet(1));
+  EXPECT_NE(L.cmd.setpoint[0], 0);
+}
+
+TEST(Controller, QuietHoldOffKeepsTheLawOn)
+{
+  ClosedLoop L;
+  L.params.hold.quiet_band = 0.0;
+  L.startHolding();
+  L.box->q(0) += 0.002;  // a small error the law works on
+  L.run(0.3);
+  EXPECT_FALSE(L.ctl->quiet(0));
+  EXPECT_FALSE(L.ctl->quiet(1));
 }
 
 TEST(Controller, MoveOutsideLimitsRejectedNoMotion)
@@ -364,7 +422,7 @@ TEST(Controller, MovesAwayFromAStopTheArmRestsAt)
   ASSERT_EQ(L.reply(L.request(r)), Event::kAccepted);
   L.run(1.5);
   EXPECT_EQ(L.ctl->faults(), 0u) << faultNames(L.ctl->faults());
-  EXPECT_NEAR(L.box->q(0), 2.0, 3e-3);
+  EXPECT_NEAR(L.box->q(0), 2.0, L.params.hold.wake_band);
   // a hold at the stop itself is also allowed (the reference stays where the arm is) ...
   ClosedLoop H;
   H.build();

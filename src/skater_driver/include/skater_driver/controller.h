@@ -46,6 +46,23 @@ struct CalibrationParams
 constexpr int kMaxCalSamples = 2500;
 
 /// Everything the controller needs, validated by DriverConfig (config.h).
+/// The quiet hold (doc/control.md, "Quiet hold"). Once an arm has held its reference to within
+/// quiet_band (error of the low-passed angle) at under quiet_velocity for settle_cycles, the
+/// sliding-mode law is replaced by a soft PD on the low-passed angle and a slow velocity
+/// estimate, tau = J (stiffness e_lp - damping v_slow), until |e_lp| exceeds wake_band.
+/// Without it the law turns the pots' noise into ~20-100 mN m of torque dither (the free joint
+/// breaks away at 0.5 mN m: the body creeps while the arms are held). quiet_band = 0: off.
+struct HoldParams
+{
+  double quiet_band = 0.002;      ///< [rad]
+  double wake_band = 0.004;       ///< [rad] >= quiet_band
+  double quiet_velocity = 0.01;   ///< [rad/s] of the slow estimate
+  double stiffness = 25.0;        ///< [1/s^2] (times the joint's inertia -> N m/rad)
+  double damping = 10.0;          ///< [1/s] (times the joint's inertia -> N m s/rad)
+  double filter_hz = 5.0;         ///< cut-off of the low-passed angle and the slow velocity [Hz]
+  int settle_cycles = 250;        ///< cycles inside the band before the law is let go
+};
+
 struct ControllerParams
 {
   std::array<SlidingModeGains, 2> gains;
@@ -60,6 +77,7 @@ struct ControllerParams
   int encoder_counts_per_rev = 2000;
   int clear_fault_cycles = 250;   ///< cycles of clear_fault sent on reset / at start-up
   double script_start_tolerance = 0.05;  ///< [rad] script start vs the current reference
+  HoldParams hold;
 };
 
 enum class Mode : uint8_t
@@ -186,6 +204,8 @@ public:
   bool popEvent(Event& e);
 
   Mode mode() const { return mode_; }
+  /// Arm j is in the quiet hold (motor at 0 V).
+  bool quiet(int j) const { return quiet_[j]; }
   uint32_t faults() const { return safety_.latched(); }
   const SafetyMonitor& safety() const { return safety_; }
   const CalibrationData& calibrationData() const { return cal_data_; }
@@ -211,6 +231,7 @@ private:
   std::array<PotMap, 2> maps_;
   bool calibrated_ = false;
   std::array<VelocityEstimator, 2> vel_;
+  std::array<VelocityEstimator, 2> vel_slow_;  ///< quiet hold
   VelocityEstimator vel_free_;
   Mode mode_ = Mode::kIdle;
   uint8_t seq_ = 0;
@@ -222,6 +243,11 @@ private:
   uint32_t last_faults_ = 0;
   bool have_state_ = false;
   std::array<double, 2> q_{ { 0, 0 } }, qd_{ { 0, 0 } };
+  std::array<double, 2> q_lp_{ { 0, 0 } };    ///< low-passed angles (quiet hold)
+  std::array<double, 2> qd_slow_{ { 0, 0 } };  ///< slow velocity estimate (quiet hold)
+  std::array<double, 2> joint_inertia_{ { 0, 0 } };  ///< this cycle's reduced inertia
+  std::array<bool, 2> quiet_{ { false, false } };
+  std::array<int, 2> quiet_count_{ { 0, 0 } };
   double psi3_ = 0.0, psi3_dot_ = 0.0;
   skater_can::EncoderUnwrapper encoder_;
   int64_t enc_count_ = 0;
