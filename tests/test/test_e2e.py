@@ -67,8 +67,8 @@ class E2E(unittest.TestCase):
                 final = st["final_true_error"]
                 print(f"step {st['delta']:+.4f}: open loop {o['true_error']:+.5f} rad (truth), final {final:+.5f} rad "
                       f"(truth), {st['final_error']:+.5f} rad (encoder) after {st['corrections']} corrections")
-                # (not st["converged"]: that is the runner's 3 mrad early stop; it ended at 1.5
-                # counts = 4.7 mrad once in 14 runs, inside the issue's bound)
+                # (not st["converged"]: that is the runner's 3 mrad early stop; twice in ~20 runs a
+                # step ended at 1.5 counts = 4.7 mrad on the encoder, inside the issue's bound)
                 self.assertLessEqual(st["corrections"], maxc)
                 self.assertLess(abs(st["final_error"]), 0.005, f"step {st['delta']}: final error (encoder) "
                                 f"{st['final_error']:+.5f} rad >= 5 mrad after {st['corrections']} corrections")
@@ -92,8 +92,8 @@ class E2E(unittest.TestCase):
         rows = [[float(x) for x in ln.split()] for ln in lines if ln.strip()]
         self.assertGreaterEqual(len(rows), 2)
         for script, truth, predicted, model, _, miss in rows:
-            # seen: -4.9 ... +0.1 mrad over 11 runs (the body creeps while the model's has
-            # stopped); -10.5 mrad before MeasuredArms low-passed the pots
+            # seen: -2.3 ... +2.5 mrad over 7 runs; -4.9 while the held arms let the body creep;
+            # -10.5 before MeasuredArms low-passed the pots
             self.assertLess(abs(miss), 0.008, f"script {int(script)}: the friction model on the measured arms "
                             f"misses the truth by {miss:+.5f} rad")
         self.check_identification(bag, out)
@@ -118,13 +118,13 @@ class E2E(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stdout[-2000:])
         with open(fit) as f:
             got = yaml.safe_load(f)
-        # The experiment's scripts constrain the torque weakly (near the true value psi3 hardly
-        # changes with it) and the encoder's changes include the body's creep (-2...-6 mrad per
-        # script, which the model lacks): measured over 11 recorded runs 0.48-1.17 of the
-        # simulator's value (README "Accuracy"). Asserted: the fit moves well away from the 2x
-        # prior towards the truth, not to its search bound, and explains the data better.
+        # Measured over 7 recorded runs: 0.87-1.23 of the simulator's value (README "Accuracy").
+        # The spread is the experiment's: near the true torque psi3 hardly changes with it, and
+        # the encoder resolves 3.1 mrad. (0.45-1.28 while the held arms' dither let the body
+        # creep.) Asserted: the fit leaves the 2x prior for a band around the truth and explains
+        # the data better.
         ratio = got["free_joint/coulomb_torque"] / true["free_joint/coulomb_torque"]
-        self.assertTrue(0.3 < ratio < 1.5, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m "
+        self.assertTrue(0.6 < ratio < 1.6, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m "
                         f"vs the simulator's {true['free_joint/coulomb_torque']:.4g} N m (ratio {ratio:.2f})")
         rms = float(p.stdout.split("rms residual ")[1].split(" mrad")[0])
         prior_rms = float(p.stdout.split(" mrad (prior ")[1].split(" mrad)")[0])
