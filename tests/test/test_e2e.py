@@ -69,7 +69,7 @@ class E2E(unittest.TestCase):
                       f"(truth), {st['final_error']:+.5f} rad (encoder) after {st['corrections']} corrections")
                 # (not st["converged"]: that is the runner's 3 mrad early stop; twice in ~20 runs a
                 # step ended at 1.5 counts = 4.7 mrad on the encoder, inside the issue's bound)
-                self.assertLessEqual(st["corrections"], maxc)
+                self.assertLessEqual(st["corrections"], 3)  # the issue's limit, whatever ~max_corrections says
                 self.assertLess(abs(st["final_error"]), 0.005, f"step {st['delta']}: final error (encoder) "
                                 f"{st['final_error']:+.5f} rad >= 5 mrad after {st['corrections']} corrections")
                 self.assertLess(abs(final), 0.005, f"step {st['delta']}: final error (truth) {final:+.5f} rad >= 5 mrad")
@@ -94,7 +94,7 @@ class E2E(unittest.TestCase):
         for script, truth, predicted, model, _, miss in rows:
             # seen: -2.3 ... +2.5 mrad over 7 runs; -4.9 while the held arms let the body creep;
             # -10.5 before MeasuredArms low-passed the pots
-            self.assertLess(abs(miss), 0.008, f"script {int(script)}: the friction model on the measured arms "
+            self.assertLess(abs(miss), 0.005, f"script {int(script)}: the friction model on the measured arms "
                             f"misses the truth by {miss:+.5f} rad")
         self.check_identification(bag, out)
         # the first (+90 deg) script's open-loop error is the arms' tracking: the model on the
@@ -124,7 +124,7 @@ class E2E(unittest.TestCase):
         # creep.) Asserted: the fit leaves the 2x prior for a band around the truth and explains
         # the data better.
         ratio = got["free_joint/coulomb_torque"] / true["free_joint/coulomb_torque"]
-        self.assertTrue(0.6 < ratio < 1.6, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m "
+        self.assertTrue(0.65 < ratio < 1.5, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m "
                         f"vs the simulator's {true['free_joint/coulomb_torque']:.4g} N m (ratio {ratio:.2f})")
         rms = float(p.stdout.split("rms residual ")[1].split(" mrad")[0])
         prior_rms = float(p.stdout.split(" mrad (prior ")[1].split(" mrad)")[0])

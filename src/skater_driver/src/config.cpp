@@ -167,11 +167,24 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   p.script_start_tolerance = sl.start_tolerance;
   p.hold.quiet_band = r.real("hold/quiet_band", 0.002, 0.0, 0.1, "rad (0: off)");
   p.hold.wake_band = r.real("hold/wake_band", 2.0 * p.hold.quiet_band, p.hold.quiet_band, 0.2, "rad (>= hold/quiet_band)");
-  p.hold.quiet_velocity = r.real("hold/quiet_velocity", 0.01, 0.0, 1.0, "rad/s");
+  p.hold.quiet_velocity = r.real("hold/quiet_velocity", 0.01, 1e-5, 1.0, "rad/s");
   p.hold.stiffness = r.real("hold/stiffness", 25.0, 0.0, 1e4, "1/s^2");
-  p.hold.damping = r.real("hold/damping", 10.0, 0.0, 0.5 * rate, "1/s");
+  p.hold.damping = r.real("hold/damping", 10.0, 1e-3, 0.5 * rate, "1/s");
   p.hold.filter_hz = r.real("hold/filter_hz", 5.0, 0.1, 0.45 * rate, "Hz");
-  p.hold.settle_cycles = static_cast<int>(std::lround(r.real("hold/settle_time", 0.1, 0.0, 10.0, "s") * rate));
+  p.hold.settle_cycles = std::max(1, static_cast<int>(std::lround(r.real("hold/settle_time", 0.1, 1.0 / rate, 10.0, "s") * rate)));
+  if (p.hold.quiet_band > 0.0)
+  {
+    // The soft PD acts on the low-passed angle and the twice-filtered velocity (w = 2 pi
+    // filter_hz): s^4 + 2w s^3 + w^2 s^2 + (k w + c w^2) s + k w^2. Routh: stable iff
+    // b = w^2 - k/2 - c w/2 > 0 and b (k + c w) > 2 k w^2 (doc/control.md 3a).
+    const double w = 2.0 * M_PI * p.hold.filter_hz, k = p.hold.stiffness, c = p.hold.damping;
+    const double b = w * w - 0.5 * k - 0.5 * c * w;
+    if (!(b > 0.0 && b * (k + c * w) > 2.0 * k * w * w))
+      throw ConfigError("parameters '" + r.resolve("hold/stiffness") + "' = " + num(k) + ", '" + r.resolve("hold/damping") +
+                        "' = " + num(c) + " with '" + r.resolve("hold/filter_hz") + "' = " + num(p.hold.filter_hz) +
+                        " Hz make the quiet hold unstable (need w^2 - k/2 - c w/2 > 0 and (w^2 - k/2 - c w/2)(k + c w) > 2 k w^2, "
+                        "w = 2 pi filter_hz = " + num(w) + " rad/s): lower them or raise filter_hz");
+  }
 
   CalibrationParams& cp = p.calibration;
   cp.speed = r.real("calibration/speed", 0.4, 0.01, 3.0, "rad/s");

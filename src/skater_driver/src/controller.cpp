@@ -49,7 +49,10 @@ void Controller::applyMaps(const std::array<PotMap, 2>& maps)
       vel_[j].reset(q_[j]);
       vel_slow_[j].reset(q_[j]);
       qd_[j] = 0.0;
+      qd_slow_[j] = 0.0;
       q_lp_[j] = q_[j];
+      quiet_[j] = false;  // settle again on the new map
+      quiet_count_[j] = 0;
     }
   }
 }
@@ -457,9 +460,9 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     }
     else if (!quiet_[j])
     {
-      const bool in = e < p_.hold.quiet_band && std::abs(qd_slow_[j]) < p_.hold.quiet_velocity;
-      quiet_count_[j] = in ? quiet_count_[j] + 1 : 0;
-      quiet_[j] = quiet_count_[j] >= p_.hold.settle_cycles;
+      const bool settled = e < p_.hold.quiet_band && std::abs(qd_slow_[j]) < p_.hold.quiet_velocity;
+      quiet_count_[j] = settled ? quiet_count_[j] + 1 : 0;
+      quiet_[j] = settled && quiet_count_[j] >= std::max(1, p_.hold.settle_cycles);
     }
     if (quiet_[j])
     {
@@ -526,6 +529,8 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   {
     retireScript();
     mode_ = Mode::kIdle;
+    quiet_ = { { false, false } };
+    quiet_count_ = { { 0, 0 } };
   }
   const bool enable = mode_ != Mode::kIdle && safety_.latched() == 0 && have_state_;
   // 5. command frame
@@ -563,6 +568,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     rec.tau_eq[j] = out[j].tau_eq;
     rec.tau[j] = enable ? out[j].tau : 0.0;
     rec.dac[j] = cmd.setpoint[j];
+    rec.quiet[j] = quiet_[j];
   }
   rec.psi3 = psi3_;
   rec.psi3_dot = psi3_dot_;

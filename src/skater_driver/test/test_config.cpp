@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
 using namespace skater_driver;
 
 namespace
@@ -62,4 +65,47 @@ TEST(Config, BadValuesNameKeyValueAndRange)
   expectError({ { "pot/gain", "0" } }, { "pot/gain" });
   expectError({ { "rate", "fast" } }, { "'rate'", "not a number" });
   expectError({ { "calibration/samples", "100000" } }, { "calibration/samples" });
+  expectError({ { "hold/wake_band", "0.001" } }, { "hold/wake_band", "0.001", "hold/quiet_band" });
+  expectError({ { "hold/damping", "0" } }, { "hold/damping", "0" });
+  expectError({ { "hold/settle_time", "0" } }, { "hold/settle_time", "0" });
+  expectError({ { "hold/damping", "100" } }, { "hold/damping", "100", "unstable", "filter_hz" });
+}
+
+TEST(Config, QuietHoldGainsAcceptedExactlyWhenTheLoopIsStable)
+{
+  // independent check of the Routh conditions: the roots of
+  // s^4 + 2w s^3 + w^2 s^2 + (k w + c w^2) s + k w^2 from the companion matrix
+  int n_stable = 0, n_unstable = 0;
+  for (double fh : { 2.0, 5.0, 20.0 })
+    for (double k : { 1.0, 25.0, 200.0, 1000.0, 3000.0, 20000.0 })
+      for (double c : { 0.5, 10.0, 30.0, 60.0, 200.0 })
+      {
+        if (k > 1e4) continue;  // outside the parameter's own range
+        const double w = 2.0 * M_PI * fh;
+        Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+        m.block<3, 3>(1, 0).setIdentity();
+        m(0, 0) = -2.0 * w;
+        m(0, 1) = -w * w;
+        m(0, 2) = -(k * w + c * w * w);
+        m(0, 3) = -k * w * w;
+        const double re = Eigen::EigenSolver<Eigen::Matrix4d>(m).eigenvalues().real().maxCoeff();
+        if (std::abs(re) < 1e-6 * w) continue;  // marginal: either answer is fair
+        MapParamSource p;
+        p.values = { { "hold/filter_hz", std::to_string(fh) }, { "hold/stiffness", std::to_string(k) },
+                     { "hold/damping", std::to_string(c) } };
+        bool accepted = true;
+        try
+        {
+          DriverConfig::load(p, model());
+        }
+        catch (const ConfigError&)
+        {
+          accepted = false;
+        }
+        (re < 0.0 ? n_stable : n_unstable)++;
+        EXPECT_EQ(accepted, re < 0.0) << "filter " << fh << " Hz, stiffness " << k << ", damping " << c
+                                      << ": largest real part " << re;
+      }
+  EXPECT_GT(n_stable, 10);
+  EXPECT_GT(n_unstable, 10);
 }

@@ -65,7 +65,7 @@ TEST(Controller, QuietHoldLetsASettledArmGoAndWakesWhenPushed)
   ClosedLoop L;
   L.startHolding();
   const std::array<double, 2> ref{ { L.rec.q_d[0], L.rec.q_d[1] } };
-  // settled: both motors at 0 V after the settle time, still "hold" (tracking, faults armed)
+  // settled: both arms quiet after the settle time, still "hold" (tracking, faults armed)
   L.run(0.3);
   EXPECT_EQ(L.ctl->mode(), Mode::kHold);
   EXPECT_TRUE(L.ctl->quiet(0));
@@ -111,10 +111,33 @@ TEST(Controller, QuietHoldOffKeepsTheLawOn)
   ClosedLoop L;
   L.params.hold.quiet_band = 0.0;
   L.startHolding();
-  L.box->q(0) += 0.002;  // a small error the law works on
+  const double ref = L.rec.q_d[0];
+  L.box->q(0) += 0.006;  // an error the law works on
+  bool ff = false;
+  for (int i = 0; i < 1250; ++i)
+  {
+    L.cycle();
+    ASSERT_FALSE(L.ctl->quiet(0) || L.ctl->quiet(1) || L.rec.quiet[0] || L.rec.quiet[1]);
+    ff = ff || L.rec.tau_eq[0] != 0.0;
+  }
+  EXPECT_TRUE(ff) << "the law's feed-forward never acted";
+  EXPECT_NEAR(L.box->q(0), ref, 2e-3);  // the law's own hold precision
+}
+
+TEST(Controller, FaultWhileQuietZeroesTheMotorsAndEndsTheQuietHold)
+{
+  ClosedLoop L;
+  L.startHolding();
   L.run(0.3);
-  EXPECT_FALSE(L.ctl->quiet(0));
-  EXPECT_FALSE(L.ctl->quiet(1));
+  ASSERT_TRUE(L.ctl->quiet(0) && L.ctl->quiet(1));
+  EXPECT_TRUE(L.rec.quiet[0] && L.rec.quiet[1]);
+  Request e;
+  e.type = Request::kEstop;
+  L.request(e);
+  L.cycle();
+  EXPECT_TRUE(L.motorsOff());
+  EXPECT_FALSE(L.ctl->quiet(0) || L.ctl->quiet(1));
+  EXPECT_FALSE(L.rec.quiet[0] || L.rec.quiet[1]);
 }
 
 TEST(Controller, MoveOutsideLimitsRejectedNoMotion)

@@ -24,6 +24,8 @@ float64[2] s                # sliding variable [rad/s]
 float64[2] tau_eq           # model-based equivalent control
 float64[2] tau              # total command after saturation (0 when the motors are off)
 int16[2] dac                # command frame set-points [DAC counts]
+bool[2] quiet               # quiet hold (doc/control.md 3a): tau is a soft PD on the low-passed
+                            # angle, tau_eq 0, and dac uses the slow velocity for back-EMF
 uint16[2] pot               # raw potentiometer ADC counts
 int64 encoder               # free-joint encoder, unwrapped [counts]
 float64 psi3                # free joint angle from the encoder [rad]

@@ -197,12 +197,13 @@ class MeasuredArms:
 
     The pots' noise (0.6 count rms + a 1.45 mrad count on the simulated box) differentiated at
     2500 Hz is a velocity noise of ~1 rad/s, and Coulomb friction rectifies it: the model's body
-    then turns several mrad less than on the clean path (-9 mrad on a +90 deg script with a
-    10-sample moving average of the gradient; the unit test shows it).  So the samples are put
-    on a uniform grid and low-passed without phase lag (Butterworth, order 2, forward and
-    backward) at `cutoff` Hz before the velocities are taken: the scripts' own content is a few
-    Hz (loops of ~1 s at <= 60 rad/s^2), which a 30 Hz zero-phase filter passes to 1e-6 (on a clean +90 deg path the model moves
-    0.4 mrad, the noise bias is < 0.6 mrad: 10 Hz and 60 Hz are worse, see the unit test)."""
+    then turns several mrad less than on the clean path (a 10-sample moving average of the
+    gradient: -9 mrad on a +90 deg script; the unit test shows it).  So the samples are put on a
+    uniform grid and low-passed without phase lag (Butterworth, order 2, forward and backward,
+    at `cutoff` Hz) before the velocities are taken.  The scripts' own content is a few Hz; the
+    filter rounds their acceleration steps, which moved a clean +90 deg path's result by 0.4 mrad
+    at 30 Hz (1.1 at 10 Hz, 0.1 at 60 Hz), while the noise bias left was 0.4-0.6 mrad at 30 Hz
+    (2 at 10 Hz, 4 at 60 Hz): measured with the unit test's setup over 5 noise draws."""
 
     def __init__(self, t: np.ndarray, q: np.ndarray, cutoff: float = 30.0) -> None:
         from scipy import signal
@@ -212,14 +213,17 @@ class MeasuredArms:
             raise ValueError("measured arms need at least 3 samples at increasing times")
         if not cutoff > 0.0:
             raise ValueError(f"cutoff {cutoff} Hz: must be > 0")
-        dt = float(np.median(np.diff(t)))
-        grid = np.linspace(0.0, t[-1], int(round(t[-1] / dt)) + 1)
+        n = int(round(t[-1] / float(np.median(np.diff(t))))) + 1
+        grid = np.linspace(0.0, t[-1], max(n, 3))
+        dt = float(grid[1] - grid[0])
         qg = np.array([np.interp(grid, t, x) for x in q])
         wn = cutoff * 2.0 * dt  # of Nyquist
-        if wn < 1.0 and len(grid) > 9:
-            b, a = signal.butter(2, wn)
-            # pad by reflection about the end values (the arms are at rest there)
-            qg = signal.filtfilt(b, a, qg, axis=1, padtype="odd", padlen=min(len(grid) - 1, int(3.0 / (cutoff * dt))))
+        if not (wn < 1.0 and len(grid) > 9):
+            raise ValueError(f"measured arms: {len(grid)} samples at {dt * 1e3:.3g} ms cannot be low-passed at "
+                             f"{cutoff} Hz (need > 9 samples and cutoff < {0.5 / dt:.4g} Hz)")
+        sos = signal.butter(2, wn, output="sos")
+        # pad by reflection about the end values (the arms are at rest there)
+        qg = signal.sosfiltfilt(sos, qg, axis=1, padtype="odd", padlen=min(len(grid) - 1, int(3.0 / (cutoff * dt))))
         self.t, self.q = grid, qg
         self.v = np.gradient(qg, grid, axis=1)
         self.duration = float(grid[-1])

@@ -45,7 +45,6 @@ struct CalibrationParams
 };
 constexpr int kMaxCalSamples = 2500;
 
-/// Everything the controller needs, validated by DriverConfig (config.h).
 /// The quiet hold (doc/control.md, "Quiet hold"). Once an arm has held its reference to within
 /// quiet_band (error of the low-passed angle) at under quiet_velocity for settle_cycles, the
 /// sliding-mode law is replaced by a soft PD on the low-passed angle and a slow velocity
@@ -60,9 +59,10 @@ struct HoldParams
   double stiffness = 25.0;        ///< [1/s^2] (times the joint's inertia -> N m/rad)
   double damping = 10.0;          ///< [1/s] (times the joint's inertia -> N m s/rad)
   double filter_hz = 5.0;         ///< cut-off of the low-passed angle and the slow velocity [Hz]
-  int settle_cycles = 250;        ///< cycles inside the band before the law is let go
+  int settle_cycles = 250;        ///< cycles inside the band before the law is let go (>= 1)
 };
 
+/// Everything the controller needs, validated by DriverConfig (config.h).
 struct ControllerParams
 {
   std::array<SlidingModeGains, 2> gains;
@@ -175,6 +175,7 @@ struct CycleRecord
   std::array<double, 2> q_d{ { 0, 0 } }, qd_d{ { 0, 0 } }, qdd_d{ { 0, 0 } };
   std::array<double, 2> e{ { 0, 0 } }, s{ { 0, 0 } }, tau_eq{ { 0, 0 } }, tau{ { 0, 0 } };
   std::array<int16_t, 2> dac{ { 0, 0 } };
+  std::array<bool, 2> quiet{ { false, false } };  ///< quiet hold: tau is its soft PD, tau_eq 0
   double psi3 = 0.0, psi3_dot = 0.0;
   double script_time = -1.0;  ///< time into the running script [s], -1 if none
   uint32_t wake_latency_ns = 0;
@@ -204,7 +205,7 @@ public:
   bool popEvent(Event& e);
 
   Mode mode() const { return mode_; }
-  /// Arm j is in the quiet hold (motor at 0 V).
+  /// Arm j is in the quiet hold (soft PD on filtered signals instead of the law).
   bool quiet(int j) const { return quiet_[j]; }
   uint32_t faults() const { return safety_.latched(); }
   const SafetyMonitor& safety() const { return safety_; }

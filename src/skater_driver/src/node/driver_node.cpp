@@ -120,6 +120,7 @@ skater_msgs::ControllerState toMsg(const CycleRecord& r)
     m.tau_eq[j] = r.tau_eq[j];
     m.tau[j] = r.tau[j];
     m.dac[j] = r.dac[j];
+    m.quiet[j] = r.quiet[j];
     m.pot[j] = r.pot[j];
   }
   m.encoder = r.encoder;
