@@ -65,7 +65,7 @@ TEST(Config, BadValuesNameKeyValueAndRange)
   expectError({ { "pot/gain", "0" } }, { "pot/gain" });
   expectError({ { "rate", "fast" } }, { "'rate'", "not a number" });
   expectError({ { "calibration/samples", "100000" } }, { "calibration/samples" });
-  expectError({ { "hold/wake_band", "0.001" } }, { "hold/wake_band", "0.001", "hold/quiet_band" });
+  expectError({ { "hold/wake_band", "0.0005" } }, { "hold/wake_band", "0.0005", "hold/quiet_band" });
   expectError({ { "hold/damping", "0" } }, { "hold/damping", "0" });
   expectError({ { "hold/settle_time", "0" } }, { "hold/settle_time", "0" });
   expectError({ { "hold/damping", "100" } }, { "hold/damping", "100", "unstable", "filter_hz" });
