@@ -92,7 +92,7 @@ class E2E(unittest.TestCase):
         rows = [[float(x) for x in ln.split()] for ln in lines if ln.strip()]
         self.assertGreaterEqual(len(rows), 2)
         for script, truth, predicted, model, _, miss in rows:
-            # seen: -2.3 ... +2.5 mrad over 7 runs; -4.9 while the held arms let the body creep;
+            # seen: -2.3 ... +2.5 mrad over 12 runs; -4.9 while the held arms let the body creep;
             # -10.5 before MeasuredArms low-passed the pots
             self.assertLess(abs(miss), 0.005, f"script {int(script)}: the friction model on the measured arms "
                             f"misses the truth by {miss:+.5f} rad")
@@ -118,7 +118,7 @@ class E2E(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stdout[-2000:])
         with open(fit) as f:
             got = yaml.safe_load(f)
-        # Measured over 7 recorded runs: 0.87-1.23 of the simulator's value (README "Accuracy").
+        # Measured over 12 recorded runs: 0.79-1.23 of the simulator's value (README "Accuracy").
         # The spread is the experiment's: near the true torque psi3 hardly changes with it, and
         # the encoder resolves 3.1 mrad. (0.45-1.28 while the held arms' dither let the body
         # creep.) Asserted: the fit leaves the 2x prior for a band around the truth and explains
