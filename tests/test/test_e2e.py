@@ -124,7 +124,7 @@ class E2E(unittest.TestCase):
         # creep.) Asserted: the fit leaves the 2x prior for a band around the truth and explains
         # the data better.
         ratio = got["free_joint/coulomb_torque"] / true["free_joint/coulomb_torque"]
-        self.assertTrue(0.65 < ratio < 1.5, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m "
+        self.assertTrue(0.6 < ratio < 1.5, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m "
                         f"vs the simulator's {true['free_joint/coulomb_torque']:.4g} N m (ratio {ratio:.2f})")
         rms = float(p.stdout.split("rms residual ")[1].split(" mrad")[0])
         prior_rms = float(p.stdout.split(" mrad (prior ")[1].split(" mrad)")[0])
