@@ -228,6 +228,7 @@ void Controller::handle(const Request& r)
       calibrated_ = true;
       if (mode_ != Mode::kIdle)
       {
+        retireScript();  // a running script is stopped and handed back (as by an abort)
         hold_ = q_;
         allowFrom(q_);
         last_ref_ = Reference();

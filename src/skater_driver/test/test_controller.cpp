@@ -224,6 +224,35 @@ TEST(Controller, FollowsScriptWithStatedRmsAndFeedForwardHelps)
   EXPECT_LT(with_ff, without);
 }
 
+TEST(Controller, ApplyingACalibrationStopsAndHandsBackARunningScript)
+{
+  ClosedLoop L;
+  L.startHolding();
+  const Script s = sine(0.3, 0.3, L.rec.q_d[0], L.rec.q_d[1], 3.0, 1.0);
+  ScriptInterpolator interp(s);
+  Request r;
+  r.type = Request::kRunScript;
+  r.script = &interp;
+  r.start_time = L.t;
+  ASSERT_EQ(L.reply(L.request(r)), Event::kAccepted);
+  L.run(0.5);
+  ASSERT_EQ(L.ctl->mode(), Mode::kScript);
+  Request ap;
+  ap.type = Request::kApplyCalibration;
+  for (int a = 0; a < 2; ++a)
+  {
+    ap.maps[a].gain = 5.93 / skater_can::kAdcMax;
+    ap.maps[a].offset = 0.2;
+  }
+  ASSERT_EQ(L.reply(L.request(ap)), Event::kAccepted);
+  bool retired = false;
+  for (const auto& e : L.events) retired = retired || (e.type == Event::kRetired && e.script == &interp);
+  EXPECT_TRUE(retired) << "the script must be handed back";
+  EXPECT_EQ(L.ctl->mode(), Mode::kHold);
+  L.run(0.5);
+  EXPECT_EQ(L.ctl->faults(), 0u) << faultNames(L.ctl->faults());
+}
+
 TEST(Controller, ScriptWithBadStartRejectedNoMotion)
 {
   ClosedLoop L;
