@@ -80,6 +80,15 @@ struct ClosedLoop
       if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected)) return e.type;
     return Event::kNone;
   }
+  /// Request a run of `script` starting `delay` s from now; the reply (accepted/rejected).
+  Event::Type startScript(ScriptInterpolator* script, double delay = 0.0)
+  {
+    Request r;
+    r.type = Request::kRunScript;
+    r.script = script;
+    r.start_time = t + delay;
+    return reply(request(r));
+  }
   bool motorsOff() const { return !cmd.enable && cmd.setpoint[0] == 0 && cmd.setpoint[1] == 0; }
   /// Start-up, then hold where the arms are.
   void startHolding()

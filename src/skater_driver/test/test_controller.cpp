@@ -185,11 +185,7 @@ double runScriptRms(bool feed_forward)
   L.startHolding();
   const Script s = sine(0.6, 0.6, L.rec.q_d[0], L.rec.q_d[1], 4.0, 1.0);
   ScriptInterpolator interp(s);
-  Request r;
-  r.type = Request::kRunScript;
-  r.script = &interp;
-  r.start_time = L.t + 0.01;
-  EXPECT_EQ(L.reply(L.request(r)), Event::kAccepted);
+  EXPECT_EQ(L.startScript(&interp, 0.01), Event::kAccepted);
   double se = 0;
   int n = 0;
   for (int i = 0; i < 11000; ++i)
@@ -230,11 +226,7 @@ TEST(Controller, ApplyingACalibrationStopsAndHandsBackARunningScript)
   L.startHolding();
   const Script s = sine(0.3, 0.3, L.rec.q_d[0], L.rec.q_d[1], 3.0, 1.0);
   ScriptInterpolator interp(s);
-  Request r;
-  r.type = Request::kRunScript;
-  r.script = &interp;
-  r.start_time = L.t;
-  ASSERT_EQ(L.reply(L.request(r)), Event::kAccepted);
+  ASSERT_EQ(L.startScript(&interp), Event::kAccepted);
   L.run(0.5);
   ASSERT_EQ(L.ctl->mode(), Mode::kScript);
   Request ap;
@@ -260,11 +252,7 @@ TEST(Controller, ScriptWithBadStartRejectedNoMotion)
   const Vec3 q0 = L.box->q;
   const Script s = sine(0.5, 0.5, L.rec.q_d[0] + 0.3, L.rec.q_d[1], 2.0, 1.0);
   ScriptInterpolator interp(s);
-  Request r;
-  r.type = Request::kRunScript;
-  r.script = &interp;
-  r.start_time = L.t;
-  EXPECT_EQ(L.reply(L.request(r)), Event::kRejected);
+  EXPECT_EQ(L.startScript(&interp), Event::kRejected);
   bool retired = false;
   for (const auto& e : L.events) retired = retired || (e.type == Event::kRetired && e.script == &interp);
   EXPECT_TRUE(retired);
