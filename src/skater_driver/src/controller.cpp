@@ -413,7 +413,14 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     }
     else
     {
-      const double a = 1.0 - std::exp(-2.0 * M_PI * p_.hold.filter_hz * sensor_dt_);
+      // low-pass coefficient for this sample interval (recomputed only when it changes: a
+      // missed frame doubles it)
+      if (sensor_dt_ != lp_dt_)
+      {
+        lp_dt_ = sensor_dt_;
+        lp_a_ = 1.0 - std::exp(-2.0 * M_PI * p_.hold.filter_hz * sensor_dt_);
+      }
+      const double a = lp_a_;
       for (int j = 0; j < 2; ++j)
       {
         qd_[j] = vel_[j].update(q_[j], sensor_dt_);

@@ -245,6 +245,7 @@ private:
   bool have_state_ = false;
   std::array<double, 2> q_{ { 0, 0 } }, qd_{ { 0, 0 } };
   std::array<double, 2> q_lp_{ { 0, 0 } };    ///< low-passed angles (quiet hold)
+  double lp_dt_ = -1.0, lp_a_ = 0.0;          ///< the low-pass's interval and coefficient
   std::array<double, 2> qd_slow_{ { 0, 0 } };  ///< slow velocity estimate (quiet hold)
   std::array<double, 2> joint_inertia_{ { 0, 0 } };  ///< this cycle's reduced inertia
   std::array<bool, 2> quiet_{ { false, false } };
