@@ -1,5 +1,6 @@
 """Unit tests of skater_bringup's ROS-free core: the closed loop, the view helpers, loop splitting."""
 import math
+import os
 import unittest
 
 import numpy as np
@@ -239,7 +240,10 @@ class MeasuredArmsModel(unittest.TestCase):
         q = plan.script.eval(t)[0].T
         clean = body.simulate(analysis.MeasuredArms(t, q), 0.2).final_psi3
         self.assertAlmostEqual(clean, body.simulate(plan.script, 0.2).final_psi3, delta=1e-3)  # 0.4 mrad: the filter
-        count = 5.93 / 4095  # 1.45e-3 rad: the nominal pot map (skater_driver config/driver.yaml)
+        import rospkg
+        import yaml
+        with open(os.path.join(rospkg.RosPack().get_path("skater_driver"), "config", "driver.yaml")) as f:
+            count = float(yaml.safe_load(f)["pot"]["gain"])  # the nominal pot map: 1.45e-3 rad per count
         rng = np.random.default_rng(5)
         misses, raw = [], []
         for _ in range(5):
