@@ -148,23 +148,66 @@ class View(unittest.TestCase):
 class Loops(unittest.TestCase):
     def test_loop_boundaries_split_a_planned_script_into_its_loops(self):
         from skater_description.model import inertia_coefficients, load_rig
+        from skater_planner.friction import BodyModel, FreeJointParams
         from skater_planner.models import default_urdf
         from skater_planner.planner import Planner, PlannerConfig
         from skater_planner.systems import SkaterSystem
         rig = load_rig(default_urdf())
-        sysm = SkaterSystem(inertia_coefficients(rig, "pinned"), "pinned")
+        k = inertia_coefficients(rig, "pinned")
+        sysm = SkaterSystem(k, "pinned")
         plan = Planner(sysm, PlannerConfig.from_rig(rig)).plan_reorient([2.0, 4.2, 0.0], 1.5, relative=True)
-        k = plan.knots(sysm)
-        sd = analysis.ScriptData(k["t"], k["pos"], k["vel"], k["psi3"], plan.loop_count, plan.phase_per_loop,
+        kn = plan.knots(sysm)
+        sd = analysis.ScriptData(kn["t"], kn["pos"], kn["vel"], kn["psi3"], plan.loop_count, plan.phase_per_loop,
                                  "sinusoid", plan.target_psi3)
         tb = analysis.loop_boundaries(sd)
         self.assertEqual(len(tb), plan.loop_count + 1)
-        run = analysis.Run(sd, k["t"], k["t"], k["psi3"], k["pos"])
+        for t in tb:  # each boundary is where the path passes through the loop's start shape
+            p = np.array([np.interp(t, sd.t, sd.pos[:, j]) for j in range(2)])
+            self.assertLess(np.linalg.norm(p - sd.pos[np.searchsorted(sd.t, tb[0])]), 0.05, t)
+        # "measured": the frictionless body driven by the script at 2500 Hz (its own integration,
+        # not the knots' prediction), plus a drift of 0.02 rad/s that only the measurement has
+        body = BodyModel(k, rig, FreeJointParams())
+        ts = np.arange(0.0, plan.script.duration, 4e-4)
+        drift = 0.02
+        psi = body.simulate(plan.script, 0.0).at(ts) + drift * ts
+        run = analysis.Run(sd, ts, ts, psi, plan.script.eval(ts)[0].T)
         rows = analysis.per_loop_phases(run)
         self.assertEqual(len(rows), plan.loop_count)
-        for r in rows:  # the knots' predicted psi3 reproduces the loop's phase (independent: line integral)
+        for r, t0, t1 in zip(rows, tb[:-1], tb[1:]):
+            # the knots' predicted psi3 reproduces the loop's phase (independent: line integral)
             self.assertAlmostEqual(r["predicted"], plan.phase_per_loop, delta=3e-3)  # boundaries at knot resolution
-            self.assertAlmostEqual(r["measured"], r["predicted"], places=12)
+            # the measured phase is the body's over the same loop: the prediction + the drift
+            self.assertAlmostEqual(r["measured"] - r["predicted"], drift * (t1 - t0), delta=1e-4)
+
+    def test_loop_boundaries_follow_loops_of_unequal_duration(self):
+        # three turns of a circle through q at a non-uniform rate (theta = 3 turns x (1 - cos(pi s)) / 2,
+        # s = t / T): the turns take 2.35, 1.30, 2.35 s, so an equal division of the loop segment
+        # (the fallback when the passes through q are not found) misses the inner boundaries by 0.35 s
+        dt, T, n = 0.01, 6.0, 3
+        q, c, p0 = np.array([3.0, 2.0]), np.array([3.0, 2.5]), np.array([2.0, 2.0])
+
+        def transfer(a, b, dur):
+            s = np.arange(0.0, dur + dt / 2, dt) / dur
+            g, dg = (1 - np.cos(np.pi * s)) / 2, np.pi / 2 * np.sin(np.pi * s) / dur
+            return a + np.outer(g, b - a), np.outer(dg, b - a)
+
+        s = np.arange(0.0, T + dt / 2, dt) / T
+        th = 2 * np.pi * n * (1 - np.cos(np.pi * s)) / 2
+        dth = 2 * np.pi * n * np.pi / 2 * np.sin(np.pi * s) / T
+        r, th0 = 0.5, -np.pi / 2  # q = c + r (cos th0, sin th0)
+        loop = c + r * np.stack([np.cos(th0 + th), np.sin(th0 + th)], axis=1)
+        dloop = r * dth[:, None] * np.stack([-np.sin(th0 + th), np.cos(th0 + th)], axis=1)
+        (a, da), (b, db) = transfer(p0, q, 1.0), transfer(q, p0, 1.0)
+        pos = np.concatenate([a, loop[1:], b[1:]])
+        vel = np.concatenate([da, dloop[1:], db[1:]])
+        vel[np.linalg.norm(vel, axis=1) < 1e-6] = 0.0  # the segment ends: at rest
+        t = dt * np.arange(len(pos))
+        sd = analysis.ScriptData(t, pos, vel, np.zeros(len(t)), n, 0.1, "loops", 0.0)
+        # the turns start where theta = 2 pi k: s = arccos(1 - 2 k / n) / pi
+        want = 1.0 + T * np.arccos(1 - 2 * np.arange(n + 1) / n) / np.pi
+        equal = np.linspace(1.0, 1.0 + T, n + 1)
+        self.assertGreater(np.max(np.abs(want - equal)), 0.3)  # the case tells the two apart
+        np.testing.assert_allclose(analysis.loop_boundaries(sd), want, atol=dt)
 
 
 class ClockOffset(unittest.TestCase):
