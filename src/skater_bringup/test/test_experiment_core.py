@@ -4,6 +4,7 @@ import os
 import unittest
 
 import numpy as np
+import yaml
 
 from skater_bringup import analysis, experiment, view
 from skater_bringup.experiment import ABSOLUTE, RELATIVE, ScriptResult
@@ -103,6 +104,26 @@ class ClosedLoop(unittest.TestCase):
         d = experiment.knot_limit_distance([(1.0, 2.0), (0.9, 5.0)], (0.848, 0.848), (5.37, 5.37))
         self.assertAlmostEqual(d, 0.052)
         self.assertLess(experiment.knot_limit_distance([(0.8, 2.0)], (0.848, 0.848), (5.37, 5.37)), 0)
+
+
+class Recorder(unittest.TestCase):
+    TOPICS = ["/joint_states", "/planner/script", "/experiment/log"]
+
+    def test_ready_when_subscribed_and_connected_to_every_live_publisher(self):
+        subs = {t: ["/other", "/rec"] for t in self.TOPICS}
+        pubs = {"/joint_states": ["/skater_driver"], "/planner/script": ["/planner", "/dead"],
+                "/experiment/log": ["/experiment"]}
+        uris = {"/skater_driver": "http://a:1/", "/planner": "http://b:2/", "/dead": None, "/experiment": "http://c:3/"}
+        conns = [("/joint_states", "http://a:1/"), ("/planner/script", "http://b:2/"), ("/experiment/log", "http://c:3/")]
+        self.assertEqual(experiment.recorder_not_ready("/rec", self.TOPICS, subs, pubs, uris, conns), [])
+        # not yet subscribed to one topic, not yet connected to one publisher
+        subs["/planner/script"] = ["/other"]
+        got = experiment.recorder_not_ready("/rec", self.TOPICS, subs, pubs, uris, conns[:1])
+        self.assertEqual(got, ["/planner/script: not subscribed",
+                               "/experiment/log: not connected to its publisher /experiment (http://c:3/)"])
+        # another node's subscription is not the recorder's
+        self.assertIn("/joint_states: not subscribed",
+                      experiment.recorder_not_ready("/rec2", self.TOPICS, subs, pubs, uris, conns))
 
 
 class Balanced(unittest.TestCase):
@@ -219,6 +240,221 @@ class ClockOffset(unittest.TestCase):
         truth = g(tt + 0.137)  # stamps 0.137 s late
         self.assertAlmostEqual(analysis.clock_offset(tt, truth, te, enc), 0.137, delta=0.004)
         self.assertEqual(analysis.clock_offset(tt, np.zeros_like(tt), te, np.zeros_like(te)), 0.0)
+
+
+def synthetic_record(n=8, per=200, id0=40):
+    """An experiment of n scripts as its bag would hold it: script k (1..n) targets 0.1 k rad, has
+    stamp k s + 123 ns, driver script_id id0 + k (a driver that ran scripts before), and its
+    samples are cycles 10000 k .. 10000 k + per - 1; the summary lists them in one step."""
+    scripts, entries = [], []
+    t, cyc, st, psi = [], [], [], []
+    for k in range(1, n + 1):
+        kt = np.linspace(0.0, 0.2, 5)
+        scripts.append(analysis.ScriptData(kt, np.zeros((5, 2)), np.zeros((5, 2)), np.linspace(0.1 * (k - 1), 0.1 * k, 5),
+                                           0, 0.0, "sinusoid", 0.1 * k, stamp=k * 1000000000 + 123))
+        c = 10000 * k + np.arange(per)
+        cyc.append(c)
+        t.append(c * 4e-4)
+        st.append(np.arange(per) * 4e-4)
+        psi.append(np.linspace(0.1 * (k - 1), 0.1 * k, per))
+        entries.append({"kind": "open" if k == 1 else "correction", "ok": True, "target_psi3": 0.1 * k,
+                        "measured_psi3": 0.1 * k + 0.001 * k, "script_id": id0 + k, "script_stamp": k * 1000000000 + 123,
+                        "first_cycle": int(c[0]), "last_cycle": int(c[-1]), "samples": per, "message": ""})
+    samples = {"t": np.concatenate(t), "cycle": np.concatenate(cyc).astype(np.uint64), "script_time": np.concatenate(st),
+               "psi3": np.concatenate(psi)}
+    samples["q"] = np.zeros((len(samples["t"]), 2))
+    return scripts, samples, {"steps": [{"delta": 0.8, "scripts": entries}]}
+
+
+def index_of(scripts, samples, summaries):
+    return analysis.RecordIndex([sc.stamp for sc in scripts], samples["cycle"], summaries)
+
+
+class Record(unittest.TestCase):
+    """The completeness check (the experiment's and plot_experiment's) and matching runs to scripts."""
+
+    def test_a_complete_record_misses_nothing(self):
+        scripts, samples, summary = synthetic_record()
+        self.assertEqual(analysis.missing_records(index_of(scripts, samples, [summary]), summary), [])
+        self.assertEqual(analysis.missing_records(index_of(scripts, samples, [summary])), [])  # the bag's own summary
+
+    def test_a_recorder_killed_mid_run_is_reported(self):
+        # killed after script 5's message: scripts 6-8 are not in the bag, nor is a recorded summary;
+        # the driver's samples (saved by the driver, merged afterwards) are all there
+        scripts, samples, summary = synthetic_record()
+        idx = index_of(scripts[:5], samples, [])
+        missing = analysis.missing_records(idx, summary)
+        self.assertEqual(len(missing), 4, missing)
+        self.assertIn("the summary (/experiment/summary)", missing[0])
+        for line, k in zip(missing[1:], (6, 7, 8)):
+            self.assertIn(f"script {k} (correction, driver script_id {40 + k})", line)
+            self.assertIn("/planner/script message", line)
+        # without the summary to go by, the check still says that it cannot list the scripts
+        self.assertEqual(len(analysis.missing_records(idx)), 2)
+
+    def test_missing_samples_are_counted_per_script(self):
+        scripts, samples, summary = synthetic_record()
+        keep = ~((samples["cycle"] >= 30050) & (samples["cycle"] < 30080))  # 30 of script 3's samples
+        samples = {k: v[keep] for k, v in samples.items()}
+        summary["steps"][0]["scripts"][5]["samples"] = 0  # script 6: save_data failed
+        summary["steps"][0]["scripts"][5]["message"] = " save_data failed: disk full"
+        missing = analysis.missing_records(index_of(scripts, samples, [summary]), summary)
+        self.assertEqual(len(missing), 2, missing)
+        self.assertIn("script 3", missing[0])
+        self.assertIn("30 of its 200 samples (cycles 30000..30199)", missing[0])
+        self.assertIn("script 6", missing[1])
+        self.assertIn("disk full", missing[1])
+
+    def test_unplanned_and_failed_scripts_need_no_record(self):
+        scripts, samples, summary = synthetic_record(3)
+        e = summary["steps"][0]["scripts"]
+        e[1].update(script_stamp=0, samples=0, ok=False)  # the planner refused it: never published
+        e[2].update(samples=0, ok=False)                   # the driver did not complete it: its message only
+        idx = index_of([scripts[0], scripts[2]], {k: v[:200] for k, v in samples.items()}, [summary])
+        self.assertEqual(analysis.missing_records(idx, summary), [])
+        e[2]["script_stamp"] = 77
+        self.assertIn("script 3", analysis.missing_records(idx, summary)[0])
+
+    def test_an_older_summary_is_named(self):
+        scripts, samples, summary = synthetic_record(2)
+        del summary["steps"][0]["scripts"][1]["first_cycle"]
+        missing = analysis.missing_records(index_of(scripts, samples, [summary]), summary)
+        self.assertEqual(len(missing), 1)
+        self.assertIn("script 2", missing[0])
+        self.assertIn("first_cycle", missing[0])
+
+    def test_runs_are_matched_to_scripts_by_id_not_order(self):
+        # the issue's bag: the recorder subscribed late, the first 3 of 8 scripts are not in it,
+        # the merged samples hold all 8 runs
+        scripts, samples, summary = synthetic_record()
+        in_bag = scripts[3:]
+        # pairing the sample blocks with the scripts in order puts script 4 on run 1: the case
+        # tells the two apart
+        first_block = samples["cycle"] < 20000
+        self.assertNotAlmostEqual(float(samples["psi3"][first_block][-1]), in_bag[0].target)
+        runs = analysis.match_runs(samples, in_bag, summary)
+        self.assertEqual([r.number for r in runs], [4, 5, 6, 7, 8])
+        self.assertEqual([r.script_id for r in runs], [44, 45, 46, 47, 48])
+        for r in runs:
+            self.assertIs(r.script, scripts[r.number - 1])
+            self.assertAlmostEqual(float(r.psi3[-1]), r.script.target)  # the run ends where its script aims
+            self.assertEqual(len(r.t), 200)
+            self.assertAlmostEqual(float(r.t[0]), 10000 * r.number * 4e-4)
+        ex = analysis.Experiment(0.0, samples, {}, in_bag, runs, summary)
+        # the measured change of each run comes from its own summary entry
+        for r, (start, change) in zip(runs, analysis.measured_changes(ex)):
+            self.assertAlmostEqual(start + change, 0.101 * r.number)
+        self.assertEqual(len(analysis.missing_records(index_of(in_bag, samples, [summary]), summary)), 3)
+
+
+def _write_bag(path, scripts, samples, summary):
+    """A bag as the experiment writes it (skater_msgs messages), from synthetic_record()."""
+    import genpy
+    import rosbag
+    from skater_msgs.msg import ControllerState, JointScript
+    from std_msgs.msg import String
+    from trajectory_msgs.msg import JointTrajectoryPoint
+    with rosbag.Bag(path, "w") as b:
+        for sc in scripts:
+            m = JointScript()
+            m.header.stamp = genpy.Time(nsecs=sc.stamp)
+            m.trajectory.joint_names = ["arm1_joint", "arm2_joint"]
+            m.trajectory.points = [JointTrajectoryPoint(positions=list(p), velocities=list(v), accelerations=[0.0, 0.0],
+                                                        time_from_start=genpy.Duration.from_sec(t))
+                                   for t, p, v in zip(sc.t, sc.pos, sc.vel)]
+            m.predicted_psi3, m.target_psi3, m.method = list(sc.psi3), sc.target, sc.method
+            b.write("/planner/script", m, m.header.stamp)
+        for i in range(len(samples["t"])):
+            m = ControllerState()
+            m.header.stamp = genpy.Time.from_sec(100.0 + float(samples["t"][i]))
+            m.header.frame_id = "x" * (i % 3)  # the raw reader must skip a frame_id of any length
+            m.cycle = int(samples["cycle"][i])
+            m.script_time = float(samples["script_time"][i])
+            m.psi3 = float(samples["psi3"][i])
+            b.write("/skater_driver/samples", m, m.header.stamp)
+        if summary is not None:
+            b.write("/experiment/summary", String(yaml.safe_dump(summary)), genpy.Time(200))
+
+
+def _have_msgs():
+    try:
+        import rosbag  # noqa: F401
+        import skater_msgs.msg  # noqa: F401
+        return True
+    except ImportError:
+        return False
+
+
+@unittest.skipUnless(_have_msgs(), "needs rosbag and skater_msgs (source devel/setup.bash)")
+class RecordBag(unittest.TestCase):
+    """The same on bag files: the experiment's index_bag, analysis.load and plot_experiment."""
+
+    def setUp(self):
+        import tempfile
+        self.dir = tempfile.mkdtemp(prefix="skater_record_")
+        self.addCleanup(__import__("shutil").rmtree, self.dir, True)
+
+    def plot(self, *args):
+        import contextlib
+        import importlib.machinery
+        import io
+        import types
+        path = os.path.join(os.path.dirname(__file__), "..", "scripts", "plot_experiment")
+        loader = importlib.machinery.SourceFileLoader("plot_experiment_script", path)
+        mod = types.ModuleType(loader.name)
+        loader.exec_module(mod)
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            code = mod.main(list(args))
+        return code, err.getvalue()
+
+    def test_index_bag_reads_what_the_bag_holds(self):
+        scripts, samples, summary = synthetic_record(3)
+        bag = os.path.join(self.dir, "experiment.bag")
+        _write_bag(bag, scripts, samples, summary)
+        idx = analysis.index_bag(bag)
+        self.assertEqual(idx.script_stamps, [sc.stamp for sc in scripts])
+        np.testing.assert_array_equal(idx.sample_cycles, samples["cycle"])
+        self.assertEqual(idx.summaries, [summary])
+        self.assertEqual(analysis.missing_records(idx, summary), [])
+
+    def test_a_complete_bag_is_plotted(self):
+        scripts, samples, summary = synthetic_record(2)
+        bag = os.path.join(self.dir, "experiment.bag")
+        _write_bag(bag, scripts, samples, summary)
+        code, err = self.plot(bag, "--outdir", self.dir)
+        self.assertEqual(code, 0, err)
+        self.assertNotIn("missing", err)
+        self.assertTrue(os.path.isfile(os.path.join(self.dir, "fig4_5_psi3.png")))
+
+    def test_a_truncated_bag_is_refused_naming_what_is_missing(self):
+        # the recorder killed after script 2 of 4: scripts 3 and 4 missing, the experiment's summary
+        # (written into the bag with the samples) lists them
+        scripts, samples, summary = synthetic_record(4)
+        bag = os.path.join(self.dir, "experiment.bag")
+        _write_bag(bag, scripts[:2], samples, summary)
+        self.assertEqual(len(analysis.missing_records(analysis.index_bag(bag), summary)), 2)
+        ex = analysis.load(bag)
+        self.assertEqual([r.number for r in ex.runs], [1, 2])
+        self.assertEqual(len(ex.missing), 2)
+        code, err = self.plot(bag, "--outdir", self.dir)
+        self.assertEqual(code, 3, err)
+        self.assertIn("does not hold everything its summary lists", err)
+        for k in (3, 4):
+            self.assertIn(f"script {k} (correction, driver script_id {40 + k}): its /planner/script message", err)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "fig4_5_psi3.png")), "a refused bag is not plotted")
+
+    def test_a_bag_without_its_summary_is_checked_against_summary_yaml(self):
+        scripts, samples, summary = synthetic_record(3)
+        bag = os.path.join(self.dir, "experiment.bag")
+        _write_bag(bag, scripts[:1], samples, None)
+        with open(os.path.join(self.dir, "summary.yaml"), "w") as f:
+            yaml.safe_dump(summary, f)
+        code, err = self.plot(bag, "--outdir", self.dir)
+        self.assertEqual(code, 3, err)
+        self.assertIn("the summary (/experiment/summary)", err)
+        self.assertIn("script 2 (correction, driver script_id 42)", err)
+        self.assertIn("script 3 (correction, driver script_id 43)", err)
 
 
 class _Samples:

@@ -3,16 +3,29 @@
 Reads an experiment bag (skater_bringup experiment): the driver's full-rate samples
 (/skater_driver/samples, 2500 Hz ControllerState; else the decimated /skater_driver/controller_state),
 the planner's scripts (/planner/script), the simulator's ground truth (/sim/ground_truth) and the
-summary (/experiment/summary).  Script runs are found in the samples as contiguous blocks of
-script_time >= 0 and matched to the scripts in order.
+summary (/experiment/summary).
+
+Runs are matched to scripts through the summary, never by order: each script the experiment ran
+has an entry there with the driver's `script_id`, the stamp of its /planner/script message
+(`script_stamp`) and the cycles of its saved samples (`first_cycle`..`last_cycle`, `samples`).
+A run is the samples of those cycles (script_time >= 0) with the script of that stamp.
+`missing_records` names what the bag lacks of what its summary lists (the experiment checks its
+bag with it; plot_experiment refuses a bag it finds incomplete).
 """
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
 
 import numpy as np
+
+SAMPLES_TOPIC = "/skater_driver/samples"
+SCRIPT_TOPIC = "/planner/script"
+SUMMARY_TOPIC = "/experiment/summary"
+#: keys of a summary's script entry that tie it to the bag (skater_bringup.experiment.ScriptResult)
+RECORD_KEYS = ("script_id", "script_stamp", "first_cycle", "last_cycle", "samples")
 
 
 @dataclass
@@ -25,6 +38,7 @@ class ScriptData:
     phase_per_loop: float
     method: str
     target: float
+    stamp: int = 0           #: header stamp of the /planner/script message [ns] (0: unknown)
 
 
 @dataclass
@@ -36,6 +50,9 @@ class Run:
     script_time: np.ndarray
     psi3: np.ndarray         #: encoder
     q: np.ndarray            #: (N, 2)
+    number: int = 0          #: the experiment's script number (1, 2, ...: its log, samples_NN.bag)
+    script_id: int = 0       #: the driver's script id
+    entry: Optional[dict] = None  #: the summary's entry of this script
 
 
 @dataclass
@@ -46,6 +63,92 @@ class Experiment:
     scripts: List[ScriptData]
     runs: List[Run] = field(default_factory=list)
     summary: Optional[dict] = None
+    missing: List[str] = field(default_factory=list)  #: missing_records() of the bag against its summary
+
+
+@dataclass
+class RecordIndex:
+    """What a bag holds of an experiment, as far as the completeness check needs it."""
+
+    script_stamps: List[int]       #: header stamps [ns] of the /planner/script messages
+    sample_cycles: np.ndarray      #: cycle numbers of the /skater_driver/samples messages
+    summaries: List[dict]          #: the parsed /experiment/summary messages
+
+
+def summary_scripts(summary: Optional[dict]) -> List[dict]:
+    """The summary's script entries in the order they ran (step by step), numbered from 1 as the
+    experiment numbers them: entry i - 1 is script i."""
+    return [sc for st in (summary or {}).get("steps", []) for sc in st.get("scripts", [])]
+
+
+def _label(n: int, e: dict) -> str:
+    return f"script {n} ({e.get('kind', '?')}, driver script_id {e.get('script_id', '?')})"
+
+
+def missing_records(index: RecordIndex, summary: Optional[dict] = None) -> List[str]:
+    """What the bag lacks, one line per missing item ([] when complete): the summary itself, and
+    for every script the summary lists as planned (script_stamp != 0) its /planner/script message
+    and, when it ran (ok), all of its saved samples (`samples` of them within first_cycle..last_cycle).
+    summary: the reference (the experiment passes the one it published); None = the bag's own."""
+    missing: List[str] = []
+    if not index.summaries:
+        missing.append(f"the summary ({SUMMARY_TOPIC})")
+    ref = summary if summary is not None else (index.summaries[-1] if index.summaries else None)
+    if ref is None:
+        missing.append("every script and sample block (no summary to list them)")
+        return missing
+    entries = summary_scripts(ref)
+    if not entries:
+        missing.append("every script (the summary lists none)")
+    stamps = set(int(s) for s in index.script_stamps)
+    cycles = np.unique(np.asarray(index.sample_cycles, dtype=np.uint64))
+    for n, e in enumerate(entries, 1):
+        if any(k not in e for k in RECORD_KEYS):
+            missing.append(f"{_label(n, e)}: the summary has no {'/'.join(k for k in RECORD_KEYS if k not in e)} "
+                           "(written by an older experiment: its runs cannot be matched to its scripts)")
+            continue
+        stamp = int(e["script_stamp"])
+        if stamp == 0:
+            continue  # never planned: nothing was published or run
+        if stamp not in stamps:
+            missing.append(f"{_label(n, e)}: its {SCRIPT_TOPIC} message (stamp {stamp * 1e-9:.9f} s)")
+        if not e.get("ok", True):
+            continue  # refused or not completed: what it saved is not required
+        want = int(e["samples"])
+        if want <= 0:
+            missing.append(f"{_label(n, e)}: its samples (the experiment saved none: {e.get('message', '').strip()})")
+            continue
+        lo, hi = int(e["first_cycle"]), int(e["last_cycle"])
+        have = int(np.searchsorted(cycles, hi, side="right") - np.searchsorted(cycles, lo, side="left"))
+        if have < want:
+            missing.append(f"{_label(n, e)}: {want - have} of its {want} samples (cycles {lo}..{hi}) on {SAMPLES_TOPIC}")
+    return missing
+
+
+def match_runs(samples: Dict[str, np.ndarray], scripts: Sequence[ScriptData], summary: Optional[dict],
+               min_samples: int = 10) -> List[Run]:
+    """Runs by the summary's entries: for each script entry, the samples with cycles in
+    first_cycle..last_cycle and script_time >= 0, and the script whose stamp is the entry's
+    script_stamp.  Entries missing either (see missing_records) give no run.
+    samples: arrays "t", "cycle", "script_time", "psi3", "q" sorted by time."""
+    by_stamp = {}
+    for sc in scripts:
+        by_stamp.setdefault(int(sc.stamp), sc)
+    runs = []
+    cyc = np.asarray(samples.get("cycle", []), dtype=np.uint64)
+    for n, e in enumerate(summary_scripts(summary), 1):
+        if any(k not in e for k in RECORD_KEYS) or int(e["script_stamp"]) == 0:
+            continue
+        sc = by_stamp.get(int(e["script_stamp"]))
+        if sc is None or len(cyc) == 0:
+            continue
+        sel = (cyc >= np.uint64(e["first_cycle"])) & (cyc <= np.uint64(e["last_cycle"])) & (samples["script_time"] >= 0)
+        idx = np.flatnonzero(sel)
+        if len(idx) <= min_samples:
+            continue
+        runs.append(Run(sc, samples["t"][idx], samples["script_time"][idx], samples["psi3"][idx], samples["q"][idx],
+                        number=n, script_id=int(e["script_id"]), entry=e))
+    return runs
 
 
 def _script(msg) -> ScriptData:
@@ -53,23 +156,52 @@ def _script(msg) -> ScriptData:
     return ScriptData(np.array([p.time_from_start.to_sec() for p in pts]),
                       np.array([p.positions[:2] for p in pts]), np.array([p.velocities[:2] for p in pts]),
                       np.array(msg.predicted_psi3), int(msg.loop_count), float(msg.phase_per_loop), msg.method,
-                      float(msg.target_psi3))
+                      float(msg.target_psi3), int(msg.header.stamp.to_nsec()))
 
 
-def load(bag_path: str) -> Experiment:
-    """@throw ValueError when the bag has no driver samples or controller state."""
+def _raw_cycle(data: bytes) -> int:
+    """ControllerState.cycle from the serialised message (Header: seq, stamp, frame_id; then cycle)."""
+    (n,) = struct.unpack_from("<I", data, 12)
+    (c,) = struct.unpack_from("<Q", data, 16 + n)
+    return c
+
+
+def index_bag(bag_path: str) -> RecordIndex:
+    """RecordIndex of a bag (the samples read raw: no message is deserialised but the scripts
+    and the summary).  @throw OSError / rosbag.ROSBagException when the bag cannot be read."""
+    import rosbag
+    import yaml
+    stamps, cycles, summaries = [], [], []
+    with rosbag.Bag(bag_path) as bag:
+        for topic, m, _ in bag.read_messages(topics=[SAMPLES_TOPIC], raw=True):
+            cycles.append(_raw_cycle(m[1]))
+        for topic, m, _ in bag.read_messages(topics=[SCRIPT_TOPIC, SUMMARY_TOPIC]):
+            if topic == SCRIPT_TOPIC:
+                stamps.append(int(m.header.stamp.to_nsec()))
+            else:
+                summaries.append(yaml.safe_load(m.data))
+    return RecordIndex(stamps, np.array(cycles, dtype=np.uint64), summaries)
+
+
+def load(bag_path: str, summary_file: Optional[str] = None) -> Experiment:
+    """The bag's data, its runs matched to their scripts through the summary, and what it lacks
+    (Experiment.missing).  summary_file: the summary to check against when the bag has none
+    (the experiment's summary.yaml).  @throw ValueError when the bag has no driver samples or
+    controller state."""
+    import os
+
     import rosbag
     import yaml
     cols = {k: [] for k in ("t", "cycle", "script_time", "psi3", "q", "qd_des", "q_des", "error", "tau")}
     cs = {k: [] for k in cols}
     truth = {k: [] for k in ("t", "psi3", "psi1", "psi2", "L")}
-    scripts, summary = [], None
+    scripts, summaries = [], []
     with rosbag.Bag(bag_path) as bag:
         t0 = bag.get_start_time()
-        for topic, m, t in bag.read_messages(topics=["/skater_driver/samples", "/skater_driver/controller_state",
-                                                     "/planner/script", "/sim/ground_truth", "/experiment/summary"]):
-            if topic in ("/skater_driver/samples", "/skater_driver/controller_state"):
-                d = cols if topic == "/skater_driver/samples" else cs
+        for topic, m, t in bag.read_messages(topics=[SAMPLES_TOPIC, "/skater_driver/controller_state",
+                                                     SCRIPT_TOPIC, "/sim/ground_truth", SUMMARY_TOPIC]):
+            if topic in (SAMPLES_TOPIC, "/skater_driver/controller_state"):
+                d = cols if topic == SAMPLES_TOPIC else cs
                 d["t"].append(m.header.stamp.to_sec() - t0)
                 d["cycle"].append(m.cycle)
                 d["script_time"].append(m.script_time)
@@ -79,7 +211,7 @@ def load(bag_path: str) -> Experiment:
                 d["qd_des"].append(m.qd_desired)
                 d["error"].append(m.error)
                 d["tau"].append(m.tau)
-            elif topic == "/planner/script":
+            elif topic == SCRIPT_TOPIC:
                 scripts.append(_script(m))
             elif topic == "/sim/ground_truth":
                 truth["t"].append(m.header.stamp.to_sec() - t0)
@@ -88,11 +220,18 @@ def load(bag_path: str) -> Experiment:
                 truth["psi1"].append(m.psi1)
                 truth["psi2"].append(m.psi2)
                 truth["L"].append(m.angular_momentum)
-            elif topic == "/experiment/summary":
-                summary = yaml.safe_load(m.data)
+            elif topic == SUMMARY_TOPIC:
+                summaries.append(yaml.safe_load(m.data))
+    index = RecordIndex([sc.stamp for sc in scripts], np.array(cols["cycle"], dtype=np.uint64), summaries)
+    summary = summaries[-1] if summaries else None
+    if summary is None and summary_file and os.path.isfile(summary_file):
+        with open(summary_file) as f:
+            summary = yaml.safe_load(f)
+    missing = missing_records(index, summary)
     src = cols if cols["t"] else cs
     if not src["t"]:
-        raise ValueError(f"{bag_path}: no /skater_driver/samples or /skater_driver/controller_state messages")
+        raise ValueError(f"{bag_path}: no {SAMPLES_TOPIC} or /skater_driver/controller_state messages"
+                         + ("" if not missing else "; missing: " + "; ".join(missing)))
     s = {k: np.array(v) for k, v in src.items()}
     order = np.argsort(s["t"], kind="stable")
     s = {k: v[order] for k, v in s.items()}
@@ -103,8 +242,8 @@ def load(bag_path: str) -> Experiment:
         # the least-lagged stamp bounds it to a few ms)
         tr["t"] = tr["sim_time"] + float(np.max(tr["t"] - tr["sim_time"]))
         tr["t"] = tr["t"] + clock_offset(tr["t"], tr["psi3"], s["t"], s["psi3"])
-    ex = Experiment(t0, s, tr, scripts, summary=summary)
-    ex.runs = split_runs(s, scripts)
+    ex = Experiment(t0, s, tr, scripts, summary=summary, missing=missing)
+    ex.runs = match_runs(s, scripts, summary)
     return ex
 
 
@@ -125,24 +264,6 @@ def clock_offset(t_truth, psi_truth, t_enc, psi_enc, span: float = 2.0, step: fl
         if v < best:
             best, arg = v, float(d)
     return arg
-
-
-def split_runs(s: Dict[str, np.ndarray], scripts: List[ScriptData]) -> List[Run]:
-    """Blocks of script_time >= 0 (a new block when script_time falls back or the gap exceeds 0.1 s)."""
-    on = s["script_time"] >= 0
-    runs, i, n, k = [], 0, len(on), 0
-    while i < n and k < len(scripts):
-        if not on[i]:
-            i += 1
-            continue
-        j = i + 1
-        while j < n and on[j] and s["script_time"][j] >= s["script_time"][j - 1] and s["t"][j] - s["t"][j - 1] < 0.1:
-            j += 1
-        if j - i > 10:
-            runs.append(Run(scripts[k], s["t"][i:j], s["script_time"][i:j], s["psi3"][i:j], s["q"][i:j]))
-            k += 1
-        i = j
-    return runs
 
 
 def loop_boundaries(sc: ScriptData) -> np.ndarray:
@@ -256,7 +377,7 @@ def model_on_measured_arms(ex: Experiment, body) -> List[Dict[str, float]]:
         t_end = r.t[0] + pr.duration + (pr.settle_time if math.isfinite(pr.settle_time) else 0.0) + 0.2
         if i + 1 < len(ex.runs):
             t_end = min(t_end, ex.runs[i + 1].t[0])
-        rows.append({"script": i + 1, "truth": float(np.interp(t_end, t_tr, tp)) - psi0,
+        rows.append({"script": r.number or i + 1, "truth": float(np.interp(t_end, t_tr, tp)) - psi0,
                      "predicted": float(r.script.psi3[-1] - r.script.psi3[0]),
                      "model_measured_arms": pr.final_psi3 - psi0})
     return rows
@@ -264,12 +385,11 @@ def model_on_measured_arms(ex: Experiment, body) -> List[Dict[str, float]]:
 
 def measured_changes(ex: Experiment, half_count: float = 0.0) -> List[Optional[tuple]]:
     """Per run: (psi3 at its start, the change of psi3) [rad] the encoder saw, from its first
-    sample of the run (+ half_count) to the summary's reading after the run (the experiment's
-    measured_psi3, taken once the body had stopped); None where the summary lacks it."""
-    scripts = [sc for st in (ex.summary or {}).get("steps", []) for sc in st.get("scripts", [])]
+    sample of the run (+ half_count) to its summary entry's reading after the run (the
+    experiment's measured_psi3, taken once the body had stopped); None where the entry lacks it."""
     out: List[Optional[tuple]] = []
-    for i, r in enumerate(ex.runs):
-        m = scripts[i].get("measured_psi3") if i < len(scripts) else None
+    for r in ex.runs:
+        m = (r.entry or {}).get("measured_psi3")
         start = float(r.psi3[0]) + half_count
         out.append((start, float(m) - start) if m is not None and math.isfinite(m) else None)
     return out
@@ -300,7 +420,7 @@ def identify_friction(ex: Experiment, make_body, measured: Sequence[Optional[tup
                                    options={"xatol": 1e-3})
     scale = math.exp(res.x)
     fit, at_one = model(scale), model(1.0)
-    rows = [{"script": i + 1, "measured": float(t), "model_prior": float(p0), "model_fit": float(f)}
-            for (i, _, _), t, p0, f in zip(use, target, at_one, fit)]
+    rows = [{"script": r.number or i + 1, "measured": float(t), "model_prior": float(p0), "model_fit": float(f)}
+            for (i, r, _), t, p0, f in zip(use, target, at_one, fit)]
     return {"scale": scale, "rows": rows, "rms": float(np.sqrt(np.mean((fit - target) ** 2))),
             "rms_prior": float(np.sqrt(np.mean((at_one - target) ** 2)))}

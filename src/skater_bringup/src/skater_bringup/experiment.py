@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 RELATIVE, ABSOLUTE = 0, 1
 
@@ -51,6 +51,11 @@ class ScriptResult:
     within_limits: bool = True
     rms_tracking: List[float] = field(default_factory=list)
     samples_bag: str = ""
+    script_id: int = 0           #: the driver's id of the script (its ScriptProgress); 0 = none
+    script_stamp: int = 0        #: header stamp of its /planner/script message [ns]; 0 = never planned
+    first_cycle: int = 0         #: first and last driver cycle of the samples saved after it (~save_data)
+    last_cycle: int = 0
+    samples: int = 0             #: samples saved (0 = none)
     message: str = ""
     ok: bool = True              #: the script was planned, accepted and run to its end
     requested: float = math.nan  #: change of psi3 asked of the planner [rad]
@@ -214,3 +219,26 @@ def balanced_shape(rig, near, lower, upper):
     if best is None:
         raise ValueError(f"no shape with the centre of mass on the pivot inside [{lower}, {upper}] rad")
     return [float(best[0]), float(best[1])]
+
+
+def recorder_not_ready(recorder: str, topics: Sequence[str], subscribers: Mapping[str, Sequence[str]],
+                       publishers: Mapping[str, Sequence[str]], publisher_uris: Mapping[str, Optional[str]],
+                       connections: Iterable[Tuple[str, str]]) -> List[str]:
+    """What the recorder node `recorder` still lacks before it records every one of `topics`
+    ([] = ready): a topic the master does not list it as a subscriber of, and a live publisher of
+    a topic it has no connection from (a message published before the connection is up is lost).
+    subscribers, publishers: topic -> node names (the master's getSystemState);
+    publisher_uris: node name -> its XML-RPC URI, None for a node that does not answer (a stale
+    registration: nothing to connect to); connections: (topic, publisher URI) of the recorder's
+    established inbound connections (its getBusInfo)."""
+    conn = set(connections)
+    out = []
+    for t in topics:
+        if recorder not in subscribers.get(t, ()):
+            out.append(f"{t}: not subscribed")
+            continue
+        for node in publishers.get(t, ()):
+            uri = publisher_uris.get(node)
+            if node != recorder and uri is not None and (t, uri) not in conn:
+                out.append(f"{t}: not connected to its publisher {node} ({uri})")
+    return out

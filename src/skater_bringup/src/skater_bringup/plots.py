@@ -144,6 +144,6 @@ def loop_table(ex: Experiment) -> List[Dict[str, float]]:
     rows = []
     for i, r in enumerate(ex.runs):
         for row in per_loop_phases(r):
-            row["script"] = i + 1
+            row["script"] = r.number or i + 1
             rows.append(row)
     return rows
