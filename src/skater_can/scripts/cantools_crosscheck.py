@@ -80,7 +80,7 @@ class CrossCheck(unittest.TestCase):
 
     def test_dbc_timing_version_and_bus_load(self) -> None:
         db = self.db
-        self.assertEqual(db.dbc.attributes["ProtocolVersion"].value, 1)
+        self.assertEqual(db.dbc.attributes["ProtocolVersion"].value, 2)
         cyc = {m.name: m.cycle_time for m in db.messages}
         self.assertAlmostEqual(cyc["Command"], 0.4)
         self.assertAlmostEqual(cyc["Sensor"], 0.4)

@@ -50,6 +50,9 @@ BoxProtocol::BoxProtocol(const BoxConfig& config)
   : config_(config), watchdog_(std::chrono::microseconds(100 * config.watchdog_100us))
 {
   config_.validate();
+  // rule 4, protocol 2: a jump is plausible only while the watchdog has not expired, i.e. at
+  // most watchdog / period commands lost; a seq further ahead is a replay or a stranger's
+  seq_.setMaxJump(int(config_.watchdog_100us) * 100 / int(kCommandPeriodUs) + 1);
 }
 
 void BoxProtocol::motorsOff() { setpoint_ = { { 0, 0 } }; }
@@ -97,6 +100,8 @@ bool BoxProtocol::onFrame(const Frame& in, std::chrono::nanoseconds now, const B
   latch(sample.hw_faults);
   if (c.estop)
     latch(fault::kEstopCommand);
+  if (c.clear_fault && !c.enable)
+    power_up_ = false;  // the driver acknowledged this power-up
   if (c.clear_fault && !c.enable && latched_ != 0)
   {
     uint16_t keep = static_cast<uint16_t>(latched_ & sample.hw_faults);  // causes still present
@@ -117,6 +122,11 @@ bool BoxProtocol::onFrame(const Frame& in, std::chrono::nanoseconds now, const B
     state_ = BoxState::kFault;
     motorsOff();
   }
+  else if (power_up_)
+  {
+    state_ = BoxState::kInit;  // Enable ignored until the power-up is acknowledged
+    motorsOff();
+  }
   else if (c.enable)
   {
     state_ = BoxState::kEnabled;
@@ -135,6 +145,7 @@ bool BoxProtocol::onFrame(const Frame& in, std::chrono::nanoseconds now, const B
   s.fault_latched = latched_ != 0;
   s.estop_active = ((latched_ | sample.hw_faults) & (fault::kEstopCommand | fault::kEstopButton)) != 0;
   s.seq_anomaly = r.code == ErrorCode::kCounterJump;
+  s.power_up = power_up_;
   encode(s, answer);  // cannot fail: every field is in range
   return true;
 }
@@ -191,6 +202,12 @@ void DriverLinkConfig::validate() const
   if (heartbeat_timeout < std::chrono::milliseconds(150) || heartbeat_timeout > std::chrono::seconds(10))
     throw std::invalid_argument("driver link config heartbeat_timeout = " + std::to_string(ms(heartbeat_timeout)) +
                                 " ms outside [150, 10000] ms");
+  if (!(encoder_max_rate >= 0.0 && encoder_max_rate <= 1e7))
+    throw std::invalid_argument("driver link config encoder_max_rate = " + std::to_string(encoder_max_rate) +
+                                " counts/s outside [0, 1e7]");
+  if (encoder_step_slack < 1 || encoder_step_slack > 1000)
+    throw std::invalid_argument("driver link config encoder_step_slack = " + std::to_string(encoder_step_slack) +
+                                " outside [1, 1000] counts");
 }
 
 DriverLink::DriverLink(const DriverLinkConfig& config) : config_(config) { config_.validate(); }
@@ -208,8 +225,10 @@ Result DriverLink::makeCommand(const std::array<int16_t, 2>& setpoint, bool enab
   Result r = encode(c, f);  // validates the caller's set-points even when they are overridden
   if (!r.ok())
     return r;
+  if (!sent_any_)
+    first_command_ = now;
   updateComm(now);
-  if (!comm_ok_ || version_mismatch_)
+  if (!comm_ok_ || version_mismatch_ || box_reset_)
   {
     c.enable = false;
     c.setpoint = { { 0, 0 } };
@@ -221,6 +240,58 @@ Result DriverLink::makeCommand(const std::array<int16_t, 2>& setpoint, bool enab
   sent_any_ = true;
   fresh_this_cycle_ = false;
   return r;
+}
+
+void DriverLink::freshSensor(const SensorFrame& s, std::chrono::nanoseconds now)
+{
+  fresh_this_cycle_ = true;
+  sensor_ = s;
+  have_last_echo_ = true;
+  last_echo_ = s.seq_echo;
+  missed_in_row_ = 0;
+  ++counters_.fresh;
+  if (s.seq_anomaly)
+    ++counters_.box_seq_anomalies;
+  // box identity: PowerUp after our acknowledgement = the box was power-cycled (protocol 2)
+  bool rehome = false;
+  if (s.power_up && acknowledged_ && !box_reset_)
+  {
+    box_reset_ = true;
+    ++counters_.box_resets;
+    rehome = true;  // its encoder counter restarted: the step is not motion
+  }
+  if (!s.power_up)
+  {
+    acknowledged_ = true;
+    box_reset_ = false;
+  }
+  const int64_t before = encoder_count_;
+  const int64_t unwrapped = encoder_.update(s.encoder) + encoder_offset_;
+  if (have_fresh_time_ && !rehome && config_.encoder_max_rate > 0.0)
+  {
+    const double dt = std::chrono::duration<double>(now - last_fresh_).count();
+    const double allowed = config_.encoder_max_rate * (dt > 0.0 ? dt : 0.0) + config_.encoder_step_slack;
+    const double step = static_cast<double>(unwrapped - before);
+    if (step > allowed || step < -allowed)
+    {
+      events_ = static_cast<uint16_t>(events_ | link_fault::kEncoderJump);
+      ++counters_.encoder_jumps;
+      rehome = true;
+    }
+  }
+  if (rehome && have_fresh_time_)
+  {
+    encoder_offset_ += before - unwrapped;  // continue from the last plausible count
+    rehomed_ += unwrapped - before;
+    encoder_count_ = before;
+  }
+  else
+  {
+    encoder_count_ = unwrapped;
+  }
+  have_fresh_time_ = true;
+  last_fresh_ = now;
+  updateComm(now);
 }
 
 LinkEvent DriverLink::onFrame(const Frame& in, std::chrono::nanoseconds now)
@@ -238,16 +309,7 @@ LinkEvent DriverLink::onFrame(const Frame& in, std::chrono::nanoseconds now)
       const int behind = sent_any_ ? seqDiff(s.seq_echo, current_seq_) : -1;
       if (behind == 0 && !fresh_this_cycle_)
       {
-        fresh_this_cycle_ = true;
-        sensor_ = s;
-        encoder_.update(s.encoder);
-        have_last_echo_ = true;
-        last_echo_ = s.seq_echo;
-        missed_in_row_ = 0;
-        ++counters_.fresh;
-        if (s.seq_anomaly)
-          ++counters_.box_seq_anomalies;
-        updateComm(now);
+        freshSensor(s, now);
         return LinkEvent::kFreshSensor;
       }
       if (have_last_echo_ && s.seq_echo == last_echo_)
@@ -269,7 +331,10 @@ LinkEvent DriverLink::onFrame(const Frame& in, std::chrono::nanoseconds now)
       const Result r = decode(in, h);
       if (r.code == ErrorCode::kVersionMismatch)
       {
+        if (!version_mismatch_)
+          ++counters_.version_mismatches;
         version_mismatch_ = true;
+        box_version_ = static_cast<uint8_t>(r.value);
         updateComm(now);
         return LinkEvent::kVersionMismatch;
       }
@@ -278,6 +343,8 @@ LinkEvent DriverLink::onFrame(const Frame& in, std::chrono::nanoseconds now)
         ++counters_.invalid;
         return LinkEvent::kInvalid;
       }
+      version_mismatch_ = false;  // a heartbeat of our version: the box we expect
+      box_version_ = h.protocol_version;
       heartbeat_ = h;
       heartbeat_seen_ = true;
       last_heartbeat_ = now;
@@ -287,6 +354,8 @@ LinkEvent DriverLink::onFrame(const Frame& in, std::chrono::nanoseconds now)
     }
     case MessageKind::kEmergency:
     {
+      // details only: whether a fault is latched is the Sensor's word (a forged Emergency
+      // cannot stop the rig, doc/protocol.md "Threat model")
       Emergency e;
       if (!decode(in, e).ok())
       {
@@ -298,6 +367,11 @@ LinkEvent DriverLink::onFrame(const Frame& in, std::chrono::nanoseconds now)
       return LinkEvent::kEmergency;
     }
     case MessageKind::kCommand:
+      // the driver never receives its own frames (SocketCAN without RECV_OWN_MSGS, UDP): a
+      // Command on the bus is somebody else commanding the box
+      events_ = static_cast<uint16_t>(events_ | link_fault::kForeignCommand);
+      ++counters_.foreign_commands;
+      return LinkEvent::kForeignCommand;
     case MessageKind::kUnknown:
       break;
   }
@@ -312,6 +386,20 @@ bool DriverLink::endCycle(std::chrono::nanoseconds now)
     ++missed_in_row_;
   }
   updateComm(now);
+  uint16_t f = events_;
+  events_ = 0;
+  if (sent_any_ && missed_in_row_ >= config_.max_missed)
+    f |= link_fault::kMissedSensors;
+  const std::chrono::nanoseconds since = heartbeat_seen_ ? now - last_heartbeat_ : now - first_command_;
+  if (sent_any_ && since > config_.heartbeat_timeout)
+    f |= link_fault::kHeartbeatLost;
+  if (version_mismatch_)
+    f |= link_fault::kVersion;
+  if (box_reset_)
+    f |= link_fault::kBoxReset;
+  if (counters_.fresh > 0 && (sensor_.fault_latched || sensor_.estop_active))
+    f |= link_fault::kBoxFault;
+  faults_ = f;
   return comm_ok_;
 }
 

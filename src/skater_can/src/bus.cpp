@@ -85,6 +85,15 @@ bool isInterfaceName(const std::string& s)
 }
 }  // namespace
 
+std::string foreignPeerName(const BusStats& s)
+{
+  if (s.rx_foreign == 0)
+    return "";
+  const uint32_t a = s.foreign_addr;
+  return std::to_string(a >> 24) + "." + std::to_string((a >> 16) & 0xFF) + "." + std::to_string((a >> 8) & 0xFF) +
+         "." + std::to_string(a & 0xFF) + ":" + std::to_string(s.foreign_port);
+}
+
 std::unique_ptr<Bus> openBus(const std::string& spec, const BusOptions& options)
 {
   const std::string udp = "udp://", loop = "loopback://", sock = "socketcan://";
@@ -113,13 +122,25 @@ std::unique_ptr<Bus> openBus(const std::string& spec, const BusOptions& options)
     if (port == 0)
       badSpec(spec, "remote port 0 is outside [1, 65535]");
     uint16_t local = port;
-    if (!query.empty())
+    std::string bind_addr;
+    size_t pos = 0;
+    while (!query.empty() && pos <= query.size())
     {
-      if (query.compare(0, 6, "local=") != 0)
-        badSpec(spec, "unknown option '" + query + "' (only 'local=PORT')");
-      local = parsePort(spec, query.substr(6), "local port");
+      const size_t amp = query.find('&', pos);
+      const std::string opt = query.substr(pos, amp == std::string::npos ? std::string::npos : amp - pos);
+      if (opt.compare(0, 6, "local=") == 0)
+        local = parsePort(spec, opt.substr(6), "local port");
+      else if (opt.compare(0, 5, "bind=") == 0 && opt.size() > 5)
+        bind_addr = opt.substr(5);
+      else
+        badSpec(spec, "unknown option '" + opt + "' (only 'local=PORT' and 'bind=ADDRESS')");
+      if (amp == std::string::npos)
+        break;
+      pos = amp + 1;
     }
-    return std::make_unique<UdpBus>(host, port, local, options, spec);
+    if (bind_addr.empty())
+      bind_addr = "127.0.0.1";  // loopback unless an address is given explicitly
+    return std::make_unique<UdpBus>(host, port, local, options, spec, bind_addr);
   }
   std::string iface = spec;
   if (spec.compare(0, sock.size(), sock) == 0)

@@ -76,7 +76,7 @@ Result checkFrame(const Frame& in, uint32_t id, uint8_t dlc, uint64_t used_mask)
 
 // Used-bit masks (1 = belongs to a signal).
 constexpr uint64_t kCommandUsed = (1ULL << 35) - 1ULL;                  // bits 0..34
-constexpr uint64_t kSensorUsed = (1ULL << 52) - 1ULL;                   // bits 0..51
+constexpr uint64_t kSensorUsed = (1ULL << 53) - 1ULL;                   // bits 0..52
 constexpr uint64_t kHeartbeatUsed = ~(put(0x1F, 27, 5) | put(0xF, 44, 4));  // 27..31, 44..47 reserved
 constexpr uint64_t kEmergencyUsed = ((1ULL << 32) - 1ULL) & ~put(0x1F, 19, 5);  // 19..23 reserved
 
@@ -187,7 +187,7 @@ Result decode(const Frame& in, CommandFrame& out) noexcept
 }
 
 // ---- SensorFrame: SeqEcho 0|8, Pot1 8|12, Pot2 20|12, Encoder 32|16, MotorsEnabled 48,
-//      FaultLatched 49, EstopActive 50, SeqAnomaly 51, reserved 52..55.
+//      FaultLatched 49, EstopActive 50, SeqAnomaly 51, PowerUp 52 (v2), reserved 53..55.
 Result encode(const SensorFrame& in, Frame& out) noexcept
 {
   Result r = range("SensorFrame.pot[0]", in.pot[0], 0, kAdcMax);
@@ -198,7 +198,7 @@ Result encode(const SensorFrame& in, Frame& out) noexcept
   const uint64_t raw = put(in.seq_echo, 0, 8) | put(in.pot[0], 8, 12) | put(in.pot[1], 20, 12) |
                        put(in.encoder, 32, 16) | put(in.motors_enabled, 48, 1) |
                        put(in.fault_latched, 49, 1) | put(in.estop_active, 50, 1) |
-                       put(in.seq_anomaly, 51, 1);
+                       put(in.seq_anomaly, 51, 1) | put(in.power_up, 52, 1);
   out = store(kSensorId, kSensorDlc, raw);
   return r;
 }
@@ -218,6 +218,7 @@ Result decode(const Frame& in, SensorFrame& out) noexcept
   s.fault_latched = bits(raw, 49, 1) != 0;
   s.estop_active = bits(raw, 50, 1) != 0;
   s.seq_anomaly = bits(raw, 51, 1) != 0;
+  s.power_up = bits(raw, 52, 1) != 0;
   out = s;  // every 12-bit pot value is in range
   return r;
 }
@@ -323,7 +324,7 @@ Result SequenceTracker::check(uint8_t seq) noexcept
   }
   if (d == 0)
     return fail(ErrorCode::kRepeated, "seq", seq, expected, expected);
-  if (d < 0)
+  if (d < 0 || d > max_jump_)
     return fail(ErrorCode::kOutOfOrder, "seq", seq, expected, expected);
   last_gap_ = d - 1;
   last_ = seq;

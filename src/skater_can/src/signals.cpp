@@ -84,7 +84,7 @@ Result toSignals(const Frame& frame, std::string& message, SignalMap& s)
         s = { { "SeqEcho", m.seq_echo }, { "Pot1", m.pot[0] }, { "Pot2", m.pot[1] },
               { "Encoder", m.encoder }, { "MotorsEnabled", m.motors_enabled },
               { "FaultLatched", m.fault_latched }, { "EstopActive", m.estop_active },
-              { "SeqAnomaly", m.seq_anomaly } };
+              { "SeqAnomaly", m.seq_anomaly }, { "PowerUp", m.power_up } };
       break;
     }
     case MessageKind::kHeartbeat:
@@ -141,14 +141,14 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
   if (message == "Sensor")
   {
     if (!sameNames(s, { "SeqEcho", "Pot1", "Pot2", "Encoder", "MotorsEnabled", "FaultLatched", "EstopActive",
-                        "SeqAnomaly" },
+                        "SeqAnomaly", "PowerUp" },
                    bad))
       return missing((g_bad_name = bad).c_str());
     SKATER_CAN_WIDTH("SeqEcho", 0, 255);
     SKATER_CAN_WIDTH("Pot1", 0, 4095);
     SKATER_CAN_WIDTH("Pot2", 0, 4095);
     SKATER_CAN_WIDTH("Encoder", 0, 65535);
-    for (const char* b : { "MotorsEnabled", "FaultLatched", "EstopActive", "SeqAnomaly" })
+    for (const char* b : { "MotorsEnabled", "FaultLatched", "EstopActive", "SeqAnomaly", "PowerUp" })
       SKATER_CAN_WIDTH(b, 0, 1);
     SensorFrame m;
     m.seq_echo = static_cast<uint8_t>(s.at("SeqEcho"));
@@ -159,6 +159,7 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
     m.fault_latched = s.at("FaultLatched") != 0;
     m.estop_active = s.at("EstopActive") != 0;
     m.seq_anomaly = s.at("SeqAnomaly") != 0;
+    m.power_up = s.at("PowerUp") != 0;
     return encode(m, frame);
   }
   if (message == "Heartbeat")

@@ -39,7 +39,7 @@ void cannelloniPutHeader(uint8_t* out, uint8_t seq_no, uint16_t count)
 }
 
 UdpBus::UdpBus(const std::string& remote_host, uint16_t remote_port, uint16_t local_port,
-               const BusOptions& options, std::string description)
+               const BusOptions& options, std::string description, const std::string& bind_address)
   : options_(options), description_(std::move(description))
 {
   if (description_.empty())
@@ -62,13 +62,18 @@ UdpBus::UdpBus(const std::string& remote_host, uint16_t remote_port, uint16_t lo
   setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
   sockaddr_in local{};
   local.sin_family = AF_INET;
-  local.sin_addr.s_addr = htonl(INADDR_ANY);
+  if (inet_pton(AF_INET, bind_address.c_str(), &local.sin_addr) != 1)
+  {
+    close(fd_);
+    throw std::runtime_error("udp bus: bind address '" + bind_address + "' is not a numeric IPv4 address");
+  }
   local.sin_port = htons(local_port);
   if (bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) < 0)
   {
     const int err = errno;
     close(fd_);
-    throw std::runtime_error(detail::errnoText(("udp bus: bind to local port " + std::to_string(local_port)).c_str(), err));
+    throw std::runtime_error(detail::errnoText(
+        ("udp bus: bind to " + bind_address + ":" + std::to_string(local_port)).c_str(), err));
   }
   socklen_t len = sizeof local;
   getsockname(fd_, reinterpret_cast<sockaddr*>(&local), &len);
@@ -194,8 +199,13 @@ ReceiveResult UdpBus::receive(Frame& frame, std::chrono::nanoseconds timeout)
       setError("udp bus: recvmsg", err);
       return ReceiveResult{ ReceiveStatus::kError, BusEvent::kTransportError, err };
     }
-    if (src.sin_addr.s_addr != remote_.sin_addr.s_addr)
-      continue;  // not our peer
+    if (src.sin_addr.s_addr != remote_.sin_addr.s_addr || src.sin_port != remote_.sin_port)
+    {  // not our peer: dropped unread, counted, the sender remembered for the report
+      AtomicBusStats::inc(stats_.rx_foreign);
+      stats_.foreign_peer.store((static_cast<uint64_t>(ntohl(src.sin_addr.s_addr)) << 16) | ntohs(src.sin_port),
+                                std::memory_order_relaxed);
+      continue;
+    }
     if (n < static_cast<ssize_t>(kCannelloniHeaderSize) || rx_buf_[0] != kCannelloniVersion ||
         rx_buf_[1] != kCannelloniOpData)
     {

@@ -43,18 +43,20 @@ uint16_t freePort()
   return ntohs(a.sin_port);
 }
 
-/// Sends a raw datagram to 127.0.0.1:port from `from_ip`.
-void sendRaw(uint16_t port, const std::vector<uint8_t>& bytes, const char* from_ip = "127.0.0.1")
+/// Sends a raw datagram to `to_ip`:port from `from_ip`:`from_port` (0 = any free port).
+void sendRaw(uint16_t port, const std::vector<uint8_t>& bytes, const char* from_ip = "127.0.0.1",
+             uint16_t from_port = 0, const char* to_ip = "127.0.0.1")
 {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in src{};
   src.sin_family = AF_INET;
+  src.sin_port = htons(from_port);
   inet_pton(AF_INET, from_ip, &src.sin_addr);
   ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&src), sizeof src), 0);
   sockaddr_in dst{};
   dst.sin_family = AF_INET;
   dst.sin_port = htons(port);
-  dst.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  inet_pton(AF_INET, to_ip, &dst.sin_addr);
   ASSERT_EQ(sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&dst), sizeof dst),
             static_cast<ssize_t>(bytes.size()));
   close(fd);
@@ -265,7 +267,8 @@ TEST_F(Udp, WireFormatIsCannelloniV2AndMultiFrameDatagramsAreSplit)
                               0x00, 0x00, 0x01, 0x80, 2, 0xAB, 0xCD,      // 0x180, 2 bytes
                               0x92, 0x34, 0x56, 0x78, 1, 0xEE,            // 0x12345678 | EFF
                               0x20, 0x00, 0x00, 0x40, 8, 0, 0, 0, 0, 0, 0, 0, 0 };  // error: bus-off
-  sendRaw(pb, dg);
+  a.reset();  // the raw socket plays the peer, from the peer's address and port
+  sendRaw(pb, dg, "127.0.0.1", pa);
   Frame got;
   ASSERT_EQ(b->receive(got, 1s).status, ReceiveStatus::kFrame);
   EXPECT_EQ(got.id, 0x180U);
@@ -286,20 +289,52 @@ TEST_F(Udp, WireFormatIsCannelloniV2AndMultiFrameDatagramsAreSplit)
 TEST_F(Udp, MalformedDatagramsAreReportedAndSurvived)
 {
   Frame got;
-  sendRaw(pb, { 1, 0, 0, 0, 1, 0, 0, 1, 0, 0 });  // version 1
+  a.reset();  // the raw socket plays the peer, from the peer's address and port
+  sendRaw(pb, { 1, 0, 0, 0, 1, 0, 0, 1, 0, 0 }, "127.0.0.1", pa);  // version 1
   EXPECT_EQ(b->receive(got, 1s).event, BusEvent::kTransportError);
-  sendRaw(pb, { 2, 0, 0, 0, 1, 0, 0, 1, 0, 0x88, 0, 1, 2, 3, 4, 5, 6, 7, 8 });  // CAN FD frame
+  sendRaw(pb, { 2, 0, 0, 0, 1, 0, 0, 1, 0, 0x88, 0, 1, 2, 3, 4, 5, 6, 7, 8 }, "127.0.0.1", pa);  // CAN FD frame
   EXPECT_EQ(b->receive(got, 1s).event, BusEvent::kTransportError);
-  sendRaw(pb, { 2, 0, 0, 0, 2, 0, 0, 1, 0, 1, 42 });  // count 2 but only one frame
+  sendRaw(pb, { 2, 0, 0, 0, 2, 0, 0, 1, 0, 1, 42 }, "127.0.0.1", pa);  // count 2 but only one frame
   ASSERT_EQ(b->receive(got, 1s).status, ReceiveStatus::kFrame);
   EXPECT_EQ(got.data[0], 42);
   EXPECT_EQ(b->receive(got, 1s).event, BusEvent::kTransportError);
-  sendRaw(pb, { 2, 0, 0, 0, 1, 0, 0, 1, 0, 1, 43 }, "127.0.0.2");  // not from our peer
-  EXPECT_EQ(b->receive(got, 50ms).status, ReceiveStatus::kTimeout);
   EXPECT_EQ(b->stats().rx_errors, 3U);
+  a = openBus("udp://127.0.0.1:" + std::to_string(pb) + "?local=" + std::to_string(pa));
   ASSERT_TRUE(a->send(frameOf(0x100, { 44 })));
   ASSERT_EQ(b->receive(got, 1s).status, ReceiveStatus::kFrame);
   EXPECT_EQ(got.data[0], 44);
+}
+
+TEST_F(Udp, OnlyThePeersAddressAndPortAreHeardAndStrangersAreNamed)
+{
+  // Well-formed datagrams (a Command) from anyone but the peer 127.0.0.1:pa are dropped
+  // unread: another address, and - the hole before protocol 2 - the peer's address with
+  // another port (any local process).
+  const std::vector<uint8_t> cmd = { 2, 0, 0, 0, 1, 0, 0, 1, 0, 5, 1, 0, 0, 0, 1 };
+  Frame got;
+  sendRaw(pb, cmd, "127.0.0.2");
+  EXPECT_EQ(b->receive(got, 50ms).status, ReceiveStatus::kTimeout);
+  const uint16_t stranger = freePort();
+  sendRaw(pb, cmd, "127.0.0.1", stranger);
+  EXPECT_EQ(b->receive(got, 50ms).status, ReceiveStatus::kTimeout);
+  const BusStats st = b->stats();
+  EXPECT_EQ(st.rx_foreign, 2U);
+  EXPECT_EQ(st.rx_frames, 0U);
+  EXPECT_EQ(foreignPeerName(st), "127.0.0.1:" + std::to_string(stranger));
+  // the bus binds loopback by default: a datagram to another local address never arrives,
+  // even from the right peer
+  a.reset();
+  sendRaw(pb, cmd, "127.0.0.1", pa, "127.0.0.2");
+  EXPECT_EQ(b->receive(got, 50ms).status, ReceiveStatus::kTimeout);
+  sendRaw(pb, cmd, "127.0.0.1", pa);
+  EXPECT_EQ(b->receive(got, 1s).status, ReceiveStatus::kFrame) << "the peer itself is heard";
+  // an explicit bind address exposes it (0.0.0.0: every interface)
+  b.reset();
+  b = openBus("udp://127.0.0.1:" + std::to_string(pa) + "?local=" + std::to_string(pb) + "&bind=0.0.0.0");
+  sendRaw(pb, cmd, "127.0.0.1", pa, "127.0.0.2");
+  EXPECT_EQ(b->receive(got, 1s).status, ReceiveStatus::kFrame);
+  EXPECT_THROW(openBus("udp://127.0.0.1:1?local=2&bind=nowhere"), std::runtime_error);
+  EXPECT_THROW(openBus("udp://127.0.0.1:1?local=2&colour=red"), std::invalid_argument);
 }
 
 TEST_F(Udp, UserSpaceFilterLikeTheKernelOne)

@@ -73,6 +73,7 @@ TEST(Codec, AllFramesRoundTripExhaustiveFields)
     s.fault_latched = v & 2;
     s.estop_active = v & 4;
     s.seq_anomaly = v & 8;
+    s.power_up = v & 16;
     SensorFrame d;
     ASSERT_TRUE(decode(encode(s), d).ok());
     EXPECT_EQ(d.seq_echo, s.seq_echo);
@@ -82,6 +83,7 @@ TEST(Codec, AllFramesRoundTripExhaustiveFields)
     EXPECT_EQ(d.fault_latched, s.fault_latched);
     EXPECT_EQ(d.estop_active, s.estop_active);
     EXPECT_EQ(d.seq_anomaly, s.seq_anomaly);
+    EXPECT_EQ(d.power_up, s.power_up);
   }
   Heartbeat h;
   h.counter = 200;
@@ -144,7 +146,7 @@ TEST(Codec, EncodeRangeErrorsNameFieldValueAndLimits)
   h.state = static_cast<BoxState>(4);
   EXPECT_EQ(encode(h, f).code, ErrorCode::kOutOfRange);
   h = Heartbeat();
-  h.protocol_version = 2;
+  h.protocol_version = 1;  // version 1 lacks Sensor.PowerUp
   EXPECT_EQ(encode(h, f).code, ErrorCode::kOutOfRange);
   Emergency e;
   e.code = static_cast<FaultCode>(9);
@@ -205,18 +207,21 @@ TEST(Codec, DecodeErrorsAreTypedAndLeaveOutputUntouched)
 
   SensorFrame so;
   f = encode(SensorFrame());
-  f.data[6] = 0x10;  // bit 52
+  f.data[6] = 0x20;  // bit 53
   EXPECT_EQ(decode(f, so).code, ErrorCode::kReservedBit);
+  f.data[6] = 0x10;  // bit 52 = PowerUp (protocol 2)
+  ASSERT_TRUE(decode(f, so).ok());
+  EXPECT_TRUE(so.power_up);
   f.dlc = 8;
   EXPECT_EQ(decode(f, so).code, ErrorCode::kWrongDlc);
   EXPECT_EQ(decode(encode(CommandFrame()), so).code, ErrorCode::kUnknownId);
 
   Heartbeat ho;
   f = encode(Heartbeat());
-  f.data[0] = 2;
+  f.data[0] = 1;  // a protocol-1 box
   r = decode(f, ho);
   EXPECT_EQ(r.code, ErrorCode::kVersionMismatch);
-  EXPECT_EQ(r.value, 2);
+  EXPECT_EQ(r.value, 1);
   f = encode(Heartbeat());
   f.data[3] |= 0x08;  // bit 27
   EXPECT_EQ(decode(f, ho).code, ErrorCode::kReservedBit);

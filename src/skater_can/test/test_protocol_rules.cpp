@@ -62,12 +62,14 @@ TEST(Box, AcceptsNextAndJumpRejectsRepeatAndOutOfOrderAndInvalid)
   sample.pot = { { 1000, 3000 } };
   sample.encoder = 65535;
   Frame ans;
-  ASSERT_TRUE(box.onFrame(command(200), 0ms, sample, ans)) << "first command: any seq";
+  ASSERT_TRUE(box.onFrame(command(200, false, { { 0, 0 } }, false, true), 0ms, sample, ans))
+      << "first command: any seq";
   SensorFrame s = answerOf(ans);
   EXPECT_EQ(s.seq_echo, 200);
   EXPECT_EQ(s.pot[1], 3000);
   EXPECT_EQ(s.encoder, 65535);
   EXPECT_FALSE(s.seq_anomaly);
+  EXPECT_FALSE(s.power_up) << "acknowledged by ClearFault with Enable = 0";
   EXPECT_EQ(box.state(), BoxState::kDisabled);
   ASSERT_TRUE(box.onFrame(command(201), 400us, sample, ans));
   EXPECT_FALSE(box.onFrame(command(201), 800us, sample, ans)) << "repeat is not answered";
@@ -94,6 +96,64 @@ TEST(Box, AcceptsNextAndJumpRejectsRepeatAndOutOfOrderAndInvalid)
   EXPECT_TRUE(answerOf(ans).motors_enabled);
 }
 
+TEST(Box, PowerUpIsFlaggedAndEnableIgnoredUntilAcknowledged)
+{
+  // protocol 2: a box that (re)starts says so in every Sensor and does not enable its
+  // amplifiers on a driver's Enable = 1 until that driver acknowledges the power-up
+  BoxProtocol box;
+  BoxSample sample;
+  Frame ans;
+  nanoseconds t = 0ns;
+  uint8_t seq = 10;
+  for (int k = 0; k < 5; ++k, t += 400us)
+  {
+    ASSERT_TRUE(box.onFrame(command(seq++, true, { { 700, 700 } }), t, sample, ans));
+    EXPECT_TRUE(answerOf(ans).power_up);
+    EXPECT_FALSE(answerOf(ans).motors_enabled);
+    EXPECT_FALSE(box.amplifiersOn());
+    EXPECT_EQ(box.setpoint()[0], 0);
+    EXPECT_EQ(box.state(), BoxState::kInit);
+    EXPECT_EQ(box.latchedFaults(), 0) << "a power-up is not a fault";
+  }
+  ASSERT_TRUE(box.onFrame(command(seq++, true, { { 0, 0 } }, false, true), t, sample, ans));
+  EXPECT_TRUE(answerOf(ans).power_up) << "ClearFault with Enable = 1 is no acknowledgement";
+  t += 400us;
+  ASSERT_TRUE(box.onFrame(command(seq++, false, { { 0, 0 } }, false, true), t, sample, ans));
+  EXPECT_FALSE(answerOf(ans).power_up);
+  EXPECT_EQ(box.state(), BoxState::kDisabled);
+  t += 400us;
+  ASSERT_TRUE(box.onFrame(command(seq++, true, { { 700, 700 } }), t, sample, ans));
+  EXPECT_TRUE(box.amplifiersOn());
+  EXPECT_EQ(box.setpoint()[0], 700);
+  // a power cycle (a new BoxProtocol) flags it again
+  box = BoxProtocol();
+  ASSERT_TRUE(box.onFrame(command(seq++, true, { { 700, 700 } }), t, sample, ans));
+  EXPECT_TRUE(answerOf(ans).power_up);
+  EXPECT_FALSE(box.amplifiersOn());
+}
+
+TEST(Box, SequenceJumpsAreBoundedByTheWatchdog)
+{
+  // With the default 2 ms watchdog at most 5 commands can be lost without a watchdog fault,
+  // so a Command more than 6 ahead is not the driver's: not applied, not answered.
+  BoxProtocol box;
+  EXPECT_EQ(box.maxJump(), 6);
+  BoxSample sample;
+  Frame ans;
+  ASSERT_TRUE(box.onFrame(command(0, false, { { 0, 0 } }, false, true), 0us, sample, ans));
+  ASSERT_TRUE(box.onFrame(command(1, true, { { 300, 300 } }), 400us, sample, ans));
+  EXPECT_FALSE(box.onFrame(command(8, true, { { 2000, 2000 } }), 500us, sample, ans)) << "7 ahead";
+  EXPECT_FALSE(box.onFrame(command(100, true, { { 2000, 2000 } }), 600us, sample, ans)) << "99 ahead";
+  EXPECT_EQ(box.setpoint()[0], 300);
+  EXPECT_TRUE(box.faultFlags() & fault::kSequence);
+  ASSERT_TRUE(box.onFrame(command(2, true, { { 310, 310 } }), 800us, sample, ans)) << "the driver's next";
+  ASSERT_TRUE(box.onFrame(command(8, true, { { 320, 320 } }), 1200us, sample, ans)) << "6 ahead: 5 lost";
+  EXPECT_TRUE(answerOf(ans).seq_anomaly);
+  BoxConfig slow;
+  slow.watchdog_100us = 250;  // 25 ms = 62.5 periods
+  EXPECT_EQ(BoxProtocol(slow).maxJump(), 63);
+}
+
 TEST(Box, WatchdogStopsMotorsLatchesAndNeedsAnExplicitClear)
 {
   BoxConfig cfg;
@@ -106,6 +166,8 @@ TEST(Box, WatchdogStopsMotorsLatchesAndNeedsAnExplicitClear)
   EXPECT_TRUE(p.has_heartbeat);
   EXPECT_EQ(p.heartbeat.state, BoxState::kInit);
   EXPECT_EQ(p.heartbeat.watchdog_100us, 20);
+  ASSERT_TRUE(box.onFrame(command(255, false, { { 0, 0 } }, false, true), t, sample, ans));  // acknowledge
+  t += 400us;
   uint8_t seq = 0;
   for (; seq < 10; ++seq, t += 400us)
   {

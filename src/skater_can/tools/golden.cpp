@@ -41,9 +41,9 @@ const std::vector<Msg> kMessages = {
       { "Estop", 0, 1 }, { "ClearFault", 0, 1 } } },
   { "Sensor",
     { { "SeqEcho", 0, 255 }, { "Pot1", 0, 4095 }, { "Pot2", 0, 4095 }, { "Encoder", 0, 65535 },
-      { "MotorsEnabled", 0, 1 }, { "FaultLatched", 0, 1 }, { "EstopActive", 0, 1 }, { "SeqAnomaly", 0, 1 } } },
+      { "MotorsEnabled", 0, 1 }, { "FaultLatched", 0, 1 }, { "EstopActive", 0, 1 }, { "SeqAnomaly", 0, 1 }, { "PowerUp", 0, 1 } } },
   { "Heartbeat",
-    { { "ProtocolVersion", 1, 1 }, { "Counter", 0, 255 }, { "FaultFlags", 0, 2047 }, { "WatchdogTimeout", 4, 250 },
+    { { "ProtocolVersion", 2, 2 }, { "Counter", 0, 255 }, { "FaultFlags", 0, 2047 }, { "WatchdogTimeout", 4, 250 },
       { "BoxState", 0, 3 }, { "BadFrames", 0, 65535 } } },
   { "Emergency", { { "FaultCode", 0, 8 }, { "FaultFlags", 0, 2047 }, { "Counter", 0, 255 } } },
 };

@@ -65,7 +65,15 @@ struct BusStats
   uint64_t reopens = 0;        ///< successful socket reopenings after the interface vanished
   bool is_bus_off = false;     ///< last controller state seen was bus-off (cleared by restart)
   bool is_down = false;        ///< the interface is down right now
+  /// Datagrams from a sender other than the configured peer (address and port), dropped
+  /// unread (UDP transport; 0 elsewhere).
+  uint64_t rx_foreign = 0;
+  uint32_t foreign_addr = 0;   ///< the last such sender's IPv4 address (host byte order)
+  uint16_t foreign_port = 0;   ///< and its UDP port
 };
+
+/// "A.B.C.D:PORT" of the last foreign sender in `s`, "" if none.
+std::string foreignPeerName(const BusStats& s);
 
 /// Options common to all transports.
 struct BusOptions

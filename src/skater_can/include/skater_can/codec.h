@@ -112,6 +112,10 @@ public:
   Result check(uint8_t seq) noexcept;
   /// Forgets the history: the next check() accepts anything.
   void reset() noexcept { valid_ = false; }
+  /// Largest forward jump accepted as kCounterJump, [2, 127] (default 127); a seq further
+  /// ahead is kOutOfOrder (protocol 2: the box bounds it by its watchdog, doc/protocol.md).
+  void setMaxJump(int d) noexcept { max_jump_ = d < 2 ? 2 : (d > 127 ? 127 : d); }
+  int maxJump() const { return max_jump_; }
   bool valid() const { return valid_; }
   uint8_t last() const { return last_; }
   /// Frames missed in the last kCounterJump (seqDiff - 1), 0 otherwise.
@@ -121,6 +125,7 @@ private:
   bool valid_ = false;
   uint8_t last_ = 0;
   int last_gap_ = 0;
+  int max_jump_ = 127;
 };
 
 /// Unwraps the 16-bit free-joint encoder count into a continuous 64-bit count. Correct as long

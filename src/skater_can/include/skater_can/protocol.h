@@ -1,4 +1,4 @@
-// The interface box's CAN protocol, version 1: identifiers, payload lengths, rates, signal
+// The interface box's CAN protocol, version 2: identifiers, payload lengths, rates, signal
 // ranges and the plain structs the codec turns into frames. The DBC file
 // (dbc/skater_box.dbc) is the source of truth; test_codec and the cantools cross-check hold
 // this header to it. Timing rules: doc/protocol.md.
@@ -10,7 +10,7 @@
 namespace skater_can
 {
 /// Protocol version carried in every Heartbeat (DBC attribute ProtocolVersion).
-constexpr uint8_t kProtocolVersion = 1;
+constexpr uint8_t kProtocolVersion = 2;
 
 // Identifiers (11-bit, lower = higher bus priority).
 constexpr uint32_t kEmergencyId = 0x080;  ///< box -> driver, on a fault event
@@ -61,6 +61,10 @@ struct SensorFrame
   bool fault_latched = false;   ///< a fault is latched (details in Heartbeat/Emergency)
   bool estop_active = false;    ///< an emergency stop (command or button) is in force
   bool seq_anomaly = false;     ///< this command's seq was not last+1 (frames lost)
+  /// The box has not been acknowledged since it powered up (v2): set from power-up until it
+  /// accepts a Command with ClearFault = 1 and Enable = 0; Enable is ignored while it is set.
+  /// A driver that sees it after its own acknowledgement knows the box was reset.
+  bool power_up = false;
 };
 
 /// Box state machine (Heartbeat.BoxState).

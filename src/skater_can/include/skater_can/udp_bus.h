@@ -32,16 +32,20 @@ size_t cannelloniPutFrame(const Frame& frame, uint8_t* out, size_t pos, size_t c
 void cannelloniPutHeader(uint8_t* out, uint8_t seq_no, uint16_t count);
 
 /// A cannelloni-compatible UDP endpoint: one datagram per sent frame (count = 1), any
-/// number of frames per received datagram. Only datagrams from the remote host's address are
-/// accepted. Receive timestamps are the kernel's (SO_TIMESTAMPNS).
+/// number of frames per received datagram. Only datagrams from the peer's address *and* port
+/// (remote_host:remote_port, where the peer both listens and sends from) are accepted; others
+/// are dropped unread and counted (BusStats::rx_foreign, the last sender in foreign_addr/port).
+/// Receive timestamps are the kernel's (SO_TIMESTAMPNS).
 class UdpBus : public Bus
 {
 public:
-  /// Binds 0.0.0.0:`local_port` and sends to `remote_host`:`remote_port` (numeric IPv4 or a
-  /// resolvable name).
+  /// Binds `bind_address`:`local_port` (default loopback: nothing off this host can reach it;
+  /// "0.0.0.0" or an interface address exposes it, see doc/protocol.md "Threat model") and
+  /// sends to `remote_host`:`remote_port` (numeric IPv4 or a resolvable name).
   /// @throw std::runtime_error naming the address and the OS error if the socket cannot be set up
   UdpBus(const std::string& remote_host, uint16_t remote_port, uint16_t local_port,
-         const BusOptions& options = BusOptions(), std::string description = "");
+         const BusOptions& options = BusOptions(), std::string description = "",
+         const std::string& bind_address = "127.0.0.1");
   ~UdpBus() override;
   UdpBus(const UdpBus&) = delete;
   UdpBus& operator=(const UdpBus&) = delete;
