@@ -107,6 +107,34 @@ class TestGeneral(unittest.TestCase):
                     Y = Y @ so3.rot(pl.nA if axis == "A" else pl.nB, ang)
                 self.assertLess(float(so3.geodesic_distance(Y, X)), 1e-12, method)
 
+    def test_memo_singular_beta_one_manoeuvre(self):
+        """Issue 16: X = Rot(nB, +-pi/2) (X b0 = +-nA, beta = +-pi/2, alpha undefined) is one
+        manoeuvre, not alpha-from-rounding-noise plus the three twist arcs undoing it; a twist
+        at the singularity merges into alpha (Rot(nB, pi/2) Rot(b0, t) = Rot(nA, t) Rot(nB, pi/2))."""
+        pl = self.planner
+        rng = np.random.default_rng(16)
+        I = np.eye(3)
+        for sign in (1.0, -1.0):
+            X = so3.rot(pl.nB, sign * np.pi / 2)
+            for R0 in so3.random_rotations(4, rng):  # R0^T (R0 X) carries rounding noise
+                p = pl.plan(R0, I, I, R0 @ X, I, I, method="memo")
+                self.assertEqual(p.manoeuvres, 1)
+                self.assertLess(p.predicted_error, 1e-12)
+                res = verify_plans(self.model, (R0[None], I[None], I[None]), [p])
+                self.assertLess(float(res["attitude"][0]), 1e-6)
+            noisy = X @ so3.rot(rng.normal(size=3), 1e-15)
+            out = pl.decompose(noisy, "memo")
+            self.assertEqual([(a, round(x, 12)) for a, x, _, _ in out], [("B", round(sign * np.pi / 2, 12))])
+            a, t = 0.3, 0.2  # genuine alpha and twist at beta = pi/2: two manoeuvres, step 4 dropped
+            X2 = so3.rot(pl.nA, a) @ so3.rot(pl.nB, sign * np.pi / 2) @ so3.rot(pl.b0, t)
+            out = pl.decompose(X2, "memo")
+            self.assertEqual([m[0] for m in out], ["A", "B"])
+            Y = so3.rot(pl.nA, out[0][1]) @ so3.rot(pl.nB, out[1][1])
+            self.assertLess(float(so3.geodesic_distance(Y, X2)), pl.SNAP_TOL)
+        # away from the singularity the twist is kept (5 manoeuvres)
+        X3 = so3.rot(pl.nA, 0.3) @ so3.rot(pl.nB, 1.0) @ so3.rot(pl.b0, 0.2)
+        self.assertEqual(len(pl.decompose(X3, "memo")), 5)
+
     def test_planar_sign_in_3d(self):
         """A planar manoeuvre about nA turns the 3-D body by +phi about nA (body frame)."""
         pl = self.planner

@@ -227,21 +227,57 @@ class GeneralPlanner:
         segs.append(Segment(P, v, cb, L / self.speed, step, f"{label}: transfer back", L))
         return segs, man
 
+    #: decompose() may leave out a manoeuvre (or the twist arcs of step 4) when the rotation it
+    #: would add is this small [rad]; the plan then misses X by at most this (predicted_error).
+    SNAP_TOL = 1e-10
+
     def decompose(self, X: np.ndarray, method: str) -> List[Tuple[str, float, int, str]]:
-        """Planar rotations (axis 'A'/'B', angle, step, label) whose product is X (body frame)."""
+        """Planar rotations (axis 'A'/'B', angle, step, label) whose product is X (body frame).
+
+        memo: X = Rot(nA, alpha) Rot(nB, beta) Rot(b0, tau), step 4 realising Rot(b0, tau) by
+        three arcs.  At beta = +-pi/2 (X b0 = +-nA) only alpha -+ tau is defined: alpha from
+        atan2 of the two vanishing components of X b0 would be rounding noise, and step 4 would
+        then undo it (5 manoeuvres where one suffices).  So the decomposition without step 4
+        (tau = 0, alpha fitted to the whole of X) is taken whenever it reproduces X to SNAP_TOL,
+        and angles below SNAP_TOL are dropped; beta comes from atan2 (asin loses half the digits
+        near +-pi/2)."""
         nA, nB, b0 = self.nA, self.nB, self.b0
         Pm = np.stack([nA, nB, b0], 1)
         Y = Pm.T @ X @ Pm  # X in the (nA, nB, b0) frame
         if method == "memo":
+            e1, e2, e3 = np.eye(3)
             q = Y[:, 2]  # X b0 in that frame
-            beta = math.asin(max(-1.0, min(1.0, q[0])))
+            beta = math.atan2(q[0], math.hypot(q[1], q[2]))
             alpha = math.atan2(-q[1], q[2])
-            Z = (rot(np.array([0, 1.0, 0]), beta).T @ rot(np.array([1.0, 0, 0]), alpha).T @ Y)
+            Z = (rot(e2, beta).T @ rot(e1, alpha).T @ Y)
             tau = math.atan2(Z[1, 0] - Z[0, 1], Z[0, 0] + Z[1, 1])
-            out = [("A", alpha, 3, "step 3: planar about nA"), ("B", beta, 3, "step 3: planar about nB")]
-            if abs(tau) > 0:
-                out += [("A", math.pi / 2, 4, "step 4: arc 90 deg"), ("B", tau, 4, "step 4: arc by the twist"),
-                        ("A", -math.pi / 2, 4, "step 4: arc 90 deg back")]
+            # the same without the twist: Rot(e1, a) closest to Y Rot(e2, beta)^T
+            M = Y @ rot(e2, beta).T
+            a0 = math.atan2(M[2, 1] - M[1, 2], M[1, 1] + M[2, 2])
+            cands = [[("A", a0, 3), ("B", beta, 3)],
+                     [("A", alpha, 3), ("B", beta, 3), ("A", math.pi / 2, 4), ("B", tau, 4),
+                      ("A", -math.pi / 2, 4)]]
+            labels = {3: {"A": "step 3: planar about nA", "B": "step 3: planar about nB"}}
+            best = None
+            for c in cands:
+                if len(c) == 5 and abs(tau) <= self.SNAP_TOL:
+                    c = c[:2]
+                c = [m for m in c if abs(m[1]) > self.SNAP_TOL]
+                R = np.eye(3)
+                for axis, ang, _ in c:
+                    R = R @ rot(e1 if axis == "A" else e2, ang)
+                err = float(geodesic_distance(R, Y))
+                if err <= self.SNAP_TOL and (best is None or len(c) < len(best)):
+                    best = c
+            if best is None:  # not reached: the exact decomposition reproduces X to rounding
+                best = cands[1]
+            out = []
+            for axis, ang, step in best:
+                if step == 3:
+                    out.append((axis, ang, 3, labels[3][axis]))
+                else:
+                    out.append((axis, ang, 4, "step 4: arc by the twist" if axis == "B" else
+                                "step 4: arc 90 deg" if ang > 0 else "step 4: arc 90 deg back"))
             return out
         if method == "euler":
             b = math.acos(max(-1.0, min(1.0, Y[0, 0])))
