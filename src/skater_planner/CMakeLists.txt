@@ -40,6 +40,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/spatial/test_planar_reuse.py)
   catkin_add_nosetests(test/spatial/test_urdf.py)
   catkin_add_nosetests(test/spatial/test_cli.py)
+  catkin_add_nosetests(test/spatial/test_playback_params.py)
   add_rostest(test/spatial/spatial_playback.test)
 endif()
 # ---- end of the 3-D planner block ----

@@ -6,12 +6,66 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Tuple
+from typing import Any, Callable, List, Tuple
 
 import numpy as np
 
 from .io import SHOULDER_JOINTS
 from .so3 import SpatialError
+
+
+def _number(key: str, value: Any, lo: float, hi: float, lo_open: bool = False) -> float:
+    """value as a float in [lo, hi] ((lo, hi] if lo_open). @throw SpatialError naming key and value."""
+    if isinstance(value, bool):
+        raise SpatialError(f"parameter '{key}' = {value!r} must be a number")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise SpatialError(f"parameter '{key}' = {value!r} is not a number") from None
+    ok = (lo < v if lo_open else lo <= v) and v <= hi
+    if not (math.isfinite(v) and ok):
+        raise SpatialError(f"parameter '{key}' = {value!r} must be in {'(' if lo_open else '['}{lo:g}, {hi:g}]")
+    return v
+
+
+@dataclass
+class PlaybackConfig:
+    """The parameters of nodes/spatial_playback, read once and validated."""
+
+    trajectory: str = ""  #: YAML from `scripter3d general --out`; "" = plan a demo manoeuvre
+    rate: float = 50.0  #: publishing rate [Hz], 1..1000
+    speedup: float = 10.0  #: playback speed factor, (0, 1000]
+    loop: bool = True
+    frame_id: str = "world"
+    child_frame: str = "sat_body"
+    seed: int = 1  #: demo manoeuvre seed
+
+    @staticmethod
+    def from_params(get: Callable[[str, Any], Any], prefix: str = "~") -> "PlaybackConfig":
+        """Read every parameter with get(name, default) (rospy.get_param) and validate.
+        @throw SpatialError naming the resolved key, the bad value and the allowed range."""
+        d = PlaybackConfig()
+        k = lambda n: prefix + n  # noqa: E731
+        traj = get(k("trajectory"), d.trajectory)
+        if not isinstance(traj, str):
+            raise SpatialError(f"parameter '{k('trajectory')}' = {traj!r} must be a file name (string)")
+        rate = _number(k("rate"), get(k("rate"), d.rate), 1.0, 1000.0)
+        speedup = _number(k("speedup"), get(k("speedup"), d.speedup), 0.0, 1000.0, lo_open=True)
+        loop = get(k("loop"), d.loop)
+        if isinstance(loop, int) and loop in (0, 1):  # _loop:=1 on a command line is an int
+            loop = bool(loop)
+        if not isinstance(loop, bool):
+            raise SpatialError(f"parameter '{k('loop')}' = {loop!r} must be true or false")
+        names = []
+        for n in ("frame_id", "child_frame"):
+            v = get(k(n), getattr(d, n))
+            if not isinstance(v, str) or not v.strip():
+                raise SpatialError(f"parameter '{k(n)}' = {v!r} must be a non-empty frame name")
+            names.append(v)
+        seed = get(k("seed"), d.seed)
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise SpatialError(f"parameter '{k('seed')}' = {seed!r} must be an integer >= 0")
+        return PlaybackConfig(traj, rate, speedup, loop, names[0], names[1], seed)
 
 
 @dataclass
