@@ -8,10 +8,14 @@ checks, from its summary.yaml and its bag:
   ~check = closed_loop: rig physics, every step ends with |psi3 error| < 5 mrad (encoder and
                        truth) after at most 3 correction scripts, every script's knots inside
                        the joint limits;
-and in both cases that the bag holds every recorded topic, the driver's full-rate samples
+and in both cases that the bag holds every recorded topic, every script and sample block its
+summary lists (skater_bringup.analysis.missing_records), the driver's full-rate samples
 without gaps in the cycle counter of each script, and that tf from the recorded /tf and
 /tf_static at sampled /joint_states stamps equals those joint states (tf hygiene: no duplicate
 stamps per frame pair).
+With ~check = open_loop (the shorter suite) also a broken recording: a second, short experiment
+whose recorder is killed (rosnode kill) after its first script; the experiment and
+plot_experiment must both fail naming the second script's missing message.
 """
 import math
 import os
@@ -23,18 +27,27 @@ import unittest
 
 import numpy as np
 import rosbag
+import rosnode
 import rospy
 import rostest
 import yaml
+from std_msgs.msg import String
+
+from skater_bringup import analysis
 
 
 def quat_yaw(q):
     return 2.0 * math.atan2(q.z, q.w)
 
 
+def init_node():
+    if not rospy.core.is_initialized():
+        rospy.init_node("test_e2e", anonymous=True)
+
+
 class E2E(unittest.TestCase):
     def test_experiment(self):
-        rospy.init_node("test_e2e", anonymous=True)
+        init_node()
         check = rospy.get_param("~check")
         steps = [str(x) for x in rospy.get_param("~steps")]
         maxc = int(rospy.get_param("~max_corrections", 3))
@@ -130,7 +143,49 @@ class E2E(unittest.TestCase):
         prior_rms = float(p.stdout.split(" mrad (prior ")[1].split(" mrad)")[0])
         self.assertLess(rms, 0.5 * prior_rms, "the fit should explain the run better than the prior")
 
+    def test_recorder_killed(self):
+        """(runs after test_experiment: the driver is calibrated) A recorder killed mid-run: the
+        experiment reports the incomplete bag (exit 3, naming script 2's /planner/script message
+        and the recorder's early exit), and plot_experiment refuses the bag naming the same."""
+        init_node()
+        if rospy.get_param("~check") != "open_loop":
+            self.skipTest("the broken recording runs in the open-loop suite only")
+        out = tempfile.mkdtemp(prefix="skater_e2e_broken_")
+        if not os.environ.get("SKATER_KEEP_E2E"):
+            self.addCleanup(shutil.rmtree, out, True)
+        killed = []
+
+        def on_log(m):  # after script 1 (its message long recorded), before script 2 is planned
+            if not killed and m.data.startswith("script 1 "):
+                names = [n for n in rosnode.get_node_names() if n.startswith("/experiment_record_")]
+                killed.extend(names or ["(none found)"])
+                rosnode.kill_nodes(names)
+
+        sub = rospy.Subscriber("/experiment/log", String, on_log, queue_size=20)
+        self.addCleanup(sub.unregister)
+        p = subprocess.run(["rosrun", "skater_bringup", "experiment", "--outdir", out, "--no-home",
+                            "--steps", "0.3", "-0.3", "--max-corrections", "0"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        print(p.stdout)
+        self.assertEqual(len(killed), 1, f"the recorder was not found to kill: {killed}")
+        self.assertNotEqual(killed[0], "(none found)", "no /experiment_record_* node while the experiment ran")
+        self.assertEqual(p.returncode, 3, "the experiment should report the incomplete bag:\n" + p.stdout[-3000:])
+        self.assertIn("the record is incomplete", p.stdout)
+        self.assertIn(f"rosbag record (node {killed[0]}) stopped during the run", p.stdout)
+        self.assertRegex(p.stdout, r"script 2 \(open, driver script_id \d+\): its /planner/script message")
+        self.assertNotRegex(p.stdout, r"script 1 \(open, driver script_id \d+\): its /planner/script message")
+        with open(os.path.join(out, "summary.yaml")) as f:
+            self.assertTrue(any("script 2" in m for m in yaml.safe_load(f)["record_missing"]))
+        q = subprocess.run(["rosrun", "skater_bringup", "plot_experiment", os.path.join(out, "experiment.bag"),
+                            "--outdir", out], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        print(q.stdout)
+        self.assertEqual(q.returncode, 3, "plot_experiment should refuse the incomplete bag:\n" + q.stdout[-2000:])
+        self.assertRegex(q.stdout, r"script 2 \(open, driver script_id \d+\): its /planner/script message")
+        self.assertFalse(os.path.exists(os.path.join(out, "fig4_5_psi3.png")))
+
     def check_bag(self, path):
+        self.assertEqual(analysis.missing_records(analysis.index_bag(path)), [],
+                         "the bag lacks part of what its summary lists")
         with rosbag.Bag(path) as bag:
             topics = bag.get_type_and_topic_info().topics
             for t in ("/joint_states", "/skater_driver/controller_state", "/planner/script", "/sim/ground_truth",
