@@ -12,12 +12,40 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPTER = os.path.join(HERE, "..", "scripts", "scripter")
 
 
-def run(*args, cwd=None):
+def _env():
     env = dict(os.environ)
     env.pop("ROS_MASTER_URI", None)
     env["ROS_MASTER_URI"] = "http://127.0.0.1:1"  # nothing listens there: no master may be needed
     env["PATH"] = "/usr/bin:" + env.get("PATH", "")
-    return subprocess.run([sys.executable, SCRIPTER, *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=300)
+    # absolute PYTHONPATH entries: the tests run the CLI in a temporary directory
+    env["PYTHONPATH"] = os.pathsep.join(os.path.abspath(p) for p in env.get("PYTHONPATH", "").split(os.pathsep) if p)
+    return env
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, SCRIPTER, *args], capture_output=True, text=True, cwd=cwd, env=_env(), timeout=300)
+
+
+TABLE_MARK = "TABLE-BUILT"
+# the scripter with Planner.family (every loop table: circles, max-phase shape, Prop. 4) reporting
+# each build on stderr: an error printed without the mark came before any table was built
+_TRACED = f"""
+import runpy, sys
+from skater_planner import planner as P
+_orig = P.Planner.family
+def family(self, method):
+    if method not in self._fam:
+        print("{TABLE_MARK} " + method, file=sys.stderr, flush=True)
+    return _orig(self, method)
+P.Planner.family = family
+sys.argv = [{SCRIPTER!r}] + sys.argv[1:]
+runpy.run_path({SCRIPTER!r}, run_name="__main__")
+"""
+
+
+def run_traced(*args, cwd=None):
+    return subprocess.run([sys.executable, "-c", _TRACED, *args], capture_output=True, text=True, cwd=cwd,
+                          env=_env(), timeout=300)
 
 
 class TestCli(unittest.TestCase):
@@ -73,6 +101,85 @@ class TestCli(unittest.TestCase):
             self.assertEqual(r.returncode, 2)
             self.assertIn("margin", r.stderr)
             self.assertFalse(os.path.exists(os.path.join(d, "script.yaml")))
+
+    def test_tracing_sees_tables(self):
+        """The table-build mark works: a valid request builds its table (so its absence below means
+        something); --margin 0 with max_phase returns (it looped forever on SLSQP's runaway centre)."""
+        with tempfile.TemporaryDirectory() as d:
+            r = run_traced("reorient", "--by", "0.3", "--method", "max_phase", "--margin", "0", "--no-png", cwd=d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn(TABLE_MARK + " max_phase", r.stderr)
+
+    def _refused_early(self, args, words, cwd):
+        r = run_traced(*args, cwd=cwd)
+        self.assertEqual(r.returncode, 2, (args, r.stderr))
+        self.assertNotIn("Traceback", r.stderr, args)
+        self.assertTrue(r.stderr.startswith("scripter: error: "), (args, r.stderr))
+        for w in words:
+            self.assertIn(w, r.stderr, args)
+        self.assertNotIn(TABLE_MARK, r.stderr, args)  # refused before any table was built
+        return r
+
+    def test_bad_files_refused_before_tables(self):
+        """Issue 16 part 5: every bad path or file is exit 2 with its name, before any table."""
+        with tempfile.TemporaryDirectory() as d:
+            missing = os.path.join(d, "nope", "skater.urdf")
+            notyaml = os.path.join(d, "bad.yaml")
+            with open(notyaml, "w") as f:
+                f.write("k: {k11: 1\n  bad")
+            notmap = os.path.join(d, "list.yaml")
+            with open(notmap, "w") as f:
+                f.write("k: [1, 2]\n")
+            nonnum = os.path.join(d, "nonnum.yaml")
+            with open(nonnum, "w") as f:
+                f.write("k: {k11: abc, k12: 0, k13: 0, k22: 1, k23: 0, k33: 1}\n")
+            short = os.path.join(d, "short.yaml")
+            with open(short, "w") as f:
+                f.write("k: {k11: 1.0}\n")
+            badurdf = os.path.join(d, "bad.urdf")
+            with open(badurdf, "w") as f:
+                f.write("<robot")
+            cases = [
+                (["--urdf", missing], [missing, "does not exist"]),
+                (["--urdf", d], [d, "is a directory"]),
+                (["--urdf", badurdf], ["URDF"]),
+                (["--k-override", missing], [missing, "does not exist"]),
+                (["--k-override", d], [d, "is a directory"]),
+                (["--k-override", notyaml], [notyaml, "not valid YAML"]),
+                (["--k-override", notmap], [notmap, "expected a mapping"]),
+                (["--k-override", nonnum], [nonnum, "k11 = 'abc' is not a number"]),
+                (["--k-override", short], [short, "lacks"]),
+                (["--out", os.path.join(d, "nodir", "s.yaml")], [os.path.join(d, "nodir"), "does not exist"]),
+                (["--out", os.path.join(d, "s.txt")], ["s.txt", ".yaml"]),
+                (["--out", d + "/"], ["is a directory"]),
+                (["--png", os.path.join(d, "nodir", "s.png")], [os.path.join(d, "nodir"), "does not exist"]),
+            ]
+            for extra, words in cases:
+                self._refused_early(["reorient", "--by", "0.5", *extra], words, d)
+            self._refused_early(["figures", "--outdir", os.path.join(d, "a", "b")],
+                                [os.path.join(d, "a"), "does not exist"], d)
+            self._refused_early(["figures", "--outdir", notyaml], [notyaml, "not a directory"], d)
+            self.assertEqual(sorted(os.listdir(d)), sorted(["bad.yaml", "list.yaml", "nonnum.yaml", "short.yaml",
+                                                            "bad.urdf"]))
+
+    def test_bad_values_refused_before_tables(self):
+        """Impossible phases and scripts too long to write are refused from cheap bounds before
+        any table (run time bounded for every option); --by is exact, never wrapped."""
+        with tempfile.TemporaryDirectory() as d:
+            for method in ("sinusoid", "max_phase", "min_effort"):
+                self._refused_early(["reorient", "--by", "1e9", "--method", method], ["1e+09", "max_loops = 200"], d)
+                self._refused_early(["loops", "--count", "2", "--phase", "5", "--method", method],
+                                    ["phase per loop 5 rad exceeds"], d)
+            self._refused_early(["reorient", "--by", "0.5", "--max-acceleration", "1e-9"],
+                                ["max_acceleration = 1e-09", "max_knots"], d)
+            self._refused_early(["reorient", "--by", "0.5", "--max-velocity", "1e-6"], ["max_velocity = 1e-06", "max_knots"], d)
+            self.assertEqual(os.listdir(d), [])
+            # beyond pi: the exact turn (the old scripter turned 2.0 - 2 pi = -4.28 rad without a word)
+            r = run("reorient", "--by", "4", "--no-png", cwd=d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(d, "script.yaml")) as f:
+                s = yaml.safe_load(f)
+            self.assertAlmostEqual(s["predicted_final_psi3"] - s["predicted_psi3"][0], 4.0, places=9)
 
 
 if __name__ == "__main__":

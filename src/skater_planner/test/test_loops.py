@@ -33,6 +33,25 @@ class TestLoops(unittest.TestCase):
             self.assertGreater(abs(a), 1.2 * abs(ph), m)
             self.assertLessEqual(abs(a), bound * (1 + 1e-6), m)
 
+    def test_max_phase_any_margin(self):
+        """Issue 16: the max-phase loop at every margin, 0 included (SLSQP ran off to a non-simple
+        or far-away loop there; the old shrink loop then never ended or the circle was kept):
+        simple, inside the box, within 1 % of the one-sign area bound (a 5-harmonic loop reaches
+        99.9 % of it at margin 0.05)."""
+        for m, p in self.planners.items():
+            for margin in (0.0, 0.2):
+                box = make_planner(m, margin=margin)[0].box
+                shape = L.max_phase_loop(p.system, box)
+                self.assertTrue(box.contains(shape.d0(np.linspace(0, 1, 20001))), (m, margin))
+                self.assertTrue(shape.is_simple(m=600), (m, margin))
+                bound = max(L.positive_region_bound(p.system, box))
+                self.assertGreater(abs(line_integral(p.system, shape)), 0.99 * bound, (m, margin))
+        # a runaway candidate (centre far outside the box) is rejected, not shrunk forever
+        box = self.planners["pinned"].box
+        self.assertEqual(L._fit_factor(L.FourierLoop.circle((3.8e4, -4.1e4), 1.0), box), 0.0)
+        f = L._fit_factor(L.FourierLoop.circle(box.centre, 10.0), box)
+        self.assertAlmostEqual(f * 10.0, box.radius_at(box.centre) - 1e-6, delta=1e-8)
+
     def test_prop4_vs_fourier_and_circle(self):
         for m, p in self.planners.items():
             fam = p.family("min_effort")

@@ -74,44 +74,79 @@ def best_circle(system: System, box: Box, grid: int = 13) -> Tuple[np.ndarray, f
     return x[:2].copy(), float(x[2]), circle_phase(system, x[:2], x[2])
 
 
+def _fit_factor(loop: FourierLoop, box: Box, m: int = 8192, iters: int = 40, guard: float = 1e-6) -> float:
+    """Largest f in [0, 1] (bisection, `iters` halvings: bounded time) such that m samples of the
+    loop scaled by f about its centre lie `guard` [rad] inside the box (what the loop does between
+    samples, its sagitta, stays below the guard); 0 if the centre itself is outside."""
+    s = np.linspace(0.0, 1.0, m)
+    lo_b, hi_b = np.asarray(box.lower)[:, None] + guard, np.asarray(box.upper)[:, None] - guard
+
+    def fits(lp):
+        p = lp.d0(s)
+        return bool(np.all(p >= lo_b) and np.all(p <= hi_b))
+
+    if not (np.all(np.isfinite(loop.A)) and np.all(np.isfinite(loop.B)) and box.contains(loop.c, -guard)):
+        return 0.0
+    if fits(loop):
+        return 1.0
+    lo, hi = 0.0, 1.0
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        if fits(loop.scaled(mid)):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
 def max_phase_loop(system: System, box: Box, harmonics: int = 5, samples: int = 96,
                    start: Optional[FourierLoop] = None) -> FourierLoop:
     """Option (a): the Fourier loop (given harmonics) of largest |phase| inside the box that does
-    not cross itself; SLSQP from the best circle with every sample constrained to the box."""
+    not cross itself; SLSQP from the best circle with every sample constrained to the box.
+
+    The harmonics are added one stage at a time (1, 2, ..., harmonics), each SLSQP run (at most
+    300 iterations) starting from the last accepted loop; a stage's result is kept only if its
+    centre is inside the box, it does not cross itself (a loop winding twice would count an area
+    twice: SLSQP finds those from some starts) and, shrunk about its centre to fit the box
+    (bisection, bounded), it beats the last accepted loop.  Run time is bounded for every box."""
     if start is None:
         c, r, _ = best_circle(system, box)
         start = FourierLoop.circle(c, r)
     ph0 = line_integral(system, start)
     sg = 1.0 if ph0 > 0 else -1.0
-    N = harmonics
-    A0 = np.zeros((N, 2))
-    B0 = np.zeros((N, 2))
-    A0[: start.A.shape[0]] = start.A
-    B0[: start.B.shape[0]] = start.B
-    x0 = np.r_[start.c, A0.ravel(), B0.ravel()]
     s = np.arange(samples) / samples
     lo, hi = np.asarray(box.lower)[:, None], np.asarray(box.upper)[:, None]
+    best, best_mag = start, abs(ph0)
+    for N in range(max(1, start.A.shape[0]), harmonics + 1):
+        A0 = np.zeros((N, 2))
+        B0 = np.zeros((N, 2))
+        A0[: best.A.shape[0]] = best.A
+        B0[: best.B.shape[0]] = best.B
+        x0 = np.r_[best.c, A0.ravel(), B0.ravel()]
 
-    def loop(x):
-        return FourierLoop(x[:2], x[2:2 + 2 * N].reshape(N, 2), x[2 + 2 * N:].reshape(N, 2))
+        def loop(x, N=N):
+            return FourierLoop(x[:2], x[2:2 + 2 * N].reshape(N, 2), x[2 + 2 * N:].reshape(N, 2))
 
-    def obj(x):
-        return -sg * line_integral(system, loop(x))
+        def obj(x, loop=loop):
+            return -sg * line_integral(system, loop(x))
 
-    def inside(x):
-        p = loop(x).d0(s)
-        return np.concatenate([(p - lo).ravel(), (hi - p).ravel()])
+        def inside(x, loop=loop):
+            p = loop(x).d0(s)
+            return np.concatenate([(p - lo).ravel(), (hi - p).ravel()])
 
-    res = optimize.minimize(obj, x0, method="SLSQP", constraints=[{"type": "ineq", "fun": inside}],
-                            options={"ftol": 1e-10, "maxiter": 300})
-    best = loop(res.x)
-    # samples may overshoot slightly between constraint points: shrink about the centre to fit
-    f = 1.0
-    while not box.contains(best.scaled(f).d0(np.linspace(0, 1, 4096))):
-        f *= 0.9995
-    best = best.scaled(f)
-    if not best.is_simple() or abs(line_integral(system, best)) < abs(ph0):
-        return start
+        res = optimize.minimize(obj, x0, method="SLSQP", constraints=[{"type": "ineq", "fun": inside}],
+                                options={"ftol": 1e-10, "maxiter": 300})
+        if not np.all(np.isfinite(res.x)):
+            continue
+        cand = loop(res.x)
+        # samples may overshoot slightly between constraint points: shrink about the centre to fit
+        f = _fit_factor(cand, box)
+        if f <= 0.0:
+            continue
+        cand = cand.scaled(f)
+        mag = sg * line_integral(system, cand)
+        if cand.is_simple() and mag > best_mag:
+            best, best_mag = cand, mag
     return best
 
 

@@ -52,6 +52,7 @@ class PlannerConfig:
     max_knot_spacing: float = 0.01  #: [s]
     method: str = "sinusoid"
     max_loops: int = 200
+    max_knots: int = 100000  #: a script needing more knots (duration / knot spacing) is refused
 
     def validate(self) -> "PlannerConfig":
         """@throw PlanError naming the key, the value and the allowed range."""
@@ -79,6 +80,8 @@ class PlannerConfig:
             raise PlanError(f"parameter 'method' = '{self.method}' must be one of {METHODS}")
         if not (isinstance(self.max_loops, int) and 1 <= self.max_loops <= 10000):
             raise PlanError(f"parameter 'max_loops' = {self.max_loops} must be an integer in [1, 10000]")
+        if not (isinstance(self.max_knots, int) and 100 <= self.max_knots <= 10_000_000):
+            raise PlanError(f"parameter 'max_knots' = {self.max_knots} must be an integer in [100, 1e7]")
         return self
 
     @staticmethod
@@ -198,6 +201,8 @@ class Planner:
         self.box = config.box
         self.model = model or getattr(system, "name", "")
         self._fam: Dict[str, object] = {}
+        self._bound: Optional[float] = None
+        self._xi_max = math.inf
 
     # -- loop families, built once and cached --------------------------------------------------
     def family(self, method: str):
@@ -251,10 +256,55 @@ class Planner:
         return seg
 
     def _plan(self, script: Script, method: str, **kw) -> Plan:
-        return Plan(script, method, model=self.model, knot_spacing=self.config.knot_spacing(), **kw)
+        h = self.config.knot_spacing()
+        knots = script.duration / h
+        if not knots <= self.config.max_knots:  # also catches inf/nan durations
+            raise PlanError(f"the script lasts {script.duration:.6g} s: at the knot spacing {h:.3g} s it needs "
+                            f"{knots:.4g} knots, more than max_knots = {self.config.max_knots} (raise max_velocity "
+                            f"= {self.config.max_velocity}, max_acceleration = {self.config.max_acceleration} or "
+                            f"knot_tolerance = {self.config.knot_tolerance})")
+        return Plan(script, method, model=self.model, knot_spacing=h, **kw)
+
+    def phase_bound(self) -> float:
+        """An upper bound on |phase| of any simple loop inside the box [rad]: the larger of
+        iint max(+-xi, 0) over the box (loops.positive_region_bound, coarse quadrature, plus 1 %
+        for its error).  Cheap (~10 ms, no loop table): used to refuse impossible requests before
+        a family is built; the family's own maximum is checked after."""
+        if self._bound is None:
+            from .loops import positive_region_bound
+
+            self._bound = 1.01 * max(positive_region_bound(self.system, self.box, n=100))
+            g1, g2 = (np.linspace(self.box.lower[i], self.box.upper[i], 101) for i in range(2))
+            self._xi_max = 1.01 * float(np.max(np.abs(self.system.xi(*np.meshgrid(g1, g2)))))
+        return self._bound
+
+    def check_phase_request(self, delta: float, count: Optional[int] = None) -> None:
+        """Refuse, before any table is built, a total phase `delta` [rad] (in `count` loops, or in
+        as many as max_loops) that no loop inside the box can give.  @throw PlanError."""
+        if not math.isfinite(delta):
+            raise PlanError(f"phase {delta} rad is not finite")
+        bound = self.phase_bound()
+        if count is not None:
+            if abs(delta) / count > bound:
+                raise PlanError(f"phase per loop {delta / count:.6g} rad exceeds {bound:.4g} rad, the most any "
+                                f"loop inside the limits with margin {self.config.margin} can give")
+        elif abs(delta) > bound * self.config.max_loops:
+            raise PlanError(f"phase {delta:.6g} rad needs more than max_loops = {self.config.max_loops} loops "
+                            f"(at most {bound:.4g} rad per loop inside the limits with margin {self.config.margin}: "
+                            f"|phase| <= {bound * self.config.max_loops:.6g} rad)")
+        # the loops' duration from below: |phase| <= max|xi| area <= max|xi| L^2 / (4 pi) (isoperimetric)
+        # gives their length L; a rest-to-rest segment of length L takes >= max(L / v, 2 sqrt(L / a))
+        c = self.config
+        L = math.sqrt(4.0 * math.pi * abs(delta) / self._xi_max)
+        t_min = max(L / c.max_velocity, 2.0 * math.sqrt(L / c.max_acceleration))
+        if t_min / c.knot_spacing() > c.max_knots:
+            raise PlanError(f"loops of {delta:.6g} rad in total last at least {t_min:.6g} s at max_velocity = "
+                            f"{c.max_velocity} rad/s, max_acceleration = {c.max_acceleration} rad/s^2: at the knot "
+                            f"spacing {c.knot_spacing():.3g} s more than max_knots = {c.max_knots} knots")
 
     def _loops(self, script: Script, at: np.ndarray, delta: float, method: str, count: Optional[int] = None):
         """Steps 2-4 from shape `at`: transfer, loops giving `delta` in total, return."""
+        self.check_phase_request(delta, count)
         fam = self.family(method)
         usable = fam.max_phase * (1.0 - 1e-6)
         n = count if count is not None else max(1, int(math.ceil(abs(delta) / usable)))

@@ -96,7 +96,8 @@ def write_script(plan: Plan, system: System, path: str, topic: str = "/planner/s
     import yaml
 
     with open(path, "w", encoding="utf-8") as f:
-        yaml.safe_dump(plan_to_dict(plan, system), f, default_flow_style=None, sort_keys=False, width=120)
+        yaml.dump(plan_to_dict(plan, system), f, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper),
+                  default_flow_style=None, sort_keys=False, width=120)  # libyaml: ~4x faster on long scripts
 
 
 def plot_plan(plan: Plan, system: System, box, path: str) -> None:
