@@ -14,8 +14,8 @@ without gaps in the cycle counter of each script, and that tf from the recorded 
 /tf_static at sampled /joint_states stamps equals those joint states (tf hygiene: no duplicate
 stamps per frame pair).
 With ~check = open_loop (the shorter suite) also a broken recording: a second, short experiment
-whose recorder is killed (rosnode kill) after its first script; the experiment and
-plot_experiment must both fail naming the second script's missing message.
+whose recorder is killed (rosnode kill) after its first of three scripts; the experiment and
+plot_experiment must both fail naming the last script's missing message.
 """
 import math
 import os
@@ -144,9 +144,11 @@ class E2E(unittest.TestCase):
         self.assertLess(rms, 0.5 * prior_rms, "the fit should explain the run better than the prior")
 
     def test_recorder_killed(self):
-        """(runs after test_experiment: the driver is calibrated) A recorder killed mid-run: the
-        experiment reports the incomplete bag (exit 3, naming script 2's /planner/script message
-        and the recorder's early exit), and plot_experiment refuses the bag naming the same."""
+        """(runs after test_experiment: the driver is calibrated) A recorder killed mid-run, once
+        script 1 has run (three one-script steps): the experiment reports the incomplete bag
+        (exit 3, naming the recorder's early exit and script 3's /planner/script message; script
+        2's is planned right after the kill and may or may not make it; script 1's, recorded
+        seconds before, must not be named), and plot_experiment refuses the bag naming the same."""
         init_node()
         if rospy.get_param("~check") != "open_loop":
             self.skipTest("the broken recording runs in the open-loop suite only")
@@ -155,7 +157,7 @@ class E2E(unittest.TestCase):
             self.addCleanup(shutil.rmtree, out, True)
         killed = []
 
-        def on_log(m):  # after script 1 (its message long recorded), before script 2 is planned
+        def on_log(m):  # after script 1 (its message long recorded), as script 2 is being planned
             if not killed and m.data.startswith("script 1 "):
                 names = [n for n in rosnode.get_node_names() if n.startswith("/experiment_record_")]
                 killed.extend(names or ["(none found)"])
@@ -164,7 +166,7 @@ class E2E(unittest.TestCase):
         sub = rospy.Subscriber("/experiment/log", String, on_log, queue_size=20)
         self.addCleanup(sub.unregister)
         p = subprocess.run(["rosrun", "skater_bringup", "experiment", "--outdir", out, "--no-home",
-                            "--steps", "0.3", "-0.3", "--max-corrections", "0"],
+                            "--steps", "0.3", "-0.3", "0.3", "--max-corrections", "0"],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
         print(p.stdout)
         self.assertEqual(len(killed), 1, f"the recorder was not found to kill: {killed}")
@@ -172,15 +174,16 @@ class E2E(unittest.TestCase):
         self.assertEqual(p.returncode, 3, "the experiment should report the incomplete bag:\n" + p.stdout[-3000:])
         self.assertIn("the record is incomplete", p.stdout)
         self.assertIn(f"rosbag record (node {killed[0]}) stopped during the run", p.stdout)
-        self.assertRegex(p.stdout, r"script 2 \(open, driver script_id \d+\): its /planner/script message")
+        self.assertRegex(p.stdout, r"script 3 \(open, driver script_id \d+\): its /planner/script message")
         self.assertNotRegex(p.stdout, r"script 1 \(open, driver script_id \d+\): its /planner/script message")
+        self.assertNotIn("samples (cycles", p.stdout, "the driver's samples are merged whatever the recorder did")
         with open(os.path.join(out, "summary.yaml")) as f:
-            self.assertTrue(any("script 2" in m for m in yaml.safe_load(f)["record_missing"]))
+            self.assertTrue(any("script 3" in m for m in yaml.safe_load(f)["record_missing"]))
         q = subprocess.run(["rosrun", "skater_bringup", "plot_experiment", os.path.join(out, "experiment.bag"),
                             "--outdir", out], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
         print(q.stdout)
         self.assertEqual(q.returncode, 3, "plot_experiment should refuse the incomplete bag:\n" + q.stdout[-2000:])
-        self.assertRegex(q.stdout, r"script 2 \(open, driver script_id \d+\): its /planner/script message")
+        self.assertRegex(q.stdout, r"script 3 \(open, driver script_id \d+\): its /planner/script message")
         self.assertFalse(os.path.exists(os.path.join(out, "fig4_5_psi3.png")))
 
     def check_bag(self, path):
