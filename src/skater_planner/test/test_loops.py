@@ -54,9 +54,26 @@ class TestLoops(unittest.TestCase):
 
     def test_prop4_vs_fourier_and_circle(self):
         for m, p in self.planners.items():
-            fam = p.family("min_effort")
-            phase = 0.2 * fam.sign
-            lp, amp, _ = fam.loop(phase, None)
+            # Prop. 4 shooting through a fixed base point (loops.prop4_from_fourier; the planner's
+            # min_effort family now frees the base point: test_min_effort.py)
+            sin = p.family("sinusoid")
+            phase = 0.2 * sin.sign
+            box = p.box
+            lo, hi = np.asarray(box.lower), np.asarray(box.upper)
+            corners = [np.array([x, y]) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])]
+            corner = corners[int(np.argmax([sin.sign * p.system.xi(*c) for c in corners]))]
+            inward = (box.centre - corner) / np.linalg.norm(box.centre - corner)
+            r0 = math.sqrt(abs(phase) / (math.pi * abs(p.system.xi(*(corner + 0.3 * inward)))))
+            dist = 2.2 * r0 + 1e-3
+            for _ in range(16):  # the old family's search: move the base inwards until the extremal fits
+                try:
+                    lp, _, _ = L.prop4_from_fourier(p.system, corner + dist * inward, phase, -inward, r0)
+                    if p.box.contains(lp.d0(np.linspace(0, 1, 4001))):
+                        break
+                except RuntimeError:
+                    pass
+                dist *= 1.3
+            amp = float(np.max(np.linalg.norm(lp.d0(np.linspace(0, 1, 401)) - lp.base[:, None], axis=0)))
             s = np.linspace(0, 1, 2001)
             self.assertTrue(p.box.contains(lp.d0(s)))
             self.assertLess(abs(line_integral(p.system, lp) - phase), 1e-11)

@@ -10,7 +10,7 @@ The loop family is chosen by `method`:
                 phase-vs-amplitude table (Fig. 3.2), centred where a circle inside the limits
                 gets the most phase (found from xi, not the memo's inconsistent centre);
   max_phase  -- option (a): the Fourier loop shape of most phase inside the limits, scaled;
-  min_effort -- option (b): Prop. 4 extremals through a base point (loops.prop4_loop).
+  min_effort -- option (b): least-effort loops, free base point, limits (min_effort.py; Prop. 4).
 Direction: the loop runs counter-clockwise when sign(Delta) = sign(xi) inside it (systems.py).
 Every segment starts and ends at rest (script.py), so the script is C2; every point of every
 loop and transfer stays in the joint-limit box shrunk by the margin (hard invariant, checked).
@@ -26,7 +26,7 @@ import numpy as np
 from scipy import optimize
 
 from .curves import Curve, FourierLoop, Line
-from .loops import Box, best_circle, max_phase_loop, prop4_from_fourier
+from .loops import Box, best_circle, max_phase_loop
 from .reconstruction import line_integral
 from .script import Script, Segment, time_segment
 from .systems import System, wrap_angle
@@ -412,49 +412,39 @@ class Planner:
 
 
 class _MinEffortFamily:
-    """Option (b): Prop. 4 minimum-effort loops (1 s each) through a base point near the corner
-    of the box where |xi| is largest, moved inwards until the extremal fits inside the box.
-    Shooting starts from the sine-series optimiser's loop (the circle guess of prop4_loop can
-    converge to a costlier extremal); the result satisfies Prop. 4 to the ODE tolerance."""
+    """Option (b): minimum-effort loops (1 s each) of any phase up to the max-phase family's, with
+    a free base point and the joint limits (min_effort.PolygonMinEffort: a direct transcription
+    solved by IPOPT, started from the max-phase shape scaled to the phase; doc/planner.md says
+    why IPOPT and how it compares).  Loops are cached per phase."""
 
-    kind = "prop4"
+    kind = "min_effort"
 
     def __init__(self, planner: Planner) -> None:
+        from .min_effort import MinEffortError, PolygonMinEffort
+
         self.p = planner
-        sysm, box = planner.system, planner.box
-        sin = planner.family("sinusoid")
-        self.sign = sin.sign
-        lo, hi = np.asarray(box.lower), np.asarray(box.upper)
-        corners = [np.array([x, y]) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])]
-        vals = [self.sign * sysm.xi(*c) for c in corners]
-        self.corner = corners[int(np.argmax(vals))]
-        self.inward = (box.centre - self.corner) / np.linalg.norm(box.centre - self.corner)
-        self.max_phase = sin.max_phase  # conservative: never asks more per loop than the circles give
+        self._mp = planner.family("max_phase")
+        self.sign = self._mp.sign
+        self.max_phase = self._mp.max_phase
+        self.centre = self._mp.centre
+        try:
+            self._solver = PolygonMinEffort(planner.system, planner.box)
+        except MinEffortError as e:
+            raise PlanError(str(e)) from None
+        self._error = MinEffortError
         self._cache: Dict[float, tuple] = {}
 
     def loop(self, phase: float, toward):
         key = round(phase, 15)
-        if key in self._cache:
-            return self._cache[key]
-        sysm, box = self.p.system, self.p.box
-        xi_c = abs(sysm.xi(*(self.corner + 0.3 * self.inward)))
-        r = math.sqrt(abs(phase) / (math.pi * max(xi_c, 1e-6)))
-        dist = 2.2 * r + 1e-3
-        last = None
-        for _ in range(16):
-            base = self.corner + dist * self.inward
-            if not box.contains(base):
-                break
+        if key not in self._cache:
+            guess, _, _ = self._mp.loop(phase, self.centre)
             try:
-                lp, effort, lam = prop4_from_fourier(sysm, base, phase, -self.inward, r)
-            except RuntimeError as e:
-                last = e
-                dist *= 1.3
-                continue
-            if box.contains(lp.d0(np.linspace(0.0, 1.0, 4001))) and abs(line_integral(sysm, lp) - phase) < 1e-11:
-                amp = float(np.max(np.linalg.norm(lp.d0(np.linspace(0, 1, 401)) - base[:, None], axis=0)))
-                self._cache[key] = (lp, amp, True)
-                return self._cache[key]
-            dist *= 1.3
-        raise PlanError(f"no Prop. 4 loop of phase {phase:.6g} rad fits inside the limits with margin "
-                        f"{self.p.config.margin} ({last or 'extremal leaves the box'})")
+                lp, effort, _ = self._solver.solve(phase, guess)
+            except self._error as e:
+                raise PlanError(f"no minimum-effort loop of phase {phase:.6g} rad inside the limits with margin "
+                                f"{self.p.config.margin}: {e}") from None
+            amp = float(np.max(np.linalg.norm(lp.d0(np.linspace(0, 1, 401)) - lp.c[:, None], axis=0)))
+            self._cache[key] = (lp, amp)
+        lp, amp = self._cache[key]
+        start = lp if toward is None else _start_nearest(lp, np.asarray(toward, dtype=float))
+        return start, amp, False
