@@ -33,6 +33,7 @@ add_library(${PROJECT_NAME}_core
   src/rt_loop.cpp
   src/script.cpp
   src/script_validator.cpp
+  src/sensor_checks.cpp
   src/sliding_mode.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${skater_description_LIBRARIES} ${skater_can_LIBRARIES} yaml-cpp

@@ -113,6 +113,14 @@ void BoxServer::run()
     if (mute) continue;
     Frame out;
     if (encode(s, out).ok()) bus_->send(out);
+    // the protocol's heartbeat, one per 250 commands (100 ms at 2500 Hz), the first at once
+    if ((commands_.load() - 1) % (kHeartbeatPeriodMs * 1000 / kCommandPeriodUs) == 0)
+    {
+      Heartbeat h;
+      h.counter = heartbeat_counter_++;
+      h.state = s.motors_enabled ? BoxState::kEnabled : (s.fault_latched ? BoxState::kFault : BoxState::kDisabled);
+      if (encode(h, out).ok()) bus_->send(out);
+    }
   }
 }
 

@@ -22,6 +22,7 @@ const char* modeName(Mode m)
 
 Controller::Controller(const RigModel& model, const ControllerParams& p, const PotCalibration& cal)
   : model_(model), dyn_(model), p_(p), safety_(p.safety), maps_(cal.arm), calibrated_(cal.fitted)
+  , checks_(p.sensor_checks)
 {
   for (auto& v : vel_) v = VelocityEstimator(p.velocity_cutoff_hz);
   for (auto& v : vel_slow_) v = VelocityEstimator(p.hold.filter_hz);
@@ -41,6 +42,7 @@ void Controller::applyMaps(const std::array<PotMap, 2>& maps)
     c.pot_counts[j] = { { std::max(0.5, std::min(a, b)), std::min(double(skater_can::kAdcMax) - 0.5, std::max(a, b)) } };
   }
   safety_.configure(c);
+  checks_.reset();
   if (have_state_)
   {
     for (int j = 0; j < 2; ++j)
@@ -141,6 +143,7 @@ void Controller::handle(const Request& r)
     case Request::kHold:
       if (faulted) reject(Event::kFaultLatched);
       else if (mode_ == Mode::kCalibrate) reject(Event::kBusy);
+      else if (mode_ == Mode::kScript) reject(Event::kScriptRunning);
       else enterHold();
       break;
     case Request::kAbort:
@@ -160,6 +163,7 @@ void Controller::handle(const Request& r)
     {
       if (faulted) { reject(Event::kFaultLatched); break; }
       if (mode_ == Mode::kCalibrate) { reject(Event::kBusy); break; }
+      if (mode_ == Mode::kScript) { reject(Event::kScriptRunning); break; }
       if (!have_state_) { reject(Event::kNotCalibrated); break; }
       bool ok = r.duration > 0.0 && std::isfinite(r.duration);
       for (int j = 0; j < 2; ++j)
@@ -178,7 +182,7 @@ void Controller::handle(const Request& r)
     }
     case Request::kRunScript:
     {
-      bool ok = r.script != nullptr && !faulted && mode_ != Mode::kCalibrate && have_state_;
+      bool ok = r.script != nullptr && !faulted && mode_ != Mode::kCalibrate && mode_ != Mode::kScript && have_state_;
       if (ok)
       {
         const Reference s0 = r.script->evaluate(r.script->startTime());
@@ -189,7 +193,7 @@ void Controller::handle(const Request& r)
       }
       else
       {
-        reject(faulted ? Event::kFaultLatched : Event::kBusy);
+        reject(faulted ? Event::kFaultLatched : mode_ == Mode::kScript ? Event::kScriptRunning : Event::kBusy);
       }
       if (!ok)
       {
@@ -211,6 +215,7 @@ void Controller::handle(const Request& r)
     }
     case Request::kCalibrate:
       if (faulted) { reject(Event::kFaultLatched); break; }
+      if (mode_ == Mode::kScript) { reject(Event::kScriptRunning); break; }
       if (!have_state_) { reject(Event::kNotCalibrated); break; }
       retireScript();
       hold_ = q_;
@@ -391,11 +396,37 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   ++cycle_;
   last_ref_time_ = in.time;
   sensor_dt_ += in.dt;
-  // 1. sensors -> joint angles, velocities
-  if (in.have_sensor)
+  // 1. sensors -> joint angles, velocities (a sample that fails the plausibility checks latches
+  //    sensor_jump and never reaches the velocity estimates or the feed-forward)
+  sensor_causes_ = 0;
+  bool jumped = false;
+  if (in.have_sensor && have_state_)
+    for (int j = 0; j < 2; ++j)
+      if (checks_.jump(j, in.sensor.pot[j], std::abs(maps_[j].gain), sensor_dt_, qd_[j], p_.gains[j].tau_max,
+                       joint_inertia_[j] > 0.0 ? joint_inertia_[j] : 1.0))
+        jumped = true;
+  if (jumped)
+  {
+    // the safety checks see the reading (pot range, limits, tracking name what it says), the
+    // estimators never do: restarted at it, zero velocity; the fault zeroes the motors now
+    sensor_causes_ |= fault::kSensorJump;
+    pot_ = in.sensor.pot;
+    for (int j = 0; j < 2; ++j)
+    {
+      q_[j] = maps_[j].angle(pot_[j]);
+      vel_[j].reset(q_[j]);
+      vel_slow_[j].reset(q_[j]);
+      qd_[j] = 0.0;
+      qd_slow_[j] = 0.0;
+      q_lp_[j] = q_[j];
+    }
+    checks_.reset();
+    sensor_dt_ = 0.0;
+  }
+  else if (in.have_sensor)
   {
     pot_ = in.sensor.pot;
-    enc_count_ = encoder_.update(in.sensor.encoder);
+    enc_count_ = in.encoder_count;
     const double psi3 = 2.0 * M_PI * static_cast<double>(enc_count_) / p_.encoder_counts_per_rev;
     for (int j = 0; j < 2; ++j) q_[j] = maps_[j].angle(pot_[j]);
     if (!have_state_)
@@ -430,6 +461,14 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
         qd_slow_[j] = vel_slow_[j].update(q_lp_[j], sensor_dt_);
       }
       psi3_dot_ = vel_free_.update(psi3, sensor_dt_);
+      // stuck: the torque applied over this interval would have moved a healthy arm
+      const bool driven = (mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript) &&
+                          safety_.latched() == 0;
+      for (int j = 0; j < 2; ++j)
+        if (driven && checks_.stuck(j, pot_[j], std::abs(maps_[j].gain), sensor_dt_, applied_tau_[j] - still_tau_[j],
+                                    qd_[j], joint_inertia_[j]))
+          sensor_causes_ |= fault::kSensorStuck;
+      if (!driven) checks_.resetStuck();
     }
     psi3_ = psi3;
     sensor_dt_ = 0.0;
@@ -448,6 +487,14 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     Eigen::Vector2d red;
     const Vec3 q3(q_[0], q_[1], psi3_), qd3(qd_[0], qd_[1], psi3_dot_);
     Eigen::Vector2d tau_eq = dyn_.armTorques(q3, qd3, qdd_r, 0.0, &red);
+    // what arm j needs to stay still while the other follows its reference (the body's and the
+    // other arm's reaction): the stuck check counts only the torque beyond it
+    for (int j = 0; j < 2; ++j)
+    {
+      Eigen::Vector2d a(r.qdd[0], r.qdd[1]);
+      a(j) = 0.0;
+      still_tau_[j] = dyn_.armTorques(q3, Vec3(j == 0 ? 0.0 : qd_[0], j == 1 ? 0.0 : qd_[1], psi3_dot_), a, 0.0)(j);
+    }
     if (!p_.feed_forward) tau_eq.setZero();
     for (int j = 0; j < 2; ++j)
     {
@@ -482,8 +529,8 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   }
   // 4. safety (latches and zeroes the motors in this cycle)
   SafetyInput si;
-  si.frame_received = in.have_sensor;
-  si.sequence_ok = in.sequence_ok;
+  si.frame_received = in.have_sensor || in.stale_sensor;
+  si.sequence_ok = in.have_sensor;
   si.pot_counts = { { double(pot_[0]), double(pot_[1]) } };
   si.q = q_;
   si.q_d = r.q;
@@ -503,6 +550,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   si.bus_off = in.bus_off;
   si.estop_request = estop_request_;
   estop_request_ = false;
+  si.other_causes = sensor_causes_ | in.link_faults;
   const uint32_t latched = safety_.update(si);
   if (reset_pending_)
   {
@@ -541,17 +589,24 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     quiet_count_ = { { 0, 0 } };
   }
   const bool enable = mode_ != Mode::kIdle && safety_.latched() == 0 && have_state_;
-  // 5. command frame
-  seq_ = skater_can::seqNext(seq_);
+  // 5. command frame (RtLoop's DriverLink assigns the sequence number)
   cmd = skater_can::CommandFrame();
-  cmd.seq = seq_;
   cmd.enable = enable;
   cmd.estop = (safety_.latched() & fault::kEstop) != 0 && !reset_pending_;  // a reset releases it
   cmd.clear_fault = !enable && !cmd.estop && clear_fault_left_ > 0;
   if (clear_fault_left_ > 0) --clear_fault_left_;
   if (clear_fault_left_ == 0) startup_ = false;
   for (int j = 0; j < 2; ++j)
+  {
     cmd.setpoint[j] = enable ? torqueToDac(out[j].tau, quiet_[j] ? qd_slow_[j] : qd_[j]) : 0;
+    // what the motor gets from those counts (the supply clamp included): tau = Kt (V - Ke w) / R
+    const MotorParams& m = p_.motor;
+    const double w = quiet_[j] ? qd_slow_[j] : qd_[j];
+    applied_tau_[j] = enable ? m.torque_constant *
+                                   (cmd.setpoint[j] * skater_can::kDacVoltsPerCount * m.amp_gain - m.back_emf * w) /
+                                   m.resistance
+                             : 0.0;
+  }
   last_ref_ = r;
   // 6. record
   rec.cycle = cycle_;

@@ -19,6 +19,12 @@ const char* faultName(uint32_t bit)
     case fault::kBoxFault: return "box_fault";
     case fault::kBusOff: return "bus_off";
     case fault::kEstop: return "estop";
+    case fault::kHeartbeatLost: return "heartbeat_lost";
+    case fault::kVersion: return "protocol_version";
+    case fault::kBoxReset: return "box_reset";
+    case fault::kForeignCommander: return "foreign_commander";
+    case fault::kSensorJump: return "sensor_jump";
+    case fault::kSensorStuck: return "sensor_stuck";
     default: return "";
   }
 }
@@ -94,6 +100,7 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
   if (in.box_fault) cause |= fault::kBoxFault;
   if (in.bus_off) cause |= fault::kBusOff;
   if (in.estop_request) cause |= fault::kEstop;
+  cause |= in.other_causes;
   causes_ = cause;
   if (cause && !latched_) first_ = cause & (~cause + 1);  // lowest set bit
   latched_ |= cause;
@@ -104,8 +111,11 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
 
 bool SafetyMonitor::reset()
 {
-  // an e-stop request is a one-shot event: its cause is gone once it was latched
-  if (causes_ & ~fault::kEstop & ~fault::kMeasuredLimit) return false;
+  // one-shot events (an e-stop request, a sensor jump, a stranger's Command) are gone once
+  // latched; a stuck sensor is re-judged with the motors off, i.e. not at all: reset clears it
+  constexpr uint32_t kEvents = fault::kEstop | fault::kMeasuredLimit | fault::kSensorJump | fault::kForeignCommander |
+                               fault::kSensorStuck;
+  if (causes_ & ~kEvents) return false;
   latched_ = 0;
   first_ = 0;
   causes_ = 0;

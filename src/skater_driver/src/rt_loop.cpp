@@ -21,15 +21,20 @@ int64_t monotonicNs()
   return int64_t(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
+uint32_t linkFaultsToDriver(uint16_t f)
+{
+  namespace lf = skater_can::link_fault;
+  uint32_t d = 0;
+  if (f & lf::kHeartbeatLost) d |= fault::kHeartbeatLost;
+  if (f & lf::kVersion) d |= fault::kVersion;
+  if (f & lf::kBoxReset) d |= fault::kBoxReset;
+  if (f & lf::kForeignCommand) d |= fault::kForeignCommander;
+  if (f & lf::kEncoderJump) d |= fault::kSensorJump;
+  return d;
+}
+
 namespace
 {
-/// Box faults that turn the amplifiers off (the others - sequence, bad frame, encoder glitch -
-/// are informational: counted in diagnostics, cleared at start-up/reset, no driver fault).
-constexpr uint16_t kDisablingBoxFaults = skater_can::fault::kWatchdog | skater_can::fault::kEstopCommand |
-                                         skater_can::fault::kEstopButton | skater_can::fault::kOvercurrent1 |
-                                         skater_can::fault::kOvercurrent2 | skater_can::fault::kPotRange1 |
-                                         skater_can::fault::kPotRange2 | skater_can::fault::kBusError;
-
 timespec toTimespec(int64_t ns)
 {
   timespec ts;
@@ -48,6 +53,7 @@ RtLoop::RtLoop(Controller& controller, std::unique_ptr<skater_can::Bus> bus, con
   , events_(256)
   , records_(cfg.record_queue)
   , frames_(cfg.record_queue * 3)
+  , link_(cfg.link)
 {
   if (!bus_) throw std::invalid_argument("RtLoop needs a bus");
 }
@@ -164,64 +170,42 @@ bool RtLoop::noteBusEvent(const skater_can::ReceiveResult& rr, bool& bus_off)
   return rr.status != skater_can::ReceiveStatus::kError;
 }
 
-void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t expect_seq)
+void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in)
 {
   using namespace skater_can;
   pushFrame(f, false);
-  switch (kindOf(f))
+  const std::chrono::nanoseconds now(static_cast<int64_t>(now_s_ * 1e9));
+  switch (link_.onFrame(f, now))
   {
-    case MessageKind::kSensor:
-    {
-      SensorFrame s;
-      if (!decode(f, s).ok())
-      {
-        counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
-        return;
-      }
+    case LinkEvent::kFreshSensor:
       counters_.sensor_frames.fetch_add(1, std::memory_order_relaxed);
-      if (s.seq_echo != expect_seq && in.have_sensor)
-      {
-        counters_.stale_frames.fetch_add(1, std::memory_order_relaxed);  // keep the matching one
-        return;
-      }
       in.have_sensor = true;
-      in.sensor = s;
-      // the per-cycle flags are the freshest: no latched fault at all clears, an active
-      // e-stop sets; which latched faults disable the motors comes from Heartbeat/Emergency
-      if (!s.fault_latched) box_fault_ = false;
-      if (s.estop_active) box_fault_ = true;
-      in.sequence_ok = s.seq_echo == expect_seq;
-      if (!in.sequence_ok) counters_.stale_frames.fetch_add(1, std::memory_order_relaxed);
+      in.sensor = link_.lastSensor();
+      in.encoder_count = link_.encoderCount();
       return;
-    }
-    case MessageKind::kHeartbeat:
-    {
-      Heartbeat h;
-      if (!decode(f, h).ok())
-      {
-        counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
-        return;
-      }
+    case LinkEvent::kLateSensor:
+    case LinkEvent::kRepeatedSensor:
+    case LinkEvent::kForeignSensor:
+      counters_.sensor_frames.fetch_add(1, std::memory_order_relaxed);
+      counters_.stale_frames.fetch_add(1, std::memory_order_relaxed);
+      in.stale_sensor = true;
+      return;
+    case LinkEvent::kHeartbeat:
       counters_.heartbeats.fetch_add(1, std::memory_order_relaxed);
-      counters_.box_fault_flags.store(h.fault_flags, std::memory_order_relaxed);
-      counters_.box_state.store(static_cast<uint8_t>(h.state), std::memory_order_relaxed);
-      box_fault_ = h.state == BoxState::kFault || (h.fault_flags & kDisablingBoxFaults) != 0;
+      counters_.box_fault_flags.store(link_.lastHeartbeat().fault_flags, std::memory_order_relaxed);
+      counters_.box_state.store(static_cast<uint8_t>(link_.lastHeartbeat().state), std::memory_order_relaxed);
       return;
-    }
-    case MessageKind::kEmergency:
-    {
-      Emergency e;
-      if (!decode(f, e).ok())
-      {
-        counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
-        return;
-      }
-      box_fault_ = (e.fault_flags & kDisablingBoxFaults) != 0;
-      counters_.box_fault_flags.store(e.fault_flags, std::memory_order_relaxed);
+    case LinkEvent::kEmergency:
+      counters_.emergencies.fetch_add(1, std::memory_order_relaxed);
+      counters_.box_fault_flags.store(link_.lastEmergency().fault_flags, std::memory_order_relaxed);
       return;
-    }
-    default:
+    case LinkEvent::kVersionMismatch:
+    case LinkEvent::kInvalid:
+    case LinkEvent::kIgnored:
       counters_.decode_errors.fetch_add(1, std::memory_order_relaxed);
+      return;
+    case LinkEvent::kForeignCommand:
+      return;  // counted by the link, latched as foreign_commander at endCycle
   }
 }
 
@@ -233,7 +217,6 @@ void RtLoop::run()
   const int64_t spin_ns = static_cast<int64_t>(cfg_.spin_us * 1e3);
   int64_t next = monotonicNs() + period_ns;
   int64_t last_wake = 0;
-  uint8_t last_sent = 0;
   bool sent_any = false;
   bool bus_off = false;
   double last_time = 0.0;
@@ -267,32 +250,35 @@ void RtLoop::run()
         timing_.skipped.fetch_add(static_cast<uint64_t>(missed), std::memory_order_relaxed);
         next += missed * period_ns;
       }
+      in.time = (wake - t0_ns_.load(std::memory_order_relaxed)) * 1e-9;
+      now_s_ = in.time;
       // every frame that arrived since the last cycle; the answer to the last command wins
       for (int k = 0; k < 16; ++k)
       {
         const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
         if (rr.status == ReceiveStatus::kTimeout) break;
-        if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in, last_sent);
+        if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
         else if (!noteBusEvent(rr, bus_off)) break;
       }
-      in.time = (wake - t0_ns_.load(std::memory_order_relaxed)) * 1e-9;
     }
     else
     {
       // lockstep: wait for the box's answer to the last command; the cycle count is the clock
       wake = monotonicNs();
+      in.time = double(cycle_.load(std::memory_order_relaxed)) * cfg_.period;
+      now_s_ = in.time;
       if (sent_any)
       {
         const int64_t deadline = wake + static_cast<int64_t>(cfg_.lockstep_timeout * 1e9);
         // a stale answer (an earlier seq, e.g. after a timeout) is counted and skipped: keep
         // waiting for the answer to this command, so one late frame cannot shift every later one
-        while (!(in.have_sensor && in.sequence_ok) && !stop_.load(std::memory_order_relaxed))
+        while (!in.have_sensor && !stop_.load(std::memory_order_relaxed))
         {
           const int64_t left = deadline - monotonicNs();
           if (left <= 0) break;
           const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(left));
           if (rr.status == ReceiveStatus::kTimeout) break;
-          if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in, last_sent);
+          if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
           else if (!noteBusEvent(rr, bus_off)) break;
         }
         // anything else already queued (heartbeats) without waiting
@@ -300,31 +286,47 @@ void RtLoop::run()
         {
           const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
           if (rr.status != ReceiveStatus::kFrame) break;
-          processFrame(frame, in, last_sent);
+          processFrame(frame, in);
         }
       }
-      in.time = double(cycle_.load(std::memory_order_relaxed)) * cfg_.period;
     }
     const int64_t t_compute0 = monotonicNs();
     in.dt = in.time - last_time;
     if (!(in.dt > 0.0)) in.dt = cfg_.period;
     last_time = in.time;
     in.bus_off = bus_off;
-    in.box_fault = box_fault_;
-    if (!in.have_sensor) in.sequence_ok = true;
+    const std::chrono::nanoseconds now_ns(static_cast<int64_t>(in.time * 1e9));
+    link_.endCycle(now_ns);
+    const uint16_t lf = link_.faults();
+    in.box_fault = (lf & skater_can::link_fault::kBoxFault) != 0;
+    in.link_faults = linkFaultsToDriver(lf);
     counters_.bus_off.store(bus_off, std::memory_order_relaxed);
+    const auto& lc = link_.counters();
+    counters_.foreign_commands.store(lc.foreign_commands, std::memory_order_relaxed);
+    counters_.box_resets.store(lc.box_resets, std::memory_order_relaxed);
+    counters_.encoder_jumps.store(lc.encoder_jumps, std::memory_order_relaxed);
+    counters_.box_version.store(link_.boxVersion(), std::memory_order_relaxed);
+    counters_.encoder_rehomed.store(link_.encoderRehomed(), std::memory_order_relaxed);
     Request req;
     for (int k = 0; k < 8 && requests_.pop(req); ++k) ctl_.handle(req);
     ctl_.step(in, cmd, rec);
-    const bool encoded = encode(cmd, frame).ok();
+    const bool encoded = link_.makeCommand(cmd.setpoint, cmd.enable, cmd.estop, cmd.clear_fault, now_ns, frame).ok();
     const int64_t t_compute1 = monotonicNs();
     if (encoded)
     {
-      frame.timestamp = std::chrono::nanoseconds(0);
+      CommandFrame sent;
+      decode(frame, sent);
+      rec.seq_sent = sent.seq;
+      if (!sent.enable)
+        rec.dac = { { 0, 0 } };  // the link withholds Enable (comm not up, version, box reset)
+      // the candump log's transmit stamp: when it was sent (CLOCK_REALTIME, like the kernel's
+      // receive stamps)
+      timespec rt;
+      clock_gettime(CLOCK_REALTIME, &rt);
+      frame.timestamp = std::chrono::nanoseconds(int64_t(rt.tv_sec) * 1000000000LL + rt.tv_nsec);
       if (!bus_->send(frame)) counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
       pushFrame(frame, true);
     }
-    last_sent = cmd.seq;
     sent_any = true;
     Event ev;
     while (ctl_.popEvent(ev)) events_.push(ev);
@@ -343,9 +345,10 @@ void RtLoop::run()
     }
   }
   // leave the motors off
-  CommandFrame off;
-  off.seq = skater_can::seqNext(last_sent);
-  if (encode(off, frame).ok()) bus_->send(frame);
+  if (link_.makeCommand({ { 0, 0 } }, false, false, false, std::chrono::nanoseconds(static_cast<int64_t>(now_s_ * 1e9)),
+                        frame)
+          .ok())
+    bus_->send(frame);
 }
 
 }  // namespace skater_driver

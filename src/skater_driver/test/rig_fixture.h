@@ -26,6 +26,7 @@ struct ClosedLoop
   bool drop = false;
   int seq_offset = 0;
   bool bus_off = false;
+  skater_can::EncoderUnwrapper encoder;
 
   ClosedLoop() { params.clear_fault_cycles = 20; }
 
@@ -47,9 +48,11 @@ struct ClosedLoop
     CycleInput in;
     in.time = t;
     in.dt = params.period;
-    in.have_sensor = have;
+    // a sensor answering another command (seq_offset) is stale: RtLoop's DriverLink discards it
+    in.have_sensor = have && seq_offset == 0;
+    in.stale_sensor = have && seq_offset != 0;
     in.sensor = last;
-    in.sequence_ok = last.seq_echo == static_cast<uint8_t>(cmd.seq + seq_offset);
+    if (in.have_sensor) in.encoder_count = encoder.update(last.encoder);
     in.bus_off = bus_off;
     in.box_fault = last.fault_latched || last.estop_active;  // the emulator latches only disabling faults
     ctl->step(in, cmd, rec);

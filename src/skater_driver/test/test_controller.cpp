@@ -82,10 +82,10 @@ TEST(Controller, QuietHoldLetsASettledArmGoAndWakesWhenPushed)
   EXPECT_LT(tau_q, 1e-3);
   // pushed 20 mrad (> wake_band): arm 0 wakes, is driven back inside the quiet band and let go
   // again (arm 1 may wake too: the return reacts on it through the free body)
-  L.box->q(0) += 0.02;
   bool woke = false;
   for (int i = 0; i < 2500; ++i)
   {
+    if (i < 40) L.box->q(0) += 0.0005;  // 1.25 rad/s for 16 ms: a push, not a teleport (a sensor jump)
     L.cycle();
     woke = woke || !L.ctl->quiet(0);
   }

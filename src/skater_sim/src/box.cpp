@@ -111,7 +111,7 @@ void Box::pressEstopButton()
 void Box::resetBox()
 {
   proto_ = sc::BoxProtocol(proto_cfg_);
-  have_last_seq_ = false;
+  have_clock_seq_ = false;
   hw_pulse_ = 0;
   delayed_count_ = 0;
   pending_.clear();
@@ -212,20 +212,33 @@ void Box::handleFrame(const sc::Frame& in, Outbox& out)
   pending_.clear();
   if (sc::kindOf(in) != sc::MessageKind::kCommand)
     return;  // not for the box (its filter passes only commands; error frames are the bus's)
+  sc::CommandFrame cmd;
+  const bool decodable = sc::decode(in, cmd).ok();
+  if (cfg_.lockstep && decodable)
+  {
+    // lockstep: the driver's Commands are the clock, one per 400 us cycle. Commands that never
+    // arrived (a gap in Seq since the last one that did: lost, or dropped by drop_rx, which
+    // accounts its own cycle below) are their cycles, as real time would have run them; a gap
+    // beyond the watchdog therefore trips it, as in real time, and the link resynchronises.
+    if (have_clock_seq_)
+    {
+      const int d = sc::seqDiff(clock_seq_, cmd.seq);
+      for (int k = 1; k < d; ++k)
+        cycle(out);
+      if (d > 0)
+        clock_seq_ = cmd.seq;
+    }
+    else
+    {
+      clock_seq_ = cmd.seq;
+      have_clock_seq_ = true;
+    }
+  }
   if (faults_.drop_rx > 0 && uni_(fault_rng_) < faults_.drop_rx)
   {
     if (cfg_.lockstep)
-      cycle(out);  // the frame was lost, its cycle still passed
+      cycle(out);  // the frame was lost, its cycle still passed (once: its Seq is accounted)
     return;
-  }
-  sc::CommandFrame cmd;
-  const bool decodable = sc::decode(in, cmd).ok();
-  if (decodable && cfg_.lockstep && have_last_seq_)
-  {
-    // the driver's clock is its seq: a jump of d means d - 1 commands (cycles) were lost
-    const int d = sc::seqDiff(last_seq_, cmd.seq);
-    for (int k = 1; k < d; ++k)
-      cycle(out);
   }
   // sample at the command's arrival; the new set-points then act for the coming cycle
   const sc::BoxSample s = sample();
@@ -234,15 +247,13 @@ void Box::handleFrame(const sc::Frame& in, Outbox& out)
   if (valid)
   {
     hw_pulse_ = 0;  // latched by onFrame
-    have_last_seq_ = true;
-    last_seq_ = cmd.seq;
     ++commands_;
     applyMotors();
     sendAnswer(answer, out);
   }
-  // lockstep: a valid or malformed command is a cycle of the driver; a repeated or stale one
-  // (decodable but rejected) is not
-  if (cfg_.lockstep && (valid || !decodable))
+  // lockstep: every Command frame is a cycle of the driver's clock, valid or not (repeated, out
+  // of order, malformed): the watchdog counts the same as in real time
+  if (cfg_.lockstep)
     cycle(out);
 }
 

@@ -86,10 +86,18 @@ struct Driver
   Box& box;
   uint8_t seq = 0;
   Outbox last;
-  /// Sends one command; returns the box's frames.
+  bool acknowledged = false;
+  /// Sends one command; returns the box's frames. The first one acknowledges the box's
+  /// power-up (ClearFault with Enable = 0), as a driver does (protocol 2).
   Outbox& step(bool enable = false, int16_t s1 = 0, int16_t s2 = 0, bool clear = false, bool estop = false)
   {
     last.clear();
+    if (!acknowledged)
+    {
+      acknowledged = true;
+      enable = false;
+      clear = true;
+    }
     box.handleFrame(command(seq++, enable, s1, s2, clear, estop), last);
     return last;
   }
@@ -144,6 +152,7 @@ TEST(Box, AppliesSetPointsWhenEnabled)
   Box box(rig(), memo(), lockstepConfig());
   Driver d{ box };
   const double psi1_0 = box.physics().state().q(1);
+  d.step();  // acknowledges the power-up
   for (int k = 0; k < 500; ++k)
   {
     const auto s = sensors(d.step(true, 400, 0));
@@ -410,7 +419,7 @@ TEST(BoxFaults, RepeatedAndMalformedCommands)
   out.clear();
   box.handleFrame(command(5), out);  // duplicate from the driver side
   EXPECT_EQ(out.count, 0);
-  EXPECT_EQ(box.cycles(), c) << "a duplicate must not advance lockstep time";
+  EXPECT_EQ(box.cycles(), c + 1) << "every Command frame is one lockstep cycle (the watchdog counts as in real time)";
   EXPECT_TRUE(box.faultFlags() & sc::fault::kSequence);
   EXPECT_TRUE(box.motorsOn() == false);
   sc::Frame bad = command(6);
@@ -434,6 +443,7 @@ TEST(BoxFaults, EstopCommandAndButton)
 {
   Box box(rig(), memo(), lockstepConfig());
   Driver d{ box };
+  d.step();  // acknowledges the power-up
   d.step(true, 200, 200);
   ASSERT_TRUE(box.motorsOn());
   auto s = sensors(d.step(true, 200, 200, false, true));

@@ -85,6 +85,7 @@ private:
   std::mutex m_;
   std::atomic<bool> stop_{ false };
   std::atomic<uint64_t> commands_{ 0 };
+  uint8_t heartbeat_counter_ = 0;
   std::thread thread_;
 };
 

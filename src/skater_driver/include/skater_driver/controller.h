@@ -10,6 +10,7 @@
 #include "skater_driver/faults.h"
 #include "skater_driver/rig_model.h"
 #include "skater_driver/script.h"
+#include "skater_driver/sensor_checks.h"
 #include "skater_driver/sliding_mode.h"
 #include "skater_driver/velocity_estimator.h"
 
@@ -78,6 +79,7 @@ struct ControllerParams
   int clear_fault_cycles = 250;   ///< cycles of clear_fault sent on reset / at start-up
   double script_start_tolerance = 0.05;  ///< [rad] script start vs the current reference
   HoldParams hold;
+  SensorCheckParams sensor_checks;
 };
 
 enum class Mode : uint8_t
@@ -138,6 +140,7 @@ struct Event
     kBadTarget,         ///< move target outside limits - margin
     kNotCalibrated,
     kCalibrationFailed, ///< a stop was not found within the timeout
+    kScriptRunning,     ///< refused: a script is running (abort or disable it first)
   };
   Type type = kNone;
   Code code = kOk;
@@ -151,11 +154,15 @@ struct CycleInput
 {
   double time = 0.0;   ///< loop time [s] (monotonic or lockstep cycle count x period)
   double dt = 4e-4;    ///< time since the previous cycle [s]
-  bool have_sensor = false;
+  bool have_sensor = false;  ///< a fresh Sensor (the answer to the last command) arrived
   skater_can::SensorFrame sensor;
-  bool sequence_ok = true;  ///< the sensor frame answers the last command sent
+  bool stale_sensor = false; ///< only an answer to an earlier command arrived (not used)
+  int64_t encoder_count = 0; ///< the link's continuous (re-homed) encoder count of `sensor`
   bool bus_off = false;
-  bool box_fault = false;   ///< heartbeat/emergency reported a latched fault
+  bool box_fault = false;   ///< the fresh Sensor reports a latched fault or an e-stop
+  /// fault:: bits the link holds against the box this cycle (heartbeat, version, box reset,
+  /// foreign Command, encoder jump); RtLoop maps them from skater_can::link_fault.
+  uint32_t link_faults = 0;
 };
 
 /// One cycle's full record (for topics, the data log, the save-data service).
@@ -235,7 +242,6 @@ private:
   std::array<VelocityEstimator, 2> vel_slow_;  ///< quiet hold
   VelocityEstimator vel_free_;
   Mode mode_ = Mode::kIdle;
-  uint8_t seq_ = 0;
   uint64_t cycle_ = 0;
   bool estop_request_ = false;
   int clear_fault_left_ = 0;
@@ -251,8 +257,11 @@ private:
   std::array<bool, 2> quiet_{ { false, false } };
   std::array<int, 2> quiet_count_{ { 0, 0 } };
   double psi3_ = 0.0, psi3_dot_ = 0.0;
-  skater_can::EncoderUnwrapper encoder_;
   int64_t enc_count_ = 0;
+  SensorChecks checks_;
+  std::array<double, 2> applied_tau_{ { 0, 0 } };  ///< torque sent last cycle (0 when disabled)
+  std::array<double, 2> still_tau_{ { 0, 0 } };    ///< torque that would have kept arm j still
+  uint32_t sensor_causes_ = 0;                     ///< this cycle's sensor-check fault bits
   double sensor_dt_ = 0.0;
   bool startup_ = true;
   std::array<uint16_t, 2> pot_{ { 0, 0 } };

@@ -21,7 +21,13 @@ constexpr uint32_t kMeasuredLimit = 1U << 5;  ///< measured angle beyond limits 
 constexpr uint32_t kBoxFault = 1U << 6;       ///< the box reports a latched fault / emergency
 constexpr uint32_t kBusOff = 1U << 7;         ///< CAN bus-off / transport failure
 constexpr uint32_t kEstop = 1U << 8;          ///< software emergency stop
-constexpr uint32_t kCount = 9;
+constexpr uint32_t kHeartbeatLost = 1U << 9;  ///< no valid box heartbeat for the link's heartbeat_timeout
+constexpr uint32_t kVersion = 1U << 10;       ///< the box speaks another ProtocolVersion
+constexpr uint32_t kBoxReset = 1U << 11;      ///< the box power-cycled (Sensor.PowerUp after our acknowledgement)
+constexpr uint32_t kForeignCommander = 1U << 12;  ///< a Command on the bus that this driver did not send
+constexpr uint32_t kSensorJump = 1U << 13;    ///< encoder or pot step beyond what the rig can do in one sample
+constexpr uint32_t kSensorStuck = 1U << 14;   ///< a pot that does not move while its motor's torque would move it
+constexpr uint32_t kCount = 15;
 }  // namespace fault
 
 /// Name of one fault bit ("missing_frames", ...); "" for an unknown bit.
@@ -60,6 +66,8 @@ struct SafetyInput
   bool box_fault = false;
   bool bus_off = false;
   bool estop_request = false;    ///< a software e-stop was requested (consumed by the detector)
+  /// Causes found elsewhere this cycle (the link's and the sensor checks' fault:: bits).
+  uint32_t other_causes = 0;
 };
 
 /// The detectors with their latch. RT-safe: no allocation.

@@ -10,6 +10,7 @@
 #include "skater_driver/spsc_queue.h"
 #include "skater_driver/timing_stats.h"
 
+#include <skater_can/box_protocol.h>
 #include <skater_can/bus.h>
 #include <skater_can/frame.h>
 
@@ -32,7 +33,13 @@ struct LoopConfig
   double lockstep_timeout = 0.5;   ///< [s] wait for the box's answer in lockstep mode (virtual time: a wall-clock stall of the machine is not a lost frame)
   double spin_us = 0.0;            ///< sleep to deadline - spin_us, then busy-wait (0 = off)
   std::size_t record_queue = 16384;  ///< cycles buffered toward the ROS side
+  /// The driver side of doc/protocol.md (heartbeat timeout, encoder plausibility, ...).
+  skater_can::DriverLinkConfig link;
 };
+
+/// The driver's fault:: bits for skater_can::link_fault bits (the missed-sensor rule is the
+/// SafetyMonitor's own, counted per cycle; the box's latched fault is fault::kBoxFault).
+uint32_t linkFaultsToDriver(uint16_t link_faults);
 
 /// A raw frame as seen by the loop (for the candump log).
 struct RawFrame
@@ -56,6 +63,12 @@ struct LoopCounters
   std::atomic<uint16_t> box_fault_flags{ 0 };
   std::atomic<uint8_t> box_state{ 0 };
   std::atomic<bool> bus_off{ false };
+  std::atomic<uint64_t> foreign_commands{ 0 };  ///< Commands on the bus from another sender
+  std::atomic<uint64_t> box_resets{ 0 };        ///< box power cycles seen
+  std::atomic<uint64_t> encoder_jumps{ 0 };     ///< implausible encoder steps (re-homed)
+  std::atomic<uint64_t> emergencies{ 0 };
+  std::atomic<uint8_t> box_version{ skater_can::kProtocolVersion };  ///< from the last heartbeat
+  std::atomic<int64_t> encoder_rehomed{ 0 };    ///< counts removed by re-homing
 };
 
 class RtLoop
@@ -100,7 +113,7 @@ public:
 private:
   void run();
   void setupThread();
-  void processFrame(const skater_can::Frame& f, CycleInput& in, uint8_t expect_seq);
+  void processFrame(const skater_can::Frame& f, CycleInput& in);
   /// Counts a bus event and tracks bus-off; false when receiving should stop this cycle.
   bool noteBusEvent(const skater_can::ReceiveResult& rr, bool& bus_off);
   void pushFrame(const skater_can::Frame& f, bool tx);
@@ -125,7 +138,8 @@ private:
   mutable std::mutex warn_mutex_;
   std::string warnings_;
   std::thread thread_;
-  bool box_fault_ = false;
+  skater_can::DriverLink link_;
+  double now_s_ = 0.0;  // loop time of the current cycle [s] (RT thread only)
   double cpu_seconds_at_stop_ = 0.0;
 };
 

@@ -172,8 +172,8 @@ private:
   skater_can::BoxConfig proto_cfg_;
   skater_can::BoxProtocol proto_;
   uint16_t hw_pulse_ = 0;  // one-shot hardware faults (button press, encoder glitch)
-  bool have_last_seq_ = false;
-  uint8_t last_seq_ = 0;
+  bool have_clock_seq_ = false;  // lockstep: the last Command Seq accounted as box time
+  uint8_t clock_seq_ = 0;
   Outbox pending_;  // frames produced outside handleFrame/cycle (button press)
   uint64_t cycles_ = 0;
   uint64_t commands_ = 0;
