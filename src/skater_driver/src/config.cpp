@@ -3,6 +3,8 @@
 
 #include <skater_can/protocol.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -154,6 +156,17 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
     s.upper[j] = model.limits[j].upper;
   }
   p.pot_range_slack = r.real("safety/pot_range_slack", 0.15, 0.0, 1.0, "rad");
+  // trusting the box (doc/driver.md): the link's heartbeat and encoder rules, the pot checks
+  l.link.max_missed = std::max(1, s.max_missed_frames);
+  l.link.heartbeat_timeout = std::chrono::nanoseconds(
+      static_cast<int64_t>(r.real("safety/heartbeat_timeout", 0.3, 0.15, 10.0, "s") * 1e9));
+  const double free_speed = r.real("safety/max_free_speed", 30.0, 0.1, 1000.0, "rad/s");
+  l.link.encoder_max_rate = free_speed * p.encoder_counts_per_rev / (2.0 * M_PI);
+  SensorCheckParams& sc = p.sensor_checks;
+  sc.jump_slack_counts = r.real("safety/pot_jump_counts", 8.0, 1.0, 4095.0, "counts");
+  sc.stuck_counts = r.real("safety/stuck_counts", 16.0, 3.0, 4095.0, "counts");
+  sc.stuck_torque_floor = r.real("safety/stuck_torque_floor", 0.0, 0.0, 10.0, "N m");
+  sc.rest_velocity = r.real("safety/rest_velocity", 0.05, 1e-4, 10.0, "rad/s");
 
   ScriptLimits& sl = c.script;
   sl.joint = model.limits;

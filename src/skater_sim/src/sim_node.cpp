@@ -241,8 +241,17 @@ int main(int argc, char** argv)
   spinner.start();
   ros::WallRate poll(200.0);
   skater_sim::GroundTruth g;
+  uint64_t strangers_reported = 0;
   while (ros::ok())
   {
+    const skater_can::BusStats bs = bus->stats();
+    if (bs.rx_foreign != strangers_reported)
+    {  // only the driver commands the box: anybody else's datagrams are dropped unread
+      ROS_WARN("sim: ignored %llu datagram(s) from %s (not the driver's address and port; %llu so far)",
+               (unsigned long long)(bs.rx_foreign - strangers_reported), skater_can::foreignPeerName(bs).c_str(),
+               (unsigned long long)bs.rx_foreign);
+      strangers_reported = bs.rx_foreign;
+    }
     if (runner.takeGroundTruth(g))
     {
       skater_msgs::SimGroundTruth m;

@@ -166,6 +166,7 @@ const char* codeText(Event::Code c)
     case Event::kBadTarget: return "target outside the joint limits minus safety/limit_margin, or bad duration";
     case Event::kNotCalibrated: return "no sensor data yet";
     case Event::kCalibrationFailed: return "a hard stop was not found within calibration/timeout";
+    case Event::kScriptRunning: return "a script is running: abort (or disable) it first";
   }
   return "?";
 }
@@ -904,6 +905,13 @@ private:
     s.add("heartbeats", c.heartbeats.load());
     s.add("box state", int(c.box_state.load()));
     s.add("box fault flags", int(c.box_fault_flags.load()));
+    s.add("box protocol version", int(c.box_version.load()));
+    s.add("box resets seen", c.box_resets.load());
+    s.add("foreign Commands on the bus", c.foreign_commands.load());
+    s.add("encoder jumps (re-homed)", c.encoder_jumps.load());
+    s.add("encoder counts re-homed", c.encoder_rehomed.load());
+    s.add("datagrams from strangers (dropped)", b.rx_foreign);
+    if (b.rx_foreign) s.add("last stranger", skater_can::foreignPeerName(b));
   }
   void diagSafety(diagnostic_updater::DiagnosticStatusWrapper& s)
   {
