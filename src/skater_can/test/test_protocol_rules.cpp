@@ -444,3 +444,153 @@ int main(int argc, char** argv)
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+namespace
+{
+/// One lockstep-style cycle of a DriverLink against a BoxProtocol (both directions in order):
+/// returns the link's fault bits after the cycle. `tamper` may rewrite the box's frames.
+struct Pair
+{
+  BoxProtocol box;
+  DriverLink link;
+  BoxSample sample;
+  nanoseconds t{ 0 };
+  bool drop_heartbeats = false;
+  uint8_t heartbeat_version = kProtocolVersion;
+  explicit Pair(DriverLinkConfig c = DriverLinkConfig()) : link(c) { sample.pot = { { 2000, 2000 } }; }
+  uint16_t cycle(bool enable, bool clear = false)
+  {
+    Frame cmd, ans;
+    EXPECT_TRUE(link.makeCommand({ { 100, 100 } }, enable, false, clear, t, cmd).ok());
+    if (box.onFrame(cmd, t, sample, ans))
+      link.onFrame(ans, t);
+    std::array<Frame, 2> out;
+    const size_t n = box.poll(t, 0, out);
+    for (size_t i = 0; i < n; ++i)
+    {
+      Frame f = out[i];
+      if (kindOf(f) == MessageKind::kHeartbeat)
+      {
+        if (drop_heartbeats)
+          continue;
+        f.data[0] = heartbeat_version;  // a man in the middle rewriting the version
+      }
+      link.onFrame(f, t);
+    }
+    link.endCycle(t);
+    t += 400us;
+    return link.faults();
+  }
+  /// Start-up: acknowledge the power-up, then run enabled until the link is up.
+  void start()
+  {
+    for (int k = 0; k < 5; ++k)
+      cycle(false, true);
+    for (int k = 0; k < 5; ++k)
+      ASSERT_EQ(cycle(true), 0) << k;
+    ASSERT_TRUE(box.amplifiersOn());
+  }
+};
+}  // namespace
+
+TEST(DriverLinkTrust, BoxResetIsSeenInTheCycleItHappensAndEnableIsWithheld)
+{
+  Pair p;
+  p.start();
+  p.sample.encoder = 1050;
+  p.cycle(true);
+  const int64_t before = p.link.encoderCount();
+  p.box = BoxProtocol();  // power cycle: counters and encoder restart
+  p.sample.encoder = 3;
+  EXPECT_TRUE(p.cycle(true) & link_fault::kBoxReset) << "in the first cycle after the reset";
+  EXPECT_EQ(p.link.counters().box_resets, 1U);
+  EXPECT_EQ(p.link.encoderCount(), before) << "re-homed: the counter's restart is not motion";
+  // the link withholds Enable until the driver acknowledges the new power-up
+  Frame cmd;
+  ASSERT_TRUE(p.link.makeCommand({ { 100, 100 } }, true, false, false, p.t, cmd).ok());
+  CommandFrame c;
+  ASSERT_TRUE(decode(cmd, c).ok());
+  EXPECT_FALSE(c.enable);
+  EXPECT_EQ(c.setpoint[0], 0);
+  // acknowledging (ClearFault, Enable = 0) ends it: the answer to that command says so
+  EXPECT_FALSE(p.cycle(false, true) & link_fault::kBoxReset);
+  p.sample.encoder = 5;
+  EXPECT_EQ(p.cycle(true), 0);
+  EXPECT_EQ(p.link.encoderCount(), before + 2) << "continues from the last count before the reset";
+}
+
+TEST(DriverLinkTrust, HeartbeatLossAfterTheTimeoutAndVersionMismatchAtOnce)
+{
+  Pair p;
+  p.start();
+  p.drop_heartbeats = true;
+  int cycles = 0;
+  while (!(p.cycle(true) & link_fault::kHeartbeatLost) && cycles < 2000)
+    ++cycles;
+  // the last heartbeat came at a multiple of 100 ms; lost once 300 ms have passed since it
+  EXPECT_GE(cycles, 500) << "not before 2 periods";
+  EXPECT_LE(cycles, 1000) << "300 ms after the last heartbeat = within 3 periods of the drop";
+  EXPECT_FALSE(p.link.commOk());
+  p.drop_heartbeats = false;
+  for (int k = 0; k < 300; ++k)
+    p.cycle(true);
+  EXPECT_FALSE(p.link.faults() & link_fault::kHeartbeatLost);
+  p.heartbeat_version = 1;
+  cycles = 0;
+  while (!(p.cycle(true) & link_fault::kVersion) && cycles < 300)
+    ++cycles;
+  EXPECT_LE(cycles, 250) << "at the next heartbeat";
+  EXPECT_EQ(p.link.boxVersion(), 1);
+  Frame cmd;
+  ASSERT_TRUE(p.link.makeCommand({ { 100, 100 } }, true, false, false, p.t, cmd).ok());
+  CommandFrame c;
+  ASSERT_TRUE(decode(cmd, c).ok());
+  EXPECT_FALSE(c.enable) << "never enable against another protocol version";
+}
+
+TEST(DriverLinkTrust, ForeignCommandsAndEncoderJumpsAreEventsOfTheirCycle)
+{
+  DriverLinkConfig cfg;
+  cfg.encoder_max_rate = 2500.0 * 4;  // 4 counts per 400 us cycle
+  Pair p(cfg);
+  p.start();
+  CommandFrame stranger;
+  stranger.seq = 77;
+  stranger.enable = true;
+  EXPECT_EQ(p.link.onFrame(encode(stranger), p.t), LinkEvent::kForeignCommand);
+  EXPECT_TRUE(p.cycle(true) & link_fault::kForeignCommand);
+  EXPECT_FALSE(p.cycle(true) & link_fault::kForeignCommand) << "an event: gone the next cycle";
+  EXPECT_EQ(p.link.counters().foreign_commands, 1U);
+  const int64_t c0 = p.link.encoderCount();
+  p.sample.encoder = static_cast<uint16_t>(p.sample.encoder + 6);  // 4 + slack 2: plausible
+  EXPECT_FALSE(p.cycle(true) & link_fault::kEncoderJump);
+  EXPECT_EQ(p.link.encoderCount(), c0 + 6);
+  p.sample.encoder = static_cast<uint16_t>(p.sample.encoder + 500);  // a glitch
+  EXPECT_TRUE(p.cycle(true) & link_fault::kEncoderJump);
+  EXPECT_EQ(p.link.encoderCount(), c0 + 6) << "the glitch is not motion: re-homed";
+  EXPECT_EQ(p.link.encoderRehomed(), 500);
+  p.sample.encoder = static_cast<uint16_t>(p.sample.encoder + 1);
+  EXPECT_FALSE(p.cycle(true) & link_fault::kEncoderJump);
+  EXPECT_EQ(p.link.encoderCount(), c0 + 7);
+}
+
+TEST(DriverLinkTrust, AForgedEmergencyIsReportedNotBelieved)
+{
+  Pair p;
+  p.start();
+  Emergency e;
+  e.code = FaultCode::kWatchdog;
+  e.fault_flags = fault::kWatchdog;
+  EXPECT_EQ(p.link.onFrame(encode(e), p.t), LinkEvent::kEmergency);
+  EXPECT_FALSE(p.cycle(true) & link_fault::kBoxFault) << "the box's own Sensor says nothing is latched";
+  p.box = BoxProtocol();
+  // a real latched fault (an e-stop) is the Sensor's word
+  Pair q;
+  q.start();
+  Frame cmd, ans;
+  ASSERT_TRUE(q.link.makeCommand({ { 0, 0 } }, false, true, false, q.t, cmd).ok());
+  ASSERT_TRUE(q.box.onFrame(cmd, q.t, q.sample, ans));
+  q.link.onFrame(ans, q.t);
+  q.link.endCycle(q.t);
+  EXPECT_TRUE(q.link.faults() & link_fault::kBoxFault);
+}
