@@ -80,6 +80,14 @@ if(CATKIN_ENABLE_TESTING)
       target_compile_definitions(test_${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
     endif()
   endforeach()
+  # the fault campaign: the core against the simulator's box (loopback bus and UDP), one fault each
+  find_package(skater_sim REQUIRED)
+  catkin_add_gtest(test_fault_campaign test/test_fault_campaign.cpp test/test_main.cpp TIMEOUT 600)
+  if(TARGET test_fault_campaign)
+    target_include_directories(test_fault_campaign SYSTEM PRIVATE ${skater_sim_INCLUDE_DIRS})
+    target_link_libraries(test_fault_campaign ${PROJECT_NAME}_core ${skater_sim_LIBRARIES})
+    target_compile_definitions(test_fault_campaign PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
+  endif()
   # against the simulator in lockstep over the fallback (UDP) transport
   add_rostest(test/driver_sim_udp.test DEPENDENCIES driver)
   # against the simulator's box over SocketCAN vcan0: run by scripts/test.d/driver_vcan.sh

@@ -33,7 +33,8 @@ const char* toString(BusEvent event)
   return "invalid event";
 }
 
-std::vector<uint32_t> driverRxIds() { return { kEmergencyId, kSensorId, kHeartbeatId }; }
+// the driver also listens for Commands: none of them is its own (doc/protocol.md "Threat model")
+std::vector<uint32_t> driverRxIds() { return { kEmergencyId, kCommandId, kSensorId, kHeartbeatId }; }
 std::vector<uint32_t> boxRxIds() { return { kCommandId }; }
 
 bool passesFilter(const std::vector<uint32_t>& rx_ids, uint32_t id)
