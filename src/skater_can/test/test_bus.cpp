@@ -2,6 +2,11 @@
 // transport over 127.0.0.1, the transport factory, and the candump log writer/reader.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -452,6 +457,70 @@ TEST(Candump, WriterAndReaderRoundTrip)
   EXPECT_EQ(entries[1].frame, b);
   EXPECT_EQ(entries[2].frame, c);
   EXPECT_EQ(entries[2].iface, "vcan0");
+}
+
+TEST(Candump, ReadsEveryVariantCandumpWritesAndWritesTheDirection)
+{
+  // candump.c: "(%010llu.%06llu) " (or %09llu with -N), the device "%*s " right-aligned to the
+  // longest name of the log, the frame, and with -x " T" (sent by this host) or " R"
+  std::istringstream in("(1700000000.123456)  vcan0 100#0000000000 T\n"
+                        "(1700000000.123856) vcan10 180#01FF0F00020300 R\n"
+                        "(1700000000.124256)  vcan0 100#0100000000\n"
+                        "(1700000001.123456789)   can0 700#0201000014010000\n");
+  const auto e = readCandumpLog(in);
+  ASSERT_EQ(e.size(), 4U);
+  EXPECT_EQ(e[0].iface, "vcan0");
+  EXPECT_EQ(e[0].direction, 'T');
+  EXPECT_EQ(e[1].iface, "vcan10");
+  EXPECT_EQ(e[1].direction, 'R');
+  EXPECT_EQ(e[1].frame.id, kSensorId);
+  EXPECT_EQ(e[2].direction, 0);
+  EXPECT_EQ(e[3].iface, "can0");
+  EXPECT_EQ(e[3].frame.timestamp, std::chrono::seconds(1700000001) + std::chrono::nanoseconds(123456789));
+  LogEntry x;
+  for (const char* bad : { "(1700000000.123456) vcan0 100#00 X", "(1700000000.123456) vcan0 100#00 T R",
+                           "(1700000000.1234567) vcan0 100#00" })
+    EXPECT_FALSE(parseCandumpLine(bad, x)) << bad;
+  // the writer marks the direction as candump -x does, and reads back
+  std::ostringstream out;
+  CandumpWriter w(out, "vcan0");
+  Frame a = encode(CommandFrame());
+  a.timestamp = std::chrono::seconds(1700000000);
+  w.write(a, 'T');
+  w.write(a, 'R');
+  EXPECT_EQ(out.str(), "(1700000000.000000) vcan0 100#0000000000 T\n(1700000000.000000) vcan0 100#0000000000 R\n");
+}
+
+TEST(Candump, Log2ascFromCanUtilsReadsOurLogWithDirectionsAndTimes)
+{
+  // can-utils' own converter (scripts/deps.sh installs can-utils) on a log CandumpWriter wrote
+  if (std::system("command -v log2asc > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "log2asc (can-utils) not installed: scripts/deps.sh installs it";
+  char dir[] = "/tmp/skater_candump_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string log = std::string(dir) + "/t.log", asc = std::string(dir) + "/t.asc";
+  {
+    std::ofstream out(log);
+    CandumpWriter w(out, "vcan0");
+    CommandFrame c;
+    c.seq = 7;
+    Frame f = encode(c);
+    f.timestamp = std::chrono::seconds(1700000000) + std::chrono::microseconds(100);
+    w.write(f, 'T');
+    SensorFrame s;
+    s.seq_echo = 7;
+    Frame g = encode(s);
+    g.timestamp = std::chrono::seconds(1700000000) + std::chrono::microseconds(350);
+    w.write(g, 'R');
+  }
+  ASSERT_EQ(std::system(("log2asc -I " + log + " -O " + asc + " vcan0").c_str()), 0);
+  std::ifstream in(asc);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("0.000000 1  100             Tx   d 5 07 00 00 00 00"), std::string::npos) << text;
+  EXPECT_NE(text.find("0.000250 1  180             Rx   d 7 07"), std::string::npos) << text;
+  std::remove(log.c_str());
+  std::remove(asc.c_str());
+  rmdir(dir);
 }
 
 TEST(Candump, ReadsCanUtilsLinesAndRejectsMalformedOnes)

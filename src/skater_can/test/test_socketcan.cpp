@@ -245,7 +245,8 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
   // candump -L: log format lines on stdout; -n 9: exit after nine frames. candump may take a
   // while to bind in the slow VM, so the trio is re-sent until nine frames are logged, and the
   // check looks for one complete Command, Heartbeat, Emergency run in the log.
-  ASSERT_EQ(sh("(timeout 30 candump -L -n 9 " + iface() + " > " + log + " 2>&1 &)"), 0);
+  // -x: each line ends in its direction, " T" for frames this host sent (all of ours)
+  ASSERT_EQ(sh("(timeout 30 candump -L -x -n 9 " + iface() + " > " + log + " 2>&1 &)"), 0);
   SocketCanBus bus(iface());
   CommandFrame c;
   c.seq = 42;
@@ -283,6 +284,7 @@ TEST(SocketCan, CandumpSeesOurFramesAndCansendReachesUs)
     ++k;
   ASSERT_LE(k + 3, entries.size()) << "no complete Command/Heartbeat/Emergency run in the candump log";
   EXPECT_EQ(entries[k].iface, iface());
+  EXPECT_EQ(entries[k].direction, 'T') << "candump -x marks frames sent by this host";
   CommandFrame cd;
   ASSERT_TRUE(decode(entries[k].frame, cd).ok());
   EXPECT_EQ(cd.seq, 42);
@@ -330,14 +332,15 @@ TEST(SocketCan, CanplayerReplaysOurCandumpLog)
       s.pot = { static_cast<uint16_t>(100 * i), 4095 };
       Frame f = encode(s);
       f.timestamp = std::chrono::seconds(1700000000) + std::chrono::milliseconds(i);
-      w.write(f);
+      w.write(f, i % 2 ? 'R' : 'T');  // the direction column canplayer must skip
       frames.push_back(f);
     }
   }
   BusOptions o;
   o.rx_ids = driverRxIds();
   SocketCanBus bus(iface(), o);
-  ASSERT_EQ(sh("canplayer -I " + log + " " + iface() + "=" + iface()), 0);
+  // -t: ignore the (2023) timestamps, replay at once
+  ASSERT_EQ(sh("canplayer -t -I " + log + " " + iface() + "=" + iface()), 0);
   SequenceTracker seq;
   EncoderUnwrapper enc;
   for (size_t i = 0; i < frames.size(); ++i)

@@ -835,9 +835,11 @@ private:
       skater_can::CandumpWriter wr(log, iface_name_);
       for (const RawFrame& f : w.frames)
       {
+        // transmitted frames carry their send time (CLOCK_REALTIME, RtLoop), received ones the
+        // kernel's receive time: one clock, the wall clock (the bag's is the ROS clock)
         skater_can::Frame fr = f.frame;
-        if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);  // keep the order; tx frames carry no stamp
-        wr.write(fr);
+        if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
+        wr.write(fr, f.tx ? 'T' : 'R');
       }
       if (!log) throw std::runtime_error("error writing " + res.candump_file);
     }
