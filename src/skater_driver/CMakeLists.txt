@@ -92,7 +92,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/driver_sim_udp.test DEPENDENCIES driver)
   # against the simulator's box over SocketCAN vcan0: run by scripts/test.d/driver_vcan.sh
   # (directly where the kernel has vcan, else inside ../shared/tools/in-vcan-vm)
-  find_package(skater_sim REQUIRED)
   catkin_add_executable_with_gtest(${PROJECT_NAME}_test_vcan_sim test/test_vcan_sim.cpp test/test_main.cpp)
   if(TARGET ${PROJECT_NAME}_test_vcan_sim)
     target_include_directories(${PROJECT_NAME}_test_vcan_sim SYSTEM PRIVATE ${skater_sim_INCLUDE_DIRS})
