@@ -3,25 +3,26 @@
        robot_state_publisher and the view helpers; rviz optional. Bring the interface up first
        (README "Real hardware"):  sudo ip link set can0 type can bitrate 1000000 restart-ms 100
                                   sudo ip link set can0 up txqueuelen 1000
-       The box speaks skater_can's protocol (src/skater_can/doc/protocol.md) at 1 Mbit/s. -->
-  <arg name="bus" default="can0"/>
-  <arg name="rviz" default="false"/>
-  <arg name="method" default="sinusoid"/>
-  <!-- planner speed limits (rad/s, rad/s^2; the driver accepts scripts up to 6 rad/s, 100 rad/s^2) -->
-  <arg name="max_velocity" default="2.0"/>
-  <arg name="max_acceleration" default="8.0"/>
-  <arg name="calibration_file" default="$(env HOME)/.ros/skater_calibration.yaml"/>
-  <!-- friction-aware planning: a free-joint model in skater_sim's key names, e.g. the file that
-       skater_bringup's identify_friction wrote from an earlier run (README "Real hardware");
-       "" = the frictionless geometric planner -->
-  <arg name="friction_file" default=""/>
+       The box speaks skater_can's protocol (src/skater_can/doc/protocol.md) at 1 Mbit/s.
+       Arguments: roslaunch -\-ros-args skater_bringup real_rig.launch -->
+  <arg name="bus" default="can0" doc="CAN interface of the interface box (SocketCAN name, e.g. can0)"/>
+  <arg name="rviz" default="false" doc="true: open rviz with skater_bringup's config (needs a display)"/>
+  <arg name="method" default="sinusoid" doc="planner method: sinusoid | max_phase | min_effort"/>
+  <arg name="max_velocity" default="2.0"
+       doc="planner speed limit [rad/s] (the driver accepts scripts up to 6 rad/s)"/>
+  <arg name="max_acceleration" default="8.0"
+       doc="planner acceleration limit [rad/s^2] (the driver accepts scripts up to 100 rad/s^2)"/>
+  <arg name="calibration_file" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/skater_calibration.yaml')"
+       doc="potentiometer calibration: loaded at start if it exists, written by the calibrate service (default under ROS_HOME, else ~/.ros); none = nominal pot map, calibrate does not save"/>
+  <arg name="friction_file" default="none"
+       doc="friction-aware planning: a free-joint model YAML in skater_sim's key names (e.g. what identify_friction wrote from an earlier run, README 'Real hardware'); none = the frictionless geometric planner"/>
   <param name="use_sim_time" value="false"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
   <node pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true">
     <rosparam command="load" file="$(find skater_driver)/config/driver.yaml"/>
     <param name="bus" value="$(arg bus)"/>
     <param name="clock" value="realtime"/>
-    <param name="calibration_file" value="$(arg calibration_file)"/>
+    <param name="calibration_file" value="$(eval '' if calibration_file in ('', 'none') else calibration_file)"/>
     <param name="script_topic" value="/planner/script"/>
     <param name="run_on_receive" value="true"/>
   </node>
@@ -31,7 +32,7 @@
   <param name="planner/method" value="$(arg method)"/>
   <param name="planner/max_velocity" value="$(arg max_velocity)"/>
   <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
-  <group if="$(eval friction_file != '')">
+  <group if="$(eval friction_file not in ('', 'none'))">
     <rosparam command="load" file="$(arg friction_file)" ns="planner/friction"/>
     <param name="planner/friction_source" value="~friction"/>
   </group>

@@ -6,29 +6,32 @@
        publishes that simulated time on /clock and the whole graph runs on use_sim_time, so an
        experiment runs as fast as the machine allows and is recorded in simulated time.
        clock:=realtime: everything on the wall clock (watch it live in rviz).
-       The UDP ports are arguments so several rigs can run on one machine. -->
-  <arg name="mode" default="rig"/>            <!-- rig | memo-ideal (skater_sim doc/sim.md) -->
-  <arg name="clock" default="lockstep"/>      <!-- lockstep | realtime -->
-  <arg name="seed" default="1"/>
-  <arg name="sim_port" default="20110"/>
-  <arg name="driver_port" default="20111"/>
-  <arg name="rviz" default="false"/>
-  <arg name="method" default="sinusoid"/>     <!-- planner method: sinusoid | max_phase | min_effort -->
-  <!-- planner speed limits (rad/s, rad/s^2; the driver accepts scripts up to 6 rad/s, 100 rad/s^2).
-       Rig physics: faster than the planner's defaults (2, 8): the free joint's Coulomb friction is a
+       The UDP ports are arguments so several rigs can run on one machine.
+       Arguments: roslaunch -\-ros-args skater_bringup sim_rig.launch -->
+  <arg name="mode" default="rig" doc="simulated physics: rig (friction, stiction, tether; the real rig's) | memo-ideal (the memo's frictionless model), skater_sim doc/sim.md"/>
+  <arg name="clock" default="lockstep"
+       doc="lockstep: one 400 us box cycle per command frame, simulated time on /clock, as fast as the machine allows | realtime: the wall clock"/>
+  <arg name="seed" default="1" doc="random seed of the simulator (skater_sim doc/sim.md)"/>
+  <arg name="sim_port" default="20110" doc="UDP port of the simulator's end of the CAN link (change both ports to run several rigs)"/>
+  <arg name="driver_port" default="20111" doc="UDP port of the driver's end of the CAN link"/>
+  <arg name="rviz" default="false" doc="true: open rviz with skater_bringup's config (needs a display)"/>
+  <arg name="method" default="sinusoid" doc="planner method: sinusoid | max_phase | min_effort"/>
+  <!-- Rig physics: faster than the planner's defaults (2, 8): the free joint's Coulomb friction is a
        fixed torque, the arms' reaction torques grow with the acceleration, so fast loops come
        closer to the frictionless prediction (README, "Accuracy"). Memo-ideal: the defaults (slower
        scripts are tracked more closely). -->
-  <arg name="max_velocity" default="$(eval 5.0 if mode == 'rig' else 2.0)"/>
-  <arg name="max_acceleration" default="$(eval 60.0 if mode == 'rig' else 8.0)"/>
-  <!-- friction-aware planning (skater_planner.friction): the planner solves each script against
-       the simulator's own free-joint model (friction, stiction, damping, tether, tilt), which the
-       sim node publishes under /sim/effective_physics; off: the frictionless geometric planner -->
-  <arg name="friction_aware" default="$(eval mode == 'rig')"/>
-  <arg name="calibration_file" default=""/>   <!-- "" = nominal pot map until the calibrate service runs -->
+  <arg name="max_velocity" default="$(eval 5.0 if mode == 'rig' else 2.0)"
+       doc="planner speed limit [rad/s] (driver accepts up to 6); default 5 with mode rig, 2 with memo-ideal"/>
+  <arg name="max_acceleration" default="$(eval 60.0 if mode == 'rig' else 8.0)"
+       doc="planner acceleration limit [rad/s^2] (driver accepts up to 100); default 60 with mode rig, 8 with memo-ideal"/>
+  <arg name="friction_aware" default="$(eval mode == 'rig')"
+       doc="true: the planner solves each script against the simulator's free-joint model (/sim/effective_physics); false: the frictionless geometric planner; default true with mode rig"/>
+  <arg name="calibration_file" default="none"
+       doc="potentiometer calibration file, loaded at start if it exists and written by the calibrate service; none = nominal pot map until calibrate runs, not saved"/>
   <!-- lockstep runs several times faster than real time: 100 Hz of simulated time keeps every
        subscriber (rosbag, robot_state_publisher) up; the 2500 Hz data is in the saved samples -->
-  <arg name="joint_states_rate" default="$(eval 100.0 if clock == 'lockstep' else 250.0)"/>
+  <arg name="joint_states_rate" default="$(eval 100.0 if clock == 'lockstep' else 250.0)"
+       doc="driver's /joint_states rate [Hz of loop time]; default 100 in lockstep, 250 in realtime (all 2500 Hz samples are in save_data's bag)"/>
   <arg name="lockstep" value="$(eval clock == 'lockstep')"/>
 
   <param name="use_sim_time" value="$(arg lockstep)"/>
@@ -48,7 +51,7 @@
     <param name="publish_clock" value="$(arg lockstep)"/>
     <!-- a box answer may come late on a loaded machine: wait up to 2 s (wall) before a miss -->
     <param name="lockstep_timeout" value="2.0"/>
-    <param name="calibration_file" value="$(arg calibration_file)"/>
+    <param name="calibration_file" value="$(eval '' if calibration_file in ('', 'none') else calibration_file)"/>
     <param name="joint_states_rate" value="$(arg joint_states_rate)"/>
     <param name="script_topic" value="/planner/script"/>
     <param name="run_on_receive" value="true"/>

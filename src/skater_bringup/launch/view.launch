@@ -5,9 +5,9 @@
        by view_helpers from the controller's desired angles and the planner's predicted psi3),
        the heading trail marker (view_helpers also puts world -> desired/world on /tf_static:
        Debian's tf2_ros has no static_transform_publisher binary), and rviz with this package's config when rviz:=true. -->
-  <arg name="rviz" default="false"/>
-  <arg name="rviz_config" default="$(find skater_bringup)/rviz/skater_bringup.rviz"/>
-  <arg name="script_topic" default="/planner/script"/>
+  <arg name="rviz" default="false" doc="true: open rviz with rviz_config (needs a display)"/>
+  <arg name="rviz_config" default="$(find skater_bringup)/rviz/skater_bringup.rviz" doc="rviz config file"/>
+  <arg name="script_topic" default="/planner/script" doc="skater_msgs/JointScript topic view_helpers draws the ghost and predicted heading from"/>
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
     <!-- rsp drops joint states arriving faster than this; /joint_states comes at 250 Hz -->
     <param name="publish_frequency" value="1000.0"/>

@@ -1,8 +1,8 @@
 <launch>
   <!-- The simulated rig (skater_sim) and the driver on the fallback UDP transport. -->
-  <arg name="clock" default="realtime"/>
-  <arg name="mode" default="rig"/>
-  <arg name="seed" default="1"/>
+  <arg name="clock" default="realtime" doc="realtime | lockstep (one box cycle per command frame)"/>
+  <arg name="mode" default="rig" doc="simulated physics: rig | memo-ideal (skater_sim doc/sim.md)"/>
+  <arg name="seed" default="1" doc="random seed of the simulator"/>
   <include file="$(find skater_sim)/launch/sim.launch">
     <arg name="clock" value="$(arg clock)"/>
     <arg name="mode" value="$(arg mode)"/>

@@ -4,11 +4,11 @@
        robot_state_publisher does the rest. No driver, no simulator.
        trajectory:=FILE plays `scripter3d general -\-out FILE`; empty plans a random one (seed).
        rviz:=false runs headless (used by the rostest). -->
-  <arg name="trajectory" default=""/>
-  <arg name="seed" default="1"/>
-  <arg name="speedup" default="10.0"/>
-  <arg name="rviz" default="true"/>
-  <arg name="rviz_config" default="$(find skater_planner)/rviz/spatial_satellite.rviz"/>
+  <arg name="trajectory" default="random" doc="trajectory file written by scripter3d general (out option); random = plan a random manoeuvre from seed"/>
+  <arg name="seed" default="1" doc="random seed of the planned manoeuvre when trajectory is random"/>
+  <arg name="speedup" default="10.0" doc="playback speed factor"/>
+  <arg name="rviz" default="true" doc="false: headless (used by the rostest)"/>
+  <arg name="rviz_config" default="$(find skater_planner)/rviz/spatial_satellite.rviz" doc="rviz config file"/>
 
   <param name="robot_description" textfile="$(find skater_planner)/urdf/spatial_example_satellite_1.urdf"/>
 
@@ -17,7 +17,7 @@
   </node>
 
   <node name="spatial_playback" pkg="skater_planner" type="spatial_playback" output="screen">
-    <param name="trajectory" value="$(arg trajectory)"/>
+    <param name="trajectory" value="$(eval '' if trajectory in ('', 'random') else trajectory)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="speedup" value="$(arg speedup)"/>
     <param name="rate" value="30.0"/>
