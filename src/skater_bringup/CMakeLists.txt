@@ -14,6 +14,8 @@ install(DIRECTORY launch rviz
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_experiment_core.py)
+  # the fault-name table of live_view against skater_driver's faults.h/faults.cpp (parsed)
+  catkin_add_nosetests(test/test_faults_table.py)
   # every launch file parses and names existing packages/nodes (default args; real_rig also with
   # a friction file, the group that is off by default; replay needs a bag name, not the bag)
   find_package(roslaunch REQUIRED)
