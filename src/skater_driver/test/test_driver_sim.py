@@ -247,6 +247,11 @@ class DriverSimTest(unittest.TestCase):
         r = self.load(script=self.script(s.desired[0] + 0.3, s.desired[1]))
         self.assertFalse(r.success)
         self.assertIn("start", r.message)
+        short = self.script(s.desired[0], s.desired[1])
+        short.trajectory.points[3].velocities = [0.0]  # one velocity row of the wrong length
+        r = self.load(script=short)
+        self.assertFalse(r.success, "a short velocity row must be refused, not all velocities dropped")
+        self.assertIn("velocities[3] has 1 values", r.message)
         self.assertFalse(self.run_script().success)  # nothing loaded
         time.sleep(0.5)
         self.assertLess(abs(self.truth.psi1 - t0[0]), 3e-3)

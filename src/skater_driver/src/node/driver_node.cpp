@@ -132,24 +132,26 @@ skater_msgs::ControllerState toMsg(const CycleRecord& r)
   return m;
 }
 
-/// planner message -> core Script (no validation here).
+/// planner message -> core Script (no validation here). Velocities (accelerations) are passed on
+/// as given if any point has them, so that a row of the wrong length is rejected by the
+/// validator with its row number, never silently dropped with all the others.
 Script toScript(const skater_msgs::JointScript& js)
 {
   Script s;
   const auto& tr = js.trajectory;
   s.joint_names = tr.joint_names;
-  bool all_v = !tr.points.empty(), all_a = !tr.points.empty();
+  bool any_v = false, any_a = false;
   for (const auto& p : tr.points)
   {
-    all_v = all_v && p.velocities.size() == tr.joint_names.size();
-    all_a = all_a && p.accelerations.size() == tr.joint_names.size();
+    any_v = any_v || !p.velocities.empty();
+    any_a = any_a || !p.accelerations.empty();
   }
   for (const auto& p : tr.points)
   {
     s.times.push_back(p.time_from_start.toSec());
     s.positions.push_back(p.positions);
-    if (all_v) s.velocities.push_back(p.velocities);
-    if (all_v && all_a) s.accelerations.push_back(p.accelerations);
+    if (any_v) s.velocities.push_back(p.velocities);
+    if (any_a) s.accelerations.push_back(p.accelerations);
   }
   return s;
 }
@@ -980,6 +982,29 @@ private:
 
 int main(int argc, char** argv)
 {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "-h" || std::string(argv[i]) == "--help")
+    {
+      std::printf(
+          "usage: rosrun skater_driver driver [_PARAM:=VALUE ...] [__name:=NAME]\n"
+          "The skater monitor: 2500 Hz sliding-mode joint loops over CAN to the interface box.\n"
+          "Parameters (private, read once at start; defaults and ranges: config/driver.yaml, doc/driver.md):\n"
+          "  ~bus                 can0 | vcan0 | udp://HOST:PORT?local=PORT (the simulator's UDP pair)\n"
+          "  ~clock               realtime | lockstep (one box cycle per command frame, simulator only)\n"
+          "  ~publish_clock       lockstep: publish the loop time on /clock (false)\n"
+          "  ~calibration_file    pot calibration YAML, loaded if it exists, written by ~calibrate (\"\" = nominal)\n"
+          "  ~script_topic        skater_msgs/JointScript topic to load scripts from (/planner/script)\n"
+          "  ~run_on_receive      run a script as soon as it arrives on ~script_topic (true)\n"
+          "  ~urdf_file           URDF file (else the robot_description parameter)\n"
+          "  ~interface_name      interface name written in the candump logs\n"
+          "  ~rate ~sched_fifo ~rt_priority ~cpu ~lock_memory ~spin_us ~lockstep_timeout   loop timing\n"
+          "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
+          "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
+          "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"
+          "~save_data; topics /joint_states ~controller_state ~script_progress /diagnostics.\n"
+          "The CLI: rosrun skater_driver monitor.\n");
+      return 0;
+    }
   ros::init(argc, argv, "skater_driver");
   ros::NodeHandle nh, pnh("~");
   skater_driver::DriverNode node(nh, pnh);
