@@ -46,9 +46,19 @@ add_executable(driver src/node/driver_node.cpp)
 target_link_libraries(driver ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(driver ${catkin_EXPORTED_TARGETS})
 
-# The monitor command-line program: rosrun skater_driver monitor [COMMAND ...]
+# The monitor command-line program: rosrun skater_driver monitor [COMMAND ...]. Its parsing and
+# formatting are a ROS-free static library (gtest test_monitor_commands); line editing and
+# history from libedit (BSD licensed, Debian libedit-dev; its readline-compatible API).
+find_library(LIBEDIT_LIBRARY NAMES edit)
+find_path(LIBEDIT_INCLUDE_DIR editline/readline.h)
+if(NOT LIBEDIT_LIBRARY OR NOT LIBEDIT_INCLUDE_DIR)
+  message(FATAL_ERROR "libedit not found (Debian: apt-get install libedit-dev; scripts/deps.sh installs it)")
+endif()
+add_library(${PROJECT_NAME}_monitor_commands STATIC src/monitor/commands.cpp)
+target_compile_options(${PROJECT_NAME}_monitor_commands PRIVATE -Wall -Wextra)
 add_executable(monitor src/monitor/monitor.cpp)
-target_link_libraries(monitor ${catkin_LIBRARIES} yaml-cpp)
+target_include_directories(monitor SYSTEM PRIVATE ${LIBEDIT_INCLUDE_DIR})
+target_link_libraries(monitor ${PROJECT_NAME}_monitor_commands ${catkin_LIBRARIES} yaml-cpp ${LIBEDIT_LIBRARY})
 add_dependencies(monitor ${catkin_EXPORTED_TARGETS})
 
 # Real-time benchmark (prints figures; scripts/benchmark_jitter runs it).
@@ -72,7 +82,7 @@ install(PROGRAMS scripts/benchmark_jitter
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  foreach(t sliding_mode rig_model velocity_estimator script script_validator calibration faults spsc_timing
+  foreach(t sliding_mode rig_model velocity_estimator script script_validator calibration faults sensor_checks spsc_timing
       controller config rt_loop)
     catkin_add_gtest(test_${t} test/test_${t}.cpp test/test_main.cpp)
     if(TARGET test_${t})
@@ -80,6 +90,12 @@ if(CATKIN_ENABLE_TESTING)
       target_compile_definitions(test_${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
     endif()
   endforeach()
+  # the monitor CLI's parsing, suggestions, progress/summary and save explanations (no master)
+  catkin_add_gtest(test_monitor_commands test/test_monitor_commands.cpp test/test_main.cpp)
+  if(TARGET test_monitor_commands)
+    target_include_directories(test_monitor_commands PRIVATE src/monitor)
+    target_link_libraries(test_monitor_commands ${PROJECT_NAME}_monitor_commands)
+  endif()
   # the fault campaign: the core against the simulator's box (loopback bus and UDP), one fault each
   find_package(skater_sim REQUIRED)
   catkin_add_gtest(test_fault_campaign test/test_fault_campaign.cpp test/test_main.cpp TIMEOUT 600)

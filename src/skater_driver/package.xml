@@ -22,4 +22,5 @@
   <exec_depend>skater_sim</exec_depend>
   <test_depend>skater_sim</test_depend>
   <depend>yaml-cpp</depend>
+  <depend>libedit-dev</depend>
 </package>

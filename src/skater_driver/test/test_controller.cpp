@@ -245,6 +245,53 @@ TEST(Controller, ApplyingACalibrationStopsAndHandsBackARunningScript)
   EXPECT_EQ(L.ctl->faults(), 0u) << faultNames(L.ctl->faults());
 }
 
+TEST(Controller, CommandsDuringAScriptAreRefusedAndAbortRetiresIt)
+{
+  // the rule (doc/driver.md): move, hold, calibrate and another run are refused while a script
+  // runs; abort (and disable, e-stop) pre-empt it explicitly and hand it back
+  ClosedLoop L;
+  L.startHolding();
+  const Script s = sine(0.3, 0.3, L.rec.q_d[0], L.rec.q_d[1], 3.0, 1.0);
+  ScriptInterpolator interp(s), other(s);
+  ASSERT_EQ(L.startScript(&interp), Event::kAccepted);
+  L.run(0.3);
+  auto code = [&](uint32_t id) {
+    for (const auto& e : L.events)
+      if (e.id == id && e.type == Event::kRejected) return e.code;
+    return Event::kOk;
+  };
+  Request m;
+  m.type = Request::kMove;
+  m.target = { { 2.6, 3.4 } };
+  m.duration = 1.0;
+  EXPECT_EQ(code(L.request(m)), Event::kScriptRunning);
+  Request h;
+  h.type = Request::kHold;
+  EXPECT_EQ(code(L.request(h)), Event::kScriptRunning);
+  Request c;
+  c.type = Request::kCalibrate;
+  EXPECT_EQ(code(L.request(c)), Event::kScriptRunning);
+  Request r;
+  r.type = Request::kRunScript;
+  r.script = &other;
+  r.start_time = L.t;
+  EXPECT_EQ(code(L.request(r)), Event::kScriptRunning);
+  bool other_back = false;
+  for (const auto& e : L.events) other_back = other_back || (e.type == Event::kRetired && e.script == &other);
+  EXPECT_TRUE(other_back) << "a refused script is handed straight back";
+  EXPECT_EQ(L.ctl->mode(), Mode::kScript) << "the running script goes on";
+  L.run(0.1);
+  EXPECT_GE(L.rec.script_time, 0.35);
+  Request a;
+  a.type = Request::kAbort;
+  EXPECT_EQ(L.reply(L.request(a)), Event::kAccepted);
+  bool back = false;
+  for (const auto& e : L.events) back = back || (e.type == Event::kRetired && e.script == &interp);
+  EXPECT_TRUE(back) << "abort retires the script (its progress ends)";
+  EXPECT_EQ(L.ctl->mode(), Mode::kHold);
+  EXPECT_EQ(L.reply(L.request(m)), Event::kAccepted) << "and commands are taken again";
+}
+
 TEST(Controller, ScriptWithBadStartRejectedNoMotion)
 {
   ClosedLoop L;

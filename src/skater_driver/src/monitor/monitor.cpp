@@ -1,7 +1,12 @@
 // monitor: the command-line front end of skater_driver, like the memo's monitor.c prompt
-// (Walsh & Sastry 1991, sec. 4.1): move, pos, estop, reset, calibrate, load, run, save, status,
-// help. Interactive prompt without arguments; one-shot with a command on the command line
-// (`rosrun skater_driver monitor move 2.0 3.0 1.5`). Exit status 0 on success, 1 on failure.
+// (Walsh & Sastry 1991, sec. 4.1): every driver service (move, pos/status, hold, disable, estop,
+// reset, abort, calibrate, load, run, save). Interactive prompt without arguments (line editing
+// and history through libedit, kept in $ROS_HOME/skater_monitor_history); one-shot with a command
+// on the command line (`rosrun skater_driver monitor move 2.0 3.0 1.5`). Exit status 0 on
+// success, 1 on failure. Parsing and formatting live in commands.{h,cpp} (ROS-free, gtested).
+#include "commands.h"
+
+#include <editline/readline.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -13,33 +18,31 @@
 #include <skater_msgs/DriverRunScript.h>
 #include <skater_msgs/DriverSaveData.h>
 #include <skater_msgs/JointScript.h>
+#include <skater_msgs/ScriptProgress.h>
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
-#include <sstream>
+#include <mutex>
 #include <string>
 #include <vector>
 
 namespace
 {
-std::string g_ns = "/skater_driver";
+namespace mon = skater_driver::monitor;
 
-const char* kHelp =
-    "commands:\n"
-    "  move Q1 Q2 [DURATION]   move arm1/arm2 to Q1/Q2 [rad] over DURATION [s] (default 2) and wait\n"
-    "  pos                     positions, velocities, desired angles and motor commands\n"
-    "  estop                   software emergency stop (motors off, latched)\n"
-    "  reset                   clear latched faults once their cause is gone\n"
-    "  abort                   stop a move/script/calibration and hold\n"
-    "  calibrate [FILE]        drive the arms to their hard stops, fit and save the pot calibration\n"
-    "  load FILE               load a script: a .bag with a skater_msgs/JointScript, or its YAML\n"
-    "  run [DELAY]             run the loaded script now or in DELAY seconds\n"
-    "  save [SECONDS] [BAG]    save the last script run (or the last SECONDS) to a bag + candump log\n"
-    "  status                  mode, faults, calibration, script, loop timing\n"
-    "  help                    this text\n"
-    "  quit                    leave the prompt\n"
-    "options: --ns NAMESPACE of the driver node (default /skater_driver)\n";
+std::string g_ns = "/skater_driver";
+std::atomic<bool> g_interrupted{ false };
+
+void onInterrupt(int)
+{
+  g_interrupted = true;
+}
 
 template <typename S>
 bool call(const std::string& name, S& srv)
@@ -66,20 +69,6 @@ bool command(const std::string& name)
   return s.response.success;
 }
 
-bool parseDouble(const std::string& s, double& v)
-{
-  try
-  {
-    std::size_t n;
-    v = std::stod(s, &n);
-    return n == s.size();
-  }
-  catch (const std::exception&)
-  {
-    return false;
-  }
-}
-
 bool readScript(const std::string& file, skater_msgs::JointScript& out, std::string& err)
 {
   if (file.size() > 4 && file.compare(file.size() - 4, 4, ".bag") == 0)
@@ -101,7 +90,7 @@ bool readScript(const std::string& file, skater_msgs::JointScript& out, std::str
     }
     catch (const std::exception& e)
     {
-      err = e.what();
+      err = file + ": " + e.what();
     }
     return false;
   }
@@ -126,31 +115,149 @@ bool readScript(const std::string& file, skater_msgs::JointScript& out, std::str
   }
   catch (const std::exception& e)
   {
-    err = file + ": " + e.what();
+    err = file + ": not a script (" + e.what() + ")";
     return false;
   }
 }
 
-bool execute(const std::vector<std::string>& a)
+mon::Progress fromMsg(const skater_msgs::ScriptProgress& m)
 {
-  if (a.empty()) return true;
-  const std::string& c = a[0];
-  if (c == "help" || c == "?")
+  mon::Progress p;
+  p.state = m.state;
+  p.script_id = m.script_id;
+  p.elapsed = m.elapsed;
+  p.duration = m.duration;
+  p.fraction = m.fraction;
+  for (int j = 0; j < 2; ++j)
   {
-    std::printf("%s", kHelp);
+    p.rms_error[j] = m.rms_error[j];
+    p.max_error[j] = m.max_error[j];
+  }
+  p.psi3_start = m.psi3_start;
+  p.psi3 = m.psi3;
+  p.message = m.message;
+  return p;
+}
+
+/// Runs the loaded script and, with wait, follows ~script_progress until it ends: a progress line
+/// (in place on a terminal), then the end summary. Ctrl-C stops following, not the script.
+bool runScript(const mon::Request& q)
+{
+  std::mutex m;
+  skater_msgs::ScriptProgress last;
+  bool have = false;
+  ros::WallTime last_msg = ros::WallTime::now();
+  ros::NodeHandle nh;
+  ros::Subscriber sub;
+  if (q.wait)
+    sub = nh.subscribe<skater_msgs::ScriptProgress>(g_ns + "/script_progress", 20,
+                                                    [&](const skater_msgs::ScriptProgress::ConstPtr& p) {
+                                                      std::lock_guard<std::mutex> l(m);
+                                                      last = *p;
+                                                      have = true;
+                                                      last_msg = ros::WallTime::now();
+                                                    });
+  skater_msgs::DriverRunScript s;
+  if (q.delay > 0) s.request.start_time = ros::Time::now() + ros::Duration(q.delay);
+  if (!call("run_script", s)) return false;
+  std::printf("run: %s\n", s.response.message.c_str());
+  if (!s.response.success || !q.wait) return s.response.success;
+  const bool tty = ::isatty(STDOUT_FILENO);
+  const double kStall = 10.0;  // [s, wall] without a progress message: stop following
+  g_interrupted = false;
+  auto old = std::signal(SIGINT, onInterrupt);
+  ros::WallTime shown;
+  mon::Progress p;
+  bool mine = false, done = false, stalled = false;
+  {
+    std::lock_guard<std::mutex> l(m);
+    last_msg = ros::WallTime::now();
+  }
+  while (ros::ok() && !g_interrupted)
+  {
+    ros::spinOnce();
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (have && last.script_id == s.response.script_id)
+      {
+        p = fromMsg(last);
+        mine = true;
+        done = mon::finished(p);
+      }
+      stalled = (ros::WallTime::now() - last_msg).toSec() > kStall;
+    }
+    if (done || stalled) break;
+    if (mine && (ros::WallTime::now() - shown).toSec() >= 0.5)
+    {
+      if (tty) std::printf("\r\x1b[2K%s", mon::progressLine(p).c_str());
+      else std::printf("%s\n", mon::progressLine(p).c_str());
+      std::fflush(stdout);
+      shown = ros::WallTime::now();
+    }
+    ros::WallDuration(0.02).sleep();
+  }
+  std::signal(SIGINT, old);
+  if (tty && mine) std::printf("\r\x1b[2K");
+  if (done)
+  {
+    std::printf("%s", mon::runSummary(p).c_str());
+    return p.state == mon::Progress::kDone;
+  }
+  if (g_interrupted)
+    std::printf("run: stopped following script %u (it keeps running; abort stops it)\n", s.response.script_id);
+  else
+    std::printf("run: no progress of script %u on %s/script_progress for %.0f s (wall); stopped following "
+                "(status shows the script's state)\n",
+                s.response.script_id, g_ns.c_str(), kStall);
+  if (mine) std::printf("  last: %s\n", mon::progressLine(p).c_str());
+  return false;
+}
+
+bool saveData(const mon::Request& q)
+{
+  skater_msgs::DriverSaveData s;
+  s.request.last_seconds = q.seconds;
+  s.request.bag_path = q.file;
+  if (!call("save_data", s)) return false;
+  std::printf("save: %s\n", s.response.message.c_str());
+  if (s.response.success) std::printf("  %s\n  %s\n", s.response.bag_file.c_str(), s.response.candump_file.c_str());
+  if (!s.response.success || !s.response.contiguous)
+  {
+    mon::SaveOutcome o;
+    o.success = s.response.success;
+    o.message = s.response.message;
+    o.contiguous = s.response.contiguous;
+    o.last_seconds = q.seconds;
+    skater_msgs::DriverGetState st;
+    if (ros::service::call(g_ns + "/get_state", st)) o.script_state = st.response.script_state;
+    ros::param::get(g_ns + "/record_seconds", o.record_seconds);
+    std::printf("%s", mon::explainSave(o).c_str());
+  }
+  return s.response.success && s.response.contiguous;
+}
+
+bool execute(const std::vector<std::string>& words)
+{
+  mon::Request q;
+  const std::string err = mon::parse(words, q);
+  if (!err.empty())
+  {
+    std::printf("%s\n", err.c_str());
+    return false;
+  }
+  const std::string& c = q.name;
+  if (c.empty() || c == "quit") return true;
+  if (c == "help")
+  {
+    std::printf("%s", mon::helpText().c_str());
     return true;
   }
   if (c == "move")
   {
     skater_msgs::DriverMove s;
-    double d = 2.0;
-    if (a.size() < 3 || a.size() > 4 || !parseDouble(a[1], s.request.target[0]) || !parseDouble(a[2], s.request.target[1]) ||
-        (a.size() == 4 && !parseDouble(a[3], d)))
-    {
-      std::printf("usage: move Q1 Q2 [DURATION]   (angles in rad, duration in s)\n");
-      return false;
-    }
-    s.request.duration = d;
+    s.request.target[0] = q.target[0];
+    s.request.target[1] = q.target[1];
+    s.request.duration = q.duration;
     s.request.wait = true;
     if (!call("move", s)) return false;
     std::printf("move: %s\n", s.response.message.c_str());
@@ -179,11 +286,11 @@ bool execute(const std::vector<std::string>& a)
     }
     return true;
   }
-  if (c == "estop" || c == "reset" || c == "abort") return command(c);
+  if (c == "estop" || c == "reset" || c == "abort" || c == "hold" || c == "disable") return command(c);
   if (c == "calibrate")
   {
     skater_msgs::DriverCalibrate s;
-    if (a.size() > 1) s.request.file = a[1];
+    s.request.file = q.file;
     std::printf("calibrating (the arms go to their hard stops slowly)...\n");
     if (!call("calibrate", s)) return false;
     std::printf("calibrate: %s%s%s\n", s.response.message.c_str(), s.response.saved_to.empty() ? "" : ", saved to ",
@@ -192,63 +299,41 @@ bool execute(const std::vector<std::string>& a)
   }
   if (c == "load")
   {
-    if (a.size() != 2)
-    {
-      std::printf("usage: load FILE   (.bag with a skater_msgs/JointScript, or YAML)\n");
-      return false;
-    }
     skater_msgs::DriverLoadScript s;
-    std::string err;
-    if (!readScript(a[1], s.request.script, err))
+    std::string e = mon::checkReadable(q.file);
+    if (e.empty() && !readScript(q.file, s.request.script, e) && e.empty()) e = "cannot read " + q.file;
+    if (!e.empty())
     {
-      std::printf("load: %s\n", err.c_str());
+      std::printf("load: %s\n", e.c_str());
       return false;
     }
     if (!call("load_script", s)) return false;
     if (s.response.success)
       std::printf("load: script %u, %.3f s, %u knots\n", s.response.script_id, s.response.duration, s.response.knots);
-    else std::printf("load: %s\n", s.response.message.c_str());
+    else std::printf("load: %s refused: %s\n", q.file.c_str(), s.response.message.c_str());
     return s.response.success;
   }
-  if (c == "run")
-  {
-    skater_msgs::DriverRunScript s;
-    double delay = 0.0;
-    if (a.size() > 2 || (a.size() == 2 && !(parseDouble(a[1], delay) && delay >= 0)))
-    {
-      std::printf("usage: run [DELAY]   (seconds >= 0)\n");
-      return false;
-    }
-    if (delay > 0) s.request.start_time = ros::Time::now() + ros::Duration(delay);
-    if (!call("run_script", s)) return false;
-    std::printf("run: %s\n", s.response.message.c_str());
-    return s.response.success;
-  }
-  if (c == "save")
-  {
-    skater_msgs::DriverSaveData s;
-    if (a.size() > 1 && !parseDouble(a[1], s.request.last_seconds))
-    {
-      std::printf("usage: save [SECONDS] [BAG]\n");
-      return false;
-    }
-    if (a.size() > 2) s.request.bag_path = a[2];
-    if (!call("save_data", s)) return false;
-    std::printf("save: %s\n", s.response.message.c_str());
-    if (s.response.success) std::printf("  %s\n  %s\n", s.response.bag_file.c_str(), s.response.candump_file.c_str());
-    return s.response.success && s.response.contiguous;
-  }
-  std::printf("unknown command '%s' (try help)\n", c.c_str());
+  if (c == "run") return runScript(q);
+  if (c == "save") return saveData(q);
+  std::printf("%s: not implemented\n", c.c_str());
   return false;
 }
 
-std::vector<std::string> split(const std::string& line)
+/// Reads one line: libedit with history on a terminal, plain getline otherwise.
+bool readLine(bool tty, std::string& line)
 {
-  std::istringstream in(line);
-  std::vector<std::string> v;
-  std::string w;
-  while (in >> w) v.push_back(w);
-  return v;
+  if (!tty)
+  {
+    std::printf("monitor> ");
+    std::fflush(stdout);
+    return static_cast<bool>(std::getline(std::cin, line));
+  }
+  char* l = ::readline("monitor> ");
+  if (!l) return false;
+  line = l;
+  std::free(l);
+  if (!mon::splitWords(line).empty()) ::add_history(line.c_str());
+  return true;
 }
 }  // namespace
 
@@ -262,12 +347,37 @@ int main(int argc, char** argv)
     if (s == "--ns" && i + 1 < argc) g_ns = argv[++i];
     else if (s == "-h" || s == "--help")
     {
-      std::printf("usage: monitor [--ns NS] [COMMAND ARGS...]   (no command: interactive prompt)\n%s", kHelp);
+      std::printf("usage: monitor [--ns NS] [COMMAND ARGS...]   (no command: interactive prompt)\n%s"
+                  "options: --ns NAMESPACE of the driver node (default /skater_driver)\n"
+                  "history: %s (line editing and history on a terminal)\n",
+                  mon::helpText().c_str(), mon::historyPath().c_str());
       return 0;
     }
     else args.push_back(s);
   }
   if (!g_ns.empty() && g_ns.back() == '/') g_ns.pop_back();
+  if (!args.empty())
+  {
+    // a bad command line fails before looking for the master
+    mon::Request q;
+    const std::string err = mon::parse(args, q);
+    if (!err.empty())
+    {
+      std::printf("%s\n", err.c_str());
+      return 1;
+    }
+    if (q.name == "help")
+    {
+      std::printf("%s", mon::helpText().c_str());
+      return 0;
+    }
+    const std::string unreadable = q.name == "load" ? mon::checkReadable(q.file) : "";
+    if (!unreadable.empty())
+    {
+      std::printf("load: %s\n", unreadable.c_str());
+      return 1;
+    }
+  }
   if (!ros::master::check())
   {
     std::printf("error: no ROS master at %s\n", ros::master::getURI().c_str());
@@ -275,16 +385,23 @@ int main(int argc, char** argv)
   }
   ros::NodeHandle nh;
   if (!args.empty()) return execute(args) ? 0 : 1;
+  const bool tty = ::isatty(STDIN_FILENO);
+  const std::string hist = mon::historyPath();
+  if (tty)
+  {
+    ::using_history();
+    ::stifle_history(1000);
+    if (!hist.empty()) ::read_history(hist.c_str());
+  }
   std::printf("skater monitor (driver at %s) - type help\n", g_ns.c_str());
   std::string line;
-  while (ros::ok())
+  while (ros::ok() && readLine(tty, line))
   {
-    std::printf("monitor> ");
-    std::fflush(stdout);
-    if (!std::getline(std::cin, line)) break;
-    const auto a = split(line);
+    const auto a = mon::splitWords(line);
     if (!a.empty() && (a[0] == "quit" || a[0] == "exit")) break;
     execute(a);
   }
+  if (tty && !hist.empty() && ::write_history(hist.c_str()) != 0)
+    std::printf("monitor: history not saved to %s\n", hist.c_str());
   return 0;
 }
