@@ -120,7 +120,7 @@ TEST(Loopback, FiltersAndErrorFrames)
   auto box = hub->connect();
   auto drv = hub->connect(driver);
   auto q = hub->connect(quiet);
-  box->send(encode(CommandFrame()));  // not for the driver
+  box->send(frameOf(0x300, { 1 }));  // no protocol ID: not for the driver (it hears Commands: foreign ones)
   box->send(encode(SensorFrame()));
   Frame ext = encode(SensorFrame());
   ext.id = kSensorId | kEffFlag;  // same number, extended: filtered out

@@ -76,7 +76,11 @@ TEST(SocketCan, KernelFiltersPassOnlyTheProtocolIds)
   BusOptions o;
   o.rx_ids = driverRxIds();
   SocketCanBus drv(iface(), o), box(iface());
-  box.send(encode(CommandFrame()));   // filtered out
+  Frame other;
+  other.id = 0x300;                   // not a protocol ID: filtered out
+  other.dlc = 1;
+  box.send(other);
+  drv.send(encode(CommandFrame()));   // the driver's own Command: never looped back to it
   Frame ext = encode(SensorFrame());
   ext.id = kSensorId | kEffFlag;      // extended 0x180: filtered out
   box.send(ext);
@@ -84,10 +88,13 @@ TEST(SocketCan, KernelFiltersPassOnlyTheProtocolIds)
   rtr.id = kSensorId | kRtrFlag;      // remote frame: filtered out
   box.send(rtr);
   box.send(encode(Heartbeat()));
+  box.send(encode(CommandFrame()));   // somebody else's Command: heard (foreign_commander)
   Frame got;
   ASSERT_TRUE(receiveData(drv, got, 2s));
   EXPECT_EQ(got.id, kHeartbeatId);
-  EXPECT_EQ(drv.receive(got, 50ms).status, ReceiveStatus::kTimeout);
+  ASSERT_TRUE(receiveData(drv, got, 2s));
+  EXPECT_EQ(got.id, kCommandId) << "another socket's Command reaches the driver";
+  EXPECT_EQ(drv.receive(got, 50ms).status, ReceiveStatus::kTimeout) << "its own Command did not";
 }
 
 TEST(SocketCan, ErrorFramesReportBusOffAndRestart)
