@@ -18,6 +18,7 @@
   <test_depend>skater_bringup</test_depend>
   <test_depend>skater_planner</test_depend>
   <test_depend>skater_sim</test_depend>
+  <test_depend>skater_driver</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-matplotlib</test_depend>

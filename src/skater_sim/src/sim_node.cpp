@@ -17,6 +17,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 namespace
@@ -72,6 +73,28 @@ skater_sim::FaultSettings toFaults(const skater_msgs::SimInjectFault::Request& r
 
 int main(int argc, char** argv)
 {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "-h" || std::string(argv[i]) == "--help")
+    {
+      std::printf(
+          "usage: rosrun skater_sim sim [_PARAM:=VALUE ...] [__name:=NAME]\n"
+          "The simulated rig and its interface box on skater_can's protocol (doc/sim.md).\n"
+          "Parameters (private, read once at start; an unknown or bad one stops the node naming it):\n"
+          "  ~mode               rig | memo-ideal (physics)\n"
+          "  ~clock              realtime | lockstep (one 400 us cycle per command frame)\n"
+          "  ~transport          vcan0 | udp://HOST:PORT?local=PORT (the driver's UDP pair)\n"
+          "  ~inertia            pinned | free\n"
+          "  ~seed               random seed (sensor noise, injected faults)\n"
+          "  ~ground_truth_rate  [Hz] of ~ground_truth\n"
+          "  ~publish_tf         publish the true pose on tf\n"
+          "  ~realtime_priority  SCHED_FIFO priority of the box thread (realtime clock)\n"
+          "  ~watchdog_ms        the box's command watchdog [ms]\n"
+          "  ~initial/psi1 ~initial/psi2 ~initial/psi3   initial angles [rad]\n"
+          "  ~urdf               URDF file when robot_description is not set\n"
+          "  ~physics/...        friction, stiction, damping, tether, tilt (doc/sim.md sections 4 and 7)\n"
+          "Services ~reset ~set_physics ~inject_fault; topics ~ground_truth, parameters ~effective_physics.\n");
+      return 0;
+    }
   ros::init(argc, argv, "sim");
   ros::NodeHandle nh, pnh("~");
 
