@@ -79,7 +79,11 @@ TEST(MonitorCommands, OtherArguments)
   ASSERT_EQ(parseLine("save 5 /tmp/x.bag", r), "");
   EXPECT_DOUBLE_EQ(r.seconds, 5.0);
   EXPECT_EQ(r.file, "/tmp/x.bag");
-  EXPECT_TRUE(contains(parseLine("save /tmp/x.bag", r), "'/tmp/x.bag' is not a number (SECONDS")) << parseLine("save /tmp/x.bag", r);
+  ASSERT_EQ(parseLine("save /tmp/x.bag", r), "");  // BAG alone: the last script run
+  EXPECT_DOUBLE_EQ(r.seconds, 0.0);
+  EXPECT_EQ(r.file, "/tmp/x.bag");
+  EXPECT_TRUE(contains(parseLine("save ten", r), "'ten' is not a number (SECONDS")) << parseLine("save ten", r);
+  EXPECT_TRUE(contains(parseLine("save ten /tmp/x.bag", r), "'ten' is not a number (SECONDS")) << parseLine("save ten /tmp/x.bag", r);
   EXPECT_TRUE(contains(parseLine("load", r), "needs a FILE")) << parseLine("load", r);
   ASSERT_EQ(parseLine("load a.yaml", r), "");
   EXPECT_EQ(r.file, "a.yaml");

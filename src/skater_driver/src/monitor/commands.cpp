@@ -59,7 +59,7 @@ const std::vector<CommandInfo>& commands()
     { "calibrate", "[FILE]", "drive the arms to their hard stops, fit and save the pot calibration" },
     { "load", "FILE", "load a script: a .bag with a skater_msgs/JointScript, or its YAML" },
     { "run", "[DELAY] [--no-wait]", "run the loaded script now or in DELAY [s]; shows progress and a summary" },
-    { "save", "[SECONDS] [BAG]", "save the last script run (or the last SECONDS) to a bag + candump log" },
+    { "save", "[SECONDS] [BAG]", "save the last script run (or the last SECONDS; 0 = the run) to a bag + candump log" },
     { "help", "", "this text" },
     { "quit", "", "leave the prompt (also exit, Ctrl-D)" },
   };
@@ -207,6 +207,16 @@ std::string parse(const std::vector<std::string>& w, Request& out)
   if (name == "save")
   {
     if (w.size() > 3) return tooMany(*c, w, 2);
+    const bool is_bag = w.size() == 2 && w[1].size() > 4 && w[1].compare(w[1].size() - 4, 4, ".bag") == 0;
+    if (is_bag)
+    {
+      double ignored;
+      if (!parseNumber(w[1], "", ignored).empty())
+      {
+        out.file = w[1];  // save BAG: the last script run to BAG
+        return "";
+      }
+    }
     if (w.size() > 1)
     {
       std::string e = parseNumber(w[1], "SECONDS; 0 = the last script run", out.seconds);
@@ -277,8 +287,9 @@ std::string explainSave(const SaveOutcome& s)
   {
     if (ran)
       return "  a script did run (script state: " + s.script_state + "), but the driver keeps only the last " + keep +
-             " of samples and the run has rolled out of that buffer; save SECONDS saves what is left, and a larger " +
-             param + " keeps longer runs\n";
+             " of loop time (a lockstep simulation runs it several times faster than the wall clock) and the run has "
+             "rolled out of that buffer; save SECONDS saves what is left, and raising " +
+             param + " keeps runs longer\n";
     return "  no script has run since the driver started (script state: " +
            (s.script_state.empty() ? std::string("unknown") : s.script_state) + "); save SECONDS saves the last SECONDS\n";
   }
