@@ -120,7 +120,11 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   l.cpu = r.integer("cpu", -1, -1, 1023);
   l.lock_memory = r.boolean("lock_memory", true);
   l.spin_us = r.real("spin_us", 0.0, 0.0, 0.9e6 * l.period, "us");
-  l.lockstep_timeout = r.real("lockstep_timeout", 0.5, 1e-4, 10.0, "s");
+  l.lockstep_timeout = r.real("lockstep_timeout", 0.5, 1e-4, 60.0, "s");
+  l.gated = r.boolean("lockstep_gated", false);
+  if (l.gated && !l.lockstep)
+    throw ConfigError("parameter '" + r.resolve("lockstep_gated") + "' = true needs '" + r.resolve("clock") +
+                      "' = lockstep (a real-time clock cannot stand still)");
 
   ControllerParams& p = c.controller;
   p.period = l.period;

@@ -84,6 +84,14 @@ double RtLoop::now() const
   return (monotonicNs() - t0_ns_.load()) * 1e-9;
 }
 
+uint64_t RtLoop::grant(uint64_t cycles)
+{
+  std::lock_guard<std::mutex> l(grant_mutex_);
+  const uint64_t from = std::max(granted_.load(), cycle_.load());
+  granted_.store(from + cycles);
+  return from + cycles;
+}
+
 void RtLoop::start()
 {
   if (running_) return;
@@ -263,6 +271,23 @@ void RtLoop::run()
     }
     else
     {
+      if (cfg_.gated)
+      {
+        // the clock stands still until there is work: nothing another node does (planning,
+        // deciding, subscribing) turns into simulated time
+        bool waited = false;
+        while (!stop_.load(std::memory_order_relaxed) && !ctl_.busy() &&
+               cycle_.load(std::memory_order_relaxed) >= granted_.load(std::memory_order_acquire) &&
+               requests_.size() == 0)
+        {
+          if (!waited) idle_.store(true, std::memory_order_release);
+          waited = true;
+          const timespec ts{ 0, 100000 };  // 0.1 ms: polled, the loop takes no lock
+          clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
+        }
+        idle_.store(false, std::memory_order_release);
+        if (stop_.load(std::memory_order_relaxed)) break;
+      }
       // lockstep: wait for the box's answer to the last command; the cycle count is the clock
       wake = monotonicNs();
       in.time = double(cycle_.load(std::memory_order_relaxed)) * cfg_.period;

@@ -25,7 +25,7 @@ struct LoopRig
   std::unique_ptr<BoxServer> box;
   std::unique_ptr<RtLoop> loop;
 
-  explicit LoopRig(bool lockstep, const std::string& name)
+  explicit LoopRig(bool lockstep, const std::string& name, bool gated = false)
   {
     params.clear_fault_cycles = 20;
     PotCalibration c;
@@ -44,7 +44,8 @@ struct LoopRig
     lc.lockstep = lockstep;
     lc.sched_fifo = false;
     lc.lock_memory = false;
-    lc.lockstep_timeout = 0.02;
+    lc.lockstep_timeout = gated ? 5.0 : 0.02;
+    lc.gated = gated;
     loop.reset(new RtLoop(*ctl, skater_can::openBus("loopback://" + name, drv), lc));
     box->start();
   }
@@ -66,6 +67,47 @@ struct LoopRig
   }
 };
 }  // namespace
+
+TEST(RtLoop, GatedLockstepClockRunsOnlyForWorkAndGrants)
+{
+  // the clock stands still while nothing needs it (whatever the wall clock does), runs exactly
+  // the cycles granted, one cycle per request handed in, and a move to its end
+  LoopRig s(true, "rt_gated", true);
+  s.loop->start();
+  const auto until_idle = [&] {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!s.loop->idle() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return s.loop->cycles();
+  };
+  const uint64_t start = until_idle();
+  EXPECT_EQ(start, uint64_t(s.params.clear_fault_cycles)) << "start-up: the fault clearing, then still";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(s.loop->cycles(), start) << "0.2 s of wall time is no simulated time";
+  const uint64_t target = s.loop->grant(1000);
+  EXPECT_EQ(target, start + 1000);
+  while (!s.loop->reached(target)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(until_idle(), target) << "exactly the cycles granted";
+  Event e;
+  Request h;
+  h.type = Request::kHold;
+  h.id = 7;
+  ASSERT_TRUE(s.loop->request(h));
+  ASSERT_TRUE(s.waitReply(7, e));
+  EXPECT_EQ(until_idle(), target + 1) << "one cycle for the request";
+  Request m;
+  m.type = Request::kMove;
+  m.id = 8;
+  m.target = { { 2.6, 3.4 } };
+  m.duration = 0.5;
+  ASSERT_TRUE(s.loop->request(m));
+  ASSERT_TRUE(s.waitReply(8, e));
+  ASSERT_EQ(e.type, Event::kAccepted);
+  const uint64_t moved = until_idle();
+  // the move's 0.5 s = 1250 cycles, timed from the cycle before the request's (last_ref_time_)
+  EXPECT_EQ(moved, target + 1 + 1250) << "the move to its end, then still";
+  EXPECT_EQ(s.ctl->mode(), Mode::kHold);
+}
 
 TEST(RtLoop, LockstepContiguousAndEstopInNextFrame)
 {

@@ -212,6 +212,14 @@ public:
   bool popEvent(Event& e);
 
   Mode mode() const { return mode_; }
+  /// Work that needs the clock to run: a move, a script (also waiting for its start), a
+  /// calibration, the start-up/reset fault clearing, an e-stop to latch. Idle and hold need
+  /// none (the gated lockstep clock stands still then, rt_loop.h).
+  bool busy() const
+  {
+    return mode_ == Mode::kMove || mode_ == Mode::kScript || mode_ == Mode::kCalibrate || clear_fault_left_ > 0 ||
+           reset_pending_ || estop_request_;
+  }
   /// Arm j is in the quiet hold (soft PD on filtered signals instead of the law).
   bool quiet(int j) const { return quiet_[j]; }
   uint32_t faults() const { return safety_.latched(); }

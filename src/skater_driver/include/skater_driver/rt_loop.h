@@ -33,6 +33,11 @@ struct LoopConfig
   double lockstep_timeout = 0.5;   ///< [s] wait for the box's answer in lockstep mode (virtual time: a wall-clock stall of the machine is not a lost frame)
   double spin_us = 0.0;            ///< sleep to deadline - spin_us, then busy-wait (0 = off)
   std::size_t record_queue = 16384;  ///< cycles buffered toward the ROS side
+  /// Lockstep only: the clock is gated (doc/driver.md "Deterministic lockstep"). Simulated time
+  /// advances only while the controller is busy() (move, script, calibration, fault clearing),
+  /// for one cycle per request handed in, and for the cycles granted by grant(); otherwise it
+  /// stands still, whatever the other nodes do and however long they take.
+  bool gated = false;
   /// The driver side of doc/protocol.md (heartbeat timeout, encoder plausibility, ...).
   skater_can::DriverLinkConfig link;
 };
@@ -97,6 +102,13 @@ public:
 
   /// Loop time [s] now: CLOCK_MONOTONIC since start (real time) or cycles x period (lockstep).
   double now() const;
+  /// Gated lockstep: let the clock run `cycles` more cycles (counted from now, or from the end of
+  /// an earlier grant still running). @return the cycle count at which this grant ends.
+  uint64_t grant(uint64_t cycles);
+  /// True once the loop has run to `cycle` and the clock stands still again (or is not gated).
+  bool reached(uint64_t cycle) const { return cycle_.load() >= cycle && (!cfg_.gated || idle_.load()); }
+  /// Gated lockstep: the clock stands still (nothing to do, no grant left).
+  bool idle() const { return idle_.load(); }
   const TimingStats& timing() const { return timing_; }
   void clearTiming() { timing_.clear(); }
   const LoopCounters& counters() const { return counters_; }
@@ -134,6 +146,9 @@ private:
   std::atomic<bool> rt_granted_{ false };
   std::atomic<bool> mem_locked_{ false };
   std::atomic<uint64_t> cycle_{ 0 };
+  std::atomic<uint64_t> granted_{ 0 };  ///< gated lockstep: time may run up to this cycle
+  std::atomic<bool> idle_{ false };     ///< gated lockstep: the loop waits for work
+  std::mutex grant_mutex_;              // ROS side only (grant() callers)
   std::atomic<int64_t> t0_ns_{ 0 };
   mutable std::mutex warn_mutex_;
   std::string warnings_;

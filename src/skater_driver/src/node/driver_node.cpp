@@ -14,6 +14,7 @@
 #include <sensor_msgs/JointState.h>
 #include <skater_can/candump_log.h>
 #include <skater_msgs/ControllerState.h>
+#include <skater_msgs/DriverAdvance.h>
 #include <skater_msgs/DriverCalibrate.h>
 #include <skater_msgs/DriverCommand.h>
 #include <skater_msgs/DriverGetState.h>
@@ -246,6 +247,7 @@ public:
     srv_.push_back(pnh_.advertiseService("load_script", &DriverNode::loadScript, this));
     srv_.push_back(pnh_.advertiseService("run_script", &DriverNode::runScript, this));
     srv_.push_back(pnh_.advertiseService("save_data", &DriverNode::saveData, this));
+    if (cfg_.loop.gated) srv_.push_back(pnh_.advertiseService("advance", &DriverNode::advance, this));
     script_sub_ = nh_.subscribe(script_topic_, 2, &DriverNode::scriptCallback, this);
 
     updater_.setHardwareID("skater interface box on " + cfg_.bus);
@@ -791,6 +793,43 @@ private:
     }
   }
 
+  /// Gated lockstep: run the clock `seconds`, answer with the state where it stood still again.
+  bool advance(skater_msgs::DriverAdvance::Request& req, skater_msgs::DriverAdvance::Response& res)
+  {
+    const double cycles = req.seconds / cfg_.loop.period;
+    if (!std::isfinite(cycles) || cycles < 0.0 || cycles > 1e9)
+    {
+      res.success = false;
+      res.message = "seconds = " + std::to_string(req.seconds) + " outside [0, " +
+                    std::to_string(1e9 * cfg_.loop.period) + "]";
+      return true;
+    }
+    const uint64_t target = loop_->grant(static_cast<uint64_t>(std::llround(cycles)));
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(600.0);
+    CycleRecord r;
+    // the clock stood still again at or after `target`, and the recorder has that cycle
+    while (ros::ok() && ros::WallTime::now() < end)
+    {
+      if (loop_->reached(target) && current(r) && r.cycle >= loop_->cycles()) break;
+      ros::WallDuration(0.0005).sleep();
+    }
+    if (!current(r) || r.cycle < target)
+    {
+      res.success = false;
+      res.message = "the loop did not reach cycle " + std::to_string(target) + " within 600 s of wall time";
+      return true;
+    }
+    res.success = true;
+    res.message = "ok";
+    res.time = r.time;
+    res.cycle = r.cycle;
+    res.psi3 = r.psi3;
+    res.psi3_dot = r.psi3_dot;
+    res.q[0] = r.q[0];
+    res.q[1] = r.q[1];
+    return true;
+  }
+
   bool saveData(skater_msgs::DriverSaveData::Request& req, skater_msgs::DriverSaveData::Response& res)
   {
     const Recorder::Window w = req.last_seconds > 0 ? recorder_->lastSeconds(req.last_seconds) : recorder_->lastScript();
@@ -998,6 +1037,7 @@ int main(int argc, char** argv)
           "  ~urdf_file           URDF file (else the robot_description parameter)\n"
           "  ~interface_name      interface name written in the candump logs\n"
           "  ~rate ~sched_fifo ~rt_priority ~cpu ~lock_memory ~spin_us ~lockstep_timeout   loop timing\n"
+          "  ~lockstep_gated      lockstep: the clock runs only for work and ~advance (false)\n"
           "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
           "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
           "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"
