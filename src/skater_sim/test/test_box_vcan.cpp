@@ -52,7 +52,8 @@ TEST(BoxVcan, LockstepExchangeThroughTheKernel)
   {
     sc::CommandFrame c;
     c.seq = static_cast<uint8_t>(k);
-    c.enable = true;
+    c.enable = k > 0;  // the first Command acknowledges the box's power-up (protocol 2)
+    c.clear_fault = k == 0;
     c.setpoint = { { 200, -200 } };
     ASSERT_TRUE(drv->send(sc::encode(c)));
     sc::Frame f;

@@ -26,6 +26,7 @@ bool exchange(sc::SensorFrame& s, bool enable = false, int16_t sp = 0, double ti
   sc::CommandFrame c;
   c.seq = g_seq++;
   c.enable = enable;
+  c.clear_fault = !enable;  // acknowledges the box's power-up (protocol 2), as a driver does
   c.setpoint = { { sp, sp } };
   if (!g_bus->send(sc::encode(c)))
     return false;

@@ -73,7 +73,8 @@ void lockstepBench(const skater_description::Rig& rig, const std::string& box_sp
   {
     sc::CommandFrame cmd;
     cmd.seq = static_cast<uint8_t>(c);
-    cmd.enable = true;
+    cmd.enable = c > 0;  // the first Command acknowledges the box's power-up (protocol 2)
+    cmd.clear_fault = c == 0;
     cmd.setpoint = { { int16_t(600 * std::sin(c * 0.0025)), int16_t(600 * std::cos(c * 0.0025)) } };
     drv_bus->send(sc::encode(cmd));
     for (;;)
