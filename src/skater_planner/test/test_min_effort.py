@@ -15,45 +15,10 @@ try:
     import casadi as ca
 except ImportError:  # pragma: no cover
     ca = None
+else:
+    from skater_planner.min_effort_reference import reference_effort
 
-PHASES = (0.02, 0.1, 0.3, 0.5)
-
-
-def reference_effort(system, box, phase, guess, N=320):
-    """Direct multiple shooting: psi_k (k < N, closed), u_k constant on [k/N, (k+1)/N],
-    psi_{k+1} = psi_k + u_k / N; phase = sum of Simpson's rule of b . u over each interval;
-    cost sum |u_k|^2 / N; psi_k in the box.  Free base point.  Returns IPOPT's optimal cost."""
-    k = system.k
-
-    def b(p1, p2):
-        c1, c2, c12 = ca.cos(p1), ca.cos(p2), ca.cos(p1 - p2)
-        a1 = k.k11 + k.k12 * c1 + k.k13 * c12
-        a2 = k.k12 * c1 + k.k22 + k.k23 * c2
-        a3 = k.k13 * c12 + k.k23 * c2 + k.k33
-        return -a1 / (a1 + a2 + a3), -a3 / (a1 + a2 + a3)
-
-    P = ca.MX.sym("P", 2, N)
-    U = ca.MX.sym("U", 2, N)
-    Pn = ca.horzcat(P[:, 1:], P[:, 0])
-    dyn = Pn - P - U / N
-    pa, pb, u = ca.SX.sym("a", 2), ca.SX.sym("b", 2), ca.SX.sym("u", 2)
-    pm = 0.5 * (pa + pb)
-    f = [b(q[0], q[1]) for q in (pa, pm, pb)]
-    simpson = sum(wt * (fi[0] * u[0] + fi[1] * u[1]) for wt, fi in zip((1, 4, 1), f)) / (6.0 * N)
-    F = ca.Function("F", [pa, pb, u], [simpson]).map(N)
-    phase_expr = ca.sum2(F(P, Pn, U))
-    x = ca.vertcat(ca.vec(P), ca.vec(U))
-    nlp = {"x": x, "f": ca.sumsqr(U) / N, "g": ca.vertcat(ca.vec(dyn), phase_expr - phase)}
-    s = ca.nlpsol("ref", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes",
-                                        "ipopt.tol": 1e-10, "ipopt.max_iter": 1000})
-    t = np.arange(N) / N
-    P0 = guess.d0(t)
-    U0 = (np.roll(P0, -1, axis=1) - P0) * N
-    lo = np.r_[np.tile(box.lower, N), -np.inf * np.ones(2 * N)]
-    hi = np.r_[np.tile(box.upper, N), np.inf * np.ones(2 * N)]
-    r = s(x0=np.r_[P0.T.ravel(), U0.T.ravel()], lbx=lo, ubx=hi, lbg=0.0, ubg=0.0)
-    assert s.stats()["success"], s.stats()["return_status"]
-    return float(r["f"])
+PHASES = (0.02, 0.1, 0.3, 0.5, 0.7)  # 0.7: 94 % of the max-phase bound, the loop hugs both limits
 
 
 @unittest.skipIf(ca is None, "casadi not importable: run scripts/pydeps.sh")
@@ -64,12 +29,6 @@ class TestMinEffort(unittest.TestCase):
 
     def test_against_independent_nlp(self):
         self._check(PHASES)
-
-    @unittest.expectedFailure
-    def test_against_independent_nlp_near_max_phase(self):
-        """Known gap (issue 16 part 3): at 0.7 rad (94 % of the max-phase bound) the 128-point
-        transcription and its smooth interpolant's guard cost 2.5 % more than the reference."""
-        self._check((0.7,))
 
     def _check(self, phases):
         from skater_planner.min_effort import best_circle_of_phase, loop_effort
@@ -92,6 +51,44 @@ class TestMinEffort(unittest.TestCase):
             if ph < 0.95 * p.family("sinusoid").max_phase:  # circles reach 0.513 rad at most
                 c, r, e_circ = best_circle_of_phase(p.system, p.box, phase)
                 self.assertLessEqual(e, e_circ * (1 + 1e-9), ph)  # a circle is one admissible loop
+
+    def test_warm_start_finds_the_cold_start_optimum(self):
+        # the family warm-starts from its nearest table entry; an independent cold start from
+        # the max-phase shape (another start point) must reach the same loop effort
+        from skater_planner.min_effort import PolygonMinEffort
+
+        p = self.p
+        fam = p.family("min_effort")
+        cold = PolygonMinEffort(p.system, p.box)
+        mp = p.family("max_phase")
+        for ph in (0.137, 0.61):
+            phase = fam.sign * ph
+            _, e_warm, st = fam._solve(phase)
+            guess, _, _ = mp.loop(phase, mp.centre)
+            _, e_cold, _ = cold.solve(phase, guess=guess.shifted(2.0))
+            self.assertAlmostEqual(e_warm, e_cold, delta=2e-5 * e_cold, msg=(ph, st))
+
+    def test_smoothing_keeps_a_box_hugging_polygon_inside_and_lowers_its_effort(self):
+        # the positive kernel: a polygon running along both limits into the corner (a trig
+        # interpolant of it overshoots) stays inside, and its effort cannot grow (Jensen)
+        from skater_planner.min_effort import PolygonMinEffort, loop_effort
+
+        p = self.p
+        s = PolygonMinEffort(p.system, p.box)
+        lo, hi = np.array(p.box.lower), np.array(p.box.upper)
+        M = s.M
+        u = np.arange(M) / M
+        ang = 2 * np.pi * u
+        P = np.clip(lo[:, None] + 1.2 * (hi - lo)[:, None] * np.vstack([0.5 + 0.5 * np.cos(ang), 0.5 + 0.5 * np.sin(ang)])
+                    - 0.1 * (hi - lo)[:, None], lo[:, None], hi[:, None])
+        lp = s.smooth(P)
+        q = lp.d0(np.linspace(0, 1, 20001))
+        tail = 1e-9  # smooth() drops harmonics whose amplitudes sum to < 1e-9 rad
+        self.assertTrue(np.all(q >= lo[:, None] - tail) and np.all(q <= hi[:, None] + tail),
+                        (np.min(q - lo[:, None]), np.min(hi[:, None] - q)))
+        e_poly = M * float(np.sum((np.roll(P, -1, axis=1) - P) ** 2))
+        self.assertLessEqual(loop_effort(lp), e_poly)
+        self.assertGreater(loop_effort(lp), 0.9 * e_poly)  # and it is still that polygon
 
     def test_plans_with_min_effort(self):
         plan = self.p.plan_reorient((3.0, 3.0, 0.0), 1.2, method="min_effort")

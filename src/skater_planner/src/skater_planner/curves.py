@@ -140,6 +140,20 @@ class FourierLoop(Curve):
     def panels(self) -> int:
         return max(4, 4 * self.turns * self.A.shape[0])
 
+    def grid(self, m: int):
+        """(psi, dpsi/ds), each (2, m), of one turn at s = k / m, k < m, by inverse FFT
+        (O(m log m) for any number of harmonics; m must exceed twice their number)."""
+        K = self.A.shape[0]
+        if m <= 2 * K:
+            raise ValueError(f"{m} samples cannot resolve {K} harmonics")
+        Z = np.zeros((2, m // 2 + 1), complex)
+        Z[:, 0] = self.c
+        Z[:, 1:K + 1] = 0.5 * (self.A - 1j * self.B).T
+        p = np.fft.irfft(Z, n=m, axis=1) * m
+        dZ = Z * (2j * np.pi * np.arange(m // 2 + 1))
+        dZ[:, 0] = 0.0
+        return p, np.fft.irfft(dZ, n=m, axis=1) * m
+
     def length(self, m: int = 1024) -> float:
         """Arc length of one turn [rad]."""
         one = self.with_turns(1)

@@ -26,8 +26,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .curves import FourierLoop
-from .loops import Box, _fit_factor
-from .reconstruction import line_integral
+from .loops import Box
 
 
 class MinEffortError(RuntimeError):
@@ -59,16 +58,25 @@ class PolygonMinEffort:
     M points psi_k = psi(k / M) of the closed loop; effort M sum |psi_{k+1} - psi_k|^2 (the
     piecewise-linear loop run in 1 s); phase sum b(midpoint) . (psi_{k+1} - psi_k) (midpoint
     rule, second order); every point `guard` rad inside the box.  Every term couples neighbours
-    only, so IPOPT's KKT matrices are banded (exact Hessian from CasADi).  The solution becomes a
-    FourierLoop: the trigonometric interpolant of the M points low-passed to `harmonics`, its phase
-    polished to 1e-12 rad by Newton steps on its coefficients (moving it by ~1e-7 rad, inside the
-    guard), and checked on a dense grid."""
+    only, so IPOPT's KKT matrices are banded (exact Hessian from CasADi).
 
-    def __init__(self, system, box: Box, points: int = 128, harmonics: int = 32, guard: float = 2e-5) -> None:
+    The smooth loop is the polygon's Fourier series filtered by a periodic Gaussian kernel of
+    width `sigma` grid spacings (smooth()).  The kernel is positive with unit mass, so (i) every
+    point of the smooth loop is an average of points of the polygon: inside the box, coordinate
+    by coordinate (the optimum hugs both limits in the corner: an interpolant would overshoot
+    there), and (ii) by Jensen its effort is at most the polygon's.  Smoothing rounds the corner
+    and loses a little phase, so the NLP is asked for phase / ratio, the ratio solved by a secant
+    (predicted from the nearest solution: mostly one solve), and the rest polished by
+    Newton steps on the Fourier coefficients (relative phase error <= `polish` = 1e-5: moves of
+    ~1e-6 rad, inside the guard; a dense grid check confirms, else one more solve).  Warm starts (warm_start_init_point, small mu_init) reuse a neighbouring
+    solution's primal and dual values."""
+
+    def __init__(self, system, box: Box, points: int = 128, sigma: float = 0.6, guard: float = 2e-5) -> None:
         ca = _casadi()
         if not hasattr(system, "k"):
             raise MinEffortError("min_effort (IPOPT) needs a SkaterSystem (k_ij)")
-        self.system, self.box, self.M, self.K, self.guard = system, box, points, harmonics, guard
+        self.system, self.box, self.M, self.guard = system, box, points, guard
+        self.sigma = sigma * 2.0 * math.pi / points  # kernel width in the loop's angle [rad]
         M = points
         X = ca.MX.sym("X", 2, M)
         Xn = ca.horzcat(X[:, 1:], X[:, 0])
@@ -83,71 +91,122 @@ class PolygonMinEffort:
         effort = M * ca.sum2(sq)
         p = ca.MX.sym("p")
         x = ca.vec(X)
-        opts = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
-                "ipopt.constr_viol_tol": 1e-12, "ipopt.max_iter": 300}
-        self._solver = ca.nlpsol("min_effort", "ipopt", {"x": x, "p": p, "f": effort, "g": phase - p}, opts)
+        nlp = {"x": x, "p": p, "f": effort, "g": phase - p}
+        base = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
+                "ipopt.constr_viol_tol": 1e-12, "ipopt.max_iter": 300, "expand": True}
+        self._cold = ca.nlpsol("min_effort", "ipopt", nlp, base)
+        warm = dict(base)
+        warm.update({"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-6,
+                     "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_mult_bound_push": 1e-9,
+                     "ipopt.warm_start_slack_bound_push": 1e-9})
+        self._warm = ca.nlpsol("min_effort_warm", "ipopt", nlp, warm)
+        self.polish = 1e-5  #: the smoothed loop's relative phase error left to the Newton polish
         self._lbx = np.tile(np.asarray(box.lower, float) + guard, M)
         self._ubx = np.tile(np.asarray(box.upper, float) - guard, M)
+        # periodic Gaussian (a positive kernel) times sinc^2: the piecewise-linear loop's own
+        # Fourier coefficients from its vertices' DFT; truncated where the weight is 1.5e-8
+        self._n = np.arange(1, int(math.ceil(6.0 / self.sigma)) + 1)
+        self._w = np.exp(-0.5 * (self.sigma * self._n) ** 2) * np.sinc(self._n / M) ** 2
 
-    def solve(self, phase: float, guess) -> Tuple[FourierLoop, float, dict]:
-        """Minimum-effort loop of the given phase [rad] from an initial closed curve (about that
-        phase).  Returns (loop, effort of the 1 s loop [rad^2/s], IPOPT stats + 'discrete_effort').
-        @throw MinEffortError."""
+    def smooth(self, P: np.ndarray) -> FourierLoop:
+        """The polygon with vertices P (2, M) filtered by the Gaussian kernel (class doc); the
+        harmonics past the one where the remaining amplitudes sum to < 1e-9 rad are dropped."""
+        F = np.fft.fft(P, axis=1) / self.M
+        c = F[:, self._n % self.M] * self._w
+        # drop the tail whose sum of amplitudes (a bound on the pointwise change) is below 1e-9 rad
+        tail = np.cumsum((2.0 * np.abs(c).max(axis=0))[::-1])[::-1]
+        K = max(1, int(np.searchsorted(-tail, -1e-9)))
+        return FourierLoop(F[:, 0].real, (2.0 * c[:, :K].real).T, (-2.0 * c[:, :K].imag).T)
+
+    def _nlp(self, target: float, x0: np.ndarray, lam=None):
+        x0 = np.clip(x0, self._lbx, self._ubx)
+        solver = self._cold if lam is None else self._warm
+        kw = {} if lam is None else {"lam_x0": lam[0], "lam_g0": lam[1]}
+        r = solver(x0=x0, p=target, lbx=self._lbx, ubx=self._ubx, lbg=0.0, ubg=0.0, **kw)
+        st = dict(solver.stats())
+        if not st.get("success", False):
+            raise MinEffortError(f"IPOPT found no minimum-effort loop of phase {target:.6g} rad: "
+                                 f"{st.get('return_status')}")
+        lam = (np.asarray(r["lam_x"]).ravel(), np.asarray(r["lam_g"]).ravel())
+        return np.asarray(r["x"]).ravel(), lam, float(r["f"]), st
+
+    def solve(self, phase: float, guess=None, start: Optional["MinEffortSolution"] = None) -> Tuple[FourierLoop, float, dict]:
+        """Minimum-effort loop of the given phase [rad], from an initial closed curve `guess`
+        (about that phase; cold start) or from a neighbouring `start` solution (warm start: its
+        polygon scaled about its centroid to the phase, its multipliers, its smoothing ratio).
+        Returns (loop, effort of the 1 s loop [rad^2/s], stats: 'iter_count' (IPOPT's, summed
+        over the solves), 'solves', 'discrete_effort', 'solution' (a MinEffortSolution for warm
+        starts)).  @throw MinEffortError."""
         M = self.M
-        x0 = np.clip(guess.d0(np.arange(M) / M), np.asarray(self.box.lower)[:, None] + self.guard,
-                     np.asarray(self.box.upper)[:, None] - self.guard).T.ravel()
-        s = np.linspace(0.0, 1.0, 8192, endpoint=False)
+        if start is not None:
+            P = start.x.reshape(M, 2).T
+            cen = P.mean(axis=1, keepdims=True)
+            f = math.sqrt(abs(phase / start.phase))
+            x0 = (cen + f * (P - cen)).T.ravel()
+            lam, ratio = (start.lam[0], start.lam[1] * f), start.ratio
+        elif guess is not None:
+            x0, lam, ratio = guess.d0(np.arange(M) / M).T.ravel(), None, 1.0
+        else:
+            raise MinEffortError("min_effort solve needs a guess or a start solution")
+        hist = []
         lo_b, hi_b = np.asarray(self.box.lower)[:, None], np.asarray(self.box.upper)[:, None]
-        guard = self.guard
-        for attempt in range(3):
-            lbx = np.tile(np.asarray(self.box.lower, float) + guard, M)
-            ubx = np.tile(np.asarray(self.box.upper, float) - guard, M)
-            r = self._solver(x0=x0, p=phase, lbx=lbx, ubx=ubx, lbg=0.0, ubg=0.0)
-            st = dict(self._solver.stats())
-            if not st.get("success", False):
-                raise MinEffortError(f"IPOPT found no minimum-effort loop of phase {phase:.6g} rad: "
-                                     f"{st.get('return_status')}")
-            st["discrete_effort"] = float(r["f"])
-            st["guard"] = guard
-            x0 = np.asarray(r["x"]).ravel()
-            lp = _polish_phase(self.system, _interpolant(x0.reshape(M, 2).T, self.K), phase)
-            q = lp.d0(s)
-            over = float(max(np.max(lo_b - q), np.max(q - hi_b)))
-            if over <= 0.0:
-                return lp, loop_effort(lp), st
-            guard += 1.5 * over + guard  # the interpolant overshoots between points: keep further in
-        raise MinEffortError(f"minimum-effort loop of phase {phase:.6g} rad: its smooth interpolant leaves the "
-                             f"box by {over:.3g} rad")
+        target = phase / ratio
+        iters = solves = 0
+        for _ in range(6):
+            x0, lam, fd, st = self._nlp(target, x0, lam)
+            iters += int(st.get("iter_count", 0))
+            solves += 1
+            lp = self.smooth(x0.reshape(M, 2).T)
+            ph, _ = fourier_phase(self.system, lp)
+            hist.append((target, ph))
+            if abs(ph - phase) <= self.polish * abs(phase):
+                polished = _polish_phase(self.system, lp, phase)
+                q, _ = _grid(polished, max(8192, 1 << int(math.ceil(math.log2(8 * lp.A.shape[0] + 1)))))
+                over = float(max(np.max(lo_b - q), np.max(q - hi_b)))
+                if over <= 0.0:
+                    break
+            (t0, p0), (t1, p1) = hist[-2] if len(hist) > 1 else (0.0, 0.0), hist[-1]
+            target = t1 + (phase - p1) * (t1 - t0) / (p1 - p0)  # secant (first: through the origin)
+        else:
+            raise MinEffortError(f"minimum-effort loop of phase {phase:.6g} rad: no smoothed loop inside the box "
+                                 f"with that phase after {solves} solves (last phase {ph:.9g} rad)")
+        lp = polished
+        stats = {"iter_count": iters, "solves": solves, "discrete_effort": fd, "return_status": st.get("return_status"),
+                 "solution": MinEffortSolution(phase, x0, lam, ph / target)}
+        return lp, loop_effort(lp), stats
 
 
-def _interpolant(P: np.ndarray, K: int) -> FourierLoop:
-    """Trigonometric interpolant of M equally spaced points of a closed loop, harmonics 1..K."""
-    M = P.shape[1]
-    F = np.fft.rfft(P, axis=1) / M
-    K = min(K, (M - 1) // 2)
-    A = 2 * F[:, 1:K + 1].real.T
-    B = -2 * F[:, 1:K + 1].imag.T
-    return FourierLoop(F[:, 0].real, A, B)
+class MinEffortSolution:
+    """One solution of PolygonMinEffort, kept for warm starts: the phase asked [rad], the NLP's
+    vertices x (2 M) and multipliers (lam_x, lam_g), ratio = smoothed phase / the NLP's phase."""
+
+    def __init__(self, phase: float, x: np.ndarray, lam, ratio: float) -> None:
+        self.phase, self.x, self.lam, self.ratio = phase, x, lam, ratio
 
 
-def fourier_phase(system, lp: FourierLoop, m: int = 4096):
+def _grid(lp: FourierLoop, m: int):
+    """psi and dpsi/ds of one turn at s = k / m (FourierLoop.grid)."""
+    return lp.grid(m)
+
+
+def fourier_phase(system, lp: FourierLoop, m: Optional[int] = None):
     """Phase of one turn (eq. 3.3) by the periodic trapezoid rule on m points (spectrally
-    accurate for a smooth loop) and its gradient w.r.t. (c, A.ravel(), B.ravel())."""
+    accurate for a smooth loop; default 8 points per harmonic, at least 4096) and its gradient
+    w.r.t. (c, A.ravel(), B.ravel()).  Samples and projections by FFT."""
     K = lp.A.shape[0]
-    t = np.arange(m) / m
-    n = np.arange(1, K + 1, dtype=float)
-    C, S = np.cos(2 * np.pi * np.outer(n, t)), np.sin(2 * np.pi * np.outer(n, t))  # (K, m)
-    w = (2 * np.pi * n)[:, None]
-    p = lp.c[:, None] + lp.A.T @ C + lp.B.T @ S
-    dp = lp.A.T @ (-w * S) + lp.B.T @ (w * C)
+    m = m or max(4096, 1 << int(math.ceil(math.log2(8 * K + 1))))
+    p, dp = _grid(lp, m)
     b1, b2 = system.b(p[0], p[1])
     (d11, d12), (d21, d22) = system.db(p[0], p[1])
     ph = float(np.mean(b1 * dp[0] + b2 * dp[1]))
     gp = np.vstack([d11 * dp[0] + d21 * dp[1], d12 * dp[0] + d22 * dp[1]])  # d(b . dp)/dp
     bb = np.vstack([b1, b2])
-    g_c = gp.mean(axis=1)
-    g_A = (C @ gp.T) / m + ((-w * S) @ bb.T) / m  # (K, 2)
-    g_B = (S @ gp.T) / m + ((w * C) @ bb.T) / m
+    # (1/m) sum_j f_j cos(2 pi n j / m) = Re F_n / m, and sin: -Im F_n / m  (F = FFT of f)
+    G, Bf = np.fft.rfft(gp, axis=1)[:, :K + 1] / m, np.fft.rfft(bb, axis=1)[:, :K + 1] / m
+    w = 2 * np.pi * np.arange(1, K + 1)
+    g_c = G[:, 0].real
+    g_A = (G[:, 1:].real + w * Bf[:, 1:].imag).T  # C gp - w S bb
+    g_B = (-G[:, 1:].imag + w * Bf[:, 1:].real).T  # S gp + w C bb
     return ph, np.r_[g_c, g_A.ravel(), g_B.ravel()]
 
 

@@ -27,7 +27,7 @@ from scipy import optimize
 
 from .curves import Curve, FourierLoop, Line
 from .loops import Box, best_circle, max_phase_loop
-from .reconstruction import line_integral
+from .reconstruction import line_integral, loop_integral
 from .script import Script, Segment, time_segment
 from .systems import System, wrap_angle
 
@@ -252,7 +252,12 @@ class Planner:
     def _seg(self, curve: Curve, kind: str) -> Optional[Segment]:
         seg = time_segment(curve, self.config.max_velocity, self.config.max_acceleration, kind)
         if seg is not None:
-            seg.phase = line_integral(self.system, curve)
+            if isinstance(curve, FourierLoop) and curve.A.shape[0] > 8:  # many harmonics (min_effort)
+                seg.phase = loop_integral(self.system, curve)
+            elif isinstance(curve, FourierLoop) and curve.turns > 1:  # a closed loop n times: n x one turn
+                seg.phase = curve.turns * line_integral(self.system, curve.with_turns(1))
+            else:
+                seg.phase = line_integral(self.system, curve)
         return seg
 
     def _plan(self, script: Script, method: str, **kw) -> Plan:
@@ -338,7 +343,8 @@ class Planner:
         for s in [tr, *segs, back]:
             if s is not None:
                 script.segments.append(s)
-        phase_one = line_integral(self.system, loop)
+        phase_one = (loop_integral(self.system, loop) if isinstance(loop, FourierLoop) and loop.A.shape[0] > 8
+                     else line_integral(self.system, loop))
         return n, amp, phase_one
 
     # -- public ----------------------------------------------------------------------------------
@@ -414,12 +420,15 @@ class Planner:
 class _MinEffortFamily:
     """Option (b): minimum-effort loops (1 s each) of any phase up to the max-phase family's, with
     a free base point and the joint limits (min_effort.PolygonMinEffort: a direct transcription
-    solved by IPOPT, started from the max-phase shape scaled to the phase; doc/planner.md says
-    why IPOPT and how it compares).  Loops are cached per phase."""
+    solved by IPOPT; doc/planner.md says why IPOPT and how it compares).  Built once: solutions at
+    `table` phases spaced geometrically from 1 % to 97 % of the max-phase family's maximum (each
+    warm-started from the previous one, the first from the max-phase shape scaled to its phase);
+    a new phase is warm-started from the nearest of them (and of the loops planned since), which
+    takes one or two solves of a few IPOPT iterations.  Loops are cached per phase."""
 
     kind = "min_effort"
 
-    def __init__(self, planner: Planner) -> None:
+    def __init__(self, planner: Planner, table: int = 24) -> None:
         from .min_effort import MinEffortError, PolygonMinEffort
 
         self.p = planner
@@ -427,19 +436,36 @@ class _MinEffortFamily:
         self.sign = self._mp.sign
         self.max_phase = self._mp.max_phase
         self.centre = self._mp.centre
-        try:
-            self._solver = PolygonMinEffort(planner.system, planner.box)
-        except MinEffortError as e:
-            raise PlanError(str(e)) from None
         self._error = MinEffortError
         self._cache: Dict[float, tuple] = {}
+        self._starts: List[object] = []  # MinEffortSolution, by phase
+        try:
+            self._solver = PolygonMinEffort(planner.system, planner.box)
+            for f in np.geomspace(0.97, 0.01, table):  # from the largest: its corner structure first
+                self._solve(self.sign * f * self.max_phase)
+        except MinEffortError as e:
+            raise PlanError(str(e)) from None
+
+    def _solve(self, phase: float):
+        same = [s for s in self._starts if (s.phase > 0) == (phase > 0)]
+        if same:
+            start = min(same, key=lambda s: abs(math.log(abs(s.phase / phase))))
+            try:
+                lp, effort, st = self._solver.solve(phase, start=start)
+            except self._error:  # a warm start can fail where a cold one succeeds
+                start = None
+        if not same or start is None:
+            guess, _, _ = self._mp.loop(phase, self.centre)
+            lp, effort, st = self._solver.solve(phase, guess=guess)
+        self._starts.append(st["solution"])
+        self._last_iterations = st["iter_count"]
+        return lp, effort, st
 
     def loop(self, phase: float, toward):
         key = round(phase, 15)
         if key not in self._cache:
-            guess, _, _ = self._mp.loop(phase, self.centre)
             try:
-                lp, effort, _ = self._solver.solve(phase, guess)
+                lp, effort, _ = self._solve(phase)
             except self._error as e:
                 raise PlanError(f"no minimum-effort loop of phase {phase:.6g} rad inside the limits with margin "
                                 f"{self.p.config.margin}: {e}") from None

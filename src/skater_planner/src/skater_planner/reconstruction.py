@@ -42,6 +42,18 @@ def line_integral(system: System, curve: Curve, panels: Optional[int] = None) ->
     return float(np.sum(w * (b1 * dp[0] + b2 * dp[1])))
 
 
+def loop_integral(system: System, loop, m: Optional[int] = None) -> float:
+    """delta psi3 of a FourierLoop (all its turns): turns x the periodic trapezoid rule on one
+    turn at m points (default 16 per harmonic, at least 1024), by FFT.  Spectrally accurate
+    (the integrand is smooth and periodic) and O(m log m): for loops of many harmonics, where
+    line_integral's panels cost O(K^2)."""
+    K = loop.A.shape[0]
+    m = m or max(1024, 16 * K)
+    p, dp = loop.grid(m)
+    b1, b2 = system.b(p[0], p[1])
+    return float(loop.turns * np.mean(b1 * dp[0] + b2 * dp[1]))
+
+
 def area_integral(system: System, curve: Curve, about: Optional[Sequence[float]] = None,
                   panels: Optional[int] = None, radial_nodes: int = 48) -> float:
     """iint xi(psi) w(psi) dA over the region a closed curve winds around (eq. 3.3) [rad].
