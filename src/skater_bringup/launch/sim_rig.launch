@@ -33,6 +33,9 @@
   <arg name="joint_states_rate" default="$(eval 100.0 if clock == 'lockstep' else 250.0)"
        doc="driver's /joint_states rate [Hz of loop time]; default 100 in lockstep, 250 in realtime (all 2500 Hz samples are in save_data's bag)"/>
   <arg name="lockstep" value="$(eval clock == 'lockstep')"/>
+  <arg name="gated" default="false"
+       doc="lockstep only: the gated clock - simulated time stands still while nothing needs it (planning, the experiment deciding, the recorder subscribing), so a run is a function of its inputs (skater_driver doc/driver.md)"/>
+  <arg name="gated_clock" value="$(eval gated and clock == 'lockstep')"/>
 
   <param name="use_sim_time" value="$(arg lockstep)"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
@@ -50,7 +53,8 @@
     <param name="clock" value="$(arg clock)"/>
     <param name="publish_clock" value="$(arg lockstep)"/>
     <!-- a box answer may come late on a loaded machine: wait up to 2 s (wall) before a miss -->
-    <param name="lockstep_timeout" value="2.0"/>
+    <param name="lockstep_timeout" value="$(eval 30.0 if gated_clock else 2.0)"/>
+    <param name="lockstep_gated" value="$(arg gated_clock)"/>
     <param name="calibration_file" value="$(eval '' if calibration_file in ('', 'none') else calibration_file)"/>
     <param name="joint_states_rate" value="$(arg joint_states_rate)"/>
     <param name="script_topic" value="/planner/script"/>
@@ -61,6 +65,7 @@
     <arg name="load_description" value="false"/>
   </include>
   <param name="planner/method" value="$(arg method)"/>
+  <param name="planner/wait_for_execution" value="$(eval not gated_clock)"/>
   <param name="planner/max_velocity" value="$(arg max_velocity)"/>
   <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
   <param name="planner/friction_source" value="$(eval '/sim/effective_physics' if friction_aware else '')"/>

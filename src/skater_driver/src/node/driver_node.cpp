@@ -331,6 +331,7 @@ private:
           {
             progress_.state = skater_msgs::ScriptProgress::STATE_ABORTED;
             progress_.message = "fault: " + faultNames(e.faults);
+            progress_pub_.publish(progress_);  // at once: a gated clock may stand still from now on
           }
         }
         if (e.type == Event::kScriptDone)
@@ -338,6 +339,8 @@ private:
           std::lock_guard<std::mutex> l(progress_mutex_);
           progress_.state = skater_msgs::ScriptProgress::STATE_DONE;
           progress_.message = "done";
+          progress_.fraction = 1.0;
+          progress_pub_.publish(progress_);  // at once: a gated clock may stand still from now on
         }
         std::lock_guard<std::mutex> l(ev_mutex_);
         replies_.push_back(e);
