@@ -33,7 +33,10 @@ from typing import Dict, Mapping, Optional, Sequence
 
 import numpy as np
 
+from .curves import Line
 from .planner import Plan, PlanError, Planner
+from .reconstruction import line_integral
+from .script import time_segment
 
 #: skater_sim physics keys -> FreeJointParams fields
 PARAM_KEYS = {
@@ -195,11 +198,10 @@ class BodyModel:
         psi, p = float(psi3_0), float(momentum_0)
         i0 = float(inertia[0])
         stuck = abs((p - arm[0]) / i0) < vs
-        out_psi = np.empty(n + 1)
-        out_p = np.empty(n + 1)
-        out_psi[0], out_p[0] = psi, p
         impulse = 0.0
         arm_l, inertia_l, Xx, Xy = arm.tolist(), inertia.tolist(), X[0].tolist(), X[1].tolist()
+
+        cos, sin = math.cos, math.sin
 
         def advance(psi, p, stuck, L0, L1, I0, I1, xm, ym, dt):
             """One step; returns psi, p, stuck, friction impulse."""
@@ -207,7 +209,10 @@ class BodyModel:
             Lm = 0.5 * (L0 + L1)
             w0 = (p - L0) / I0
             pm = psi + 0.5 * dt * w0  # potential forces at the predicted midpoint (2nd order)
-            ext = -kt * (pm - qn) + tilt(pm, xm, ym)
+            ext = -kt * (pm - qn)
+            if has_tilt:  # tilt(pm, xm, ym), inlined (the hot loop)
+                cs, sn = cos(pm), sin(pm)
+                ext += gs * ((cs * xm - sn * ym) * dy - (sn * xm + cs * ym) * dx)
             tried = False
             if stuck or abs(w0) < vs:
                 tried = True
@@ -230,21 +235,90 @@ class BodyModel:
             wm = (0.5 * (p + p1) - Lm) / Im
             return psi + dt * wm, p1, False, -tc * d * dt
 
+        # the script: advance() inlined (the hot loop; the same arithmetic, step by step)
+        dt = T / n
+        Lm_l = (0.5 * (arm[:-1] + arm[1:])).tolist()
+        Im_l = (0.5 * (inertia[:-1] + inertia[1:])).tolist()
+        xm_l = (0.5 * (X[0, :-1] + X[0, 1:])).tolist()
+        ym_l = (0.5 * (X[1, :-1] + X[1, 1:])).tolist()
+        hdt, tsdt, tcdt = 0.5 * dt, dt * ts_, tc * dt
+        psis, ps = [psi], [p]
         for k in range(n):
-            dt = ts[k + 1] - ts[k]
-            psi, p, stuck, imp = advance(psi, p, stuck, arm_l[k], arm_l[k + 1], inertia_l[k], inertia_l[k + 1],
-                                         0.5 * (Xx[k] + Xx[k + 1]), 0.5 * (Xy[k] + Xy[k + 1]), dt)
-            impulse += imp
-            out_psi[k + 1], out_p[k + 1] = psi, p
+            L0, L1, I0, Im, Lm = arm_l[k], arm_l[k + 1], inertia_l[k], Im_l[k], Lm_l[k]
+            w0 = (p - L0) / I0
+            pm = psi + hdt * w0
+            ext = -kt * (pm - qn)
+            if has_tilt:
+                xm, ym = xm_l[k], ym_l[k]
+                cs, sn = cos(pm), sin(pm)
+                ext += gs * ((cs * xm - sn * ym) * dy - (sn * xm + cs * ym) * dx)
+            tried = False
+            if stuck or -vs < w0 < vs:
+                tried = True
+                lam = (L1 - p) - ext * dt
+                if -tsdt <= lam <= tsdt:
+                    p, stuck = L1, True
+                    impulse += lam
+                    psis.append(psi)
+                    ps.append(p)
+                    continue
+                d = -1.0 if lam > 0 else 1.0
+            else:
+                d = 1.0 if w0 > 0 else -1.0
+            g = 0.5 * c * dt / Im
+            p1 = (p + dt * (ext - tc * d) - g * (p - 2.0 * Lm)) / (1.0 + g)
+            if not tried and (p1 - L1) * d < 0.0:
+                lam = (L1 - p) - ext * dt
+                if -tsdt <= lam <= tsdt:
+                    p, stuck = L1, True
+                    impulse += lam
+                    psis.append(psi)
+                    ps.append(p)
+                    continue
+            psi += dt * ((0.5 * (p + p1) - Lm) / Im)
+            p, stuck = p1, False
+            impulse -= tcdt * d
+            psis.append(psi)
+            ps.append(p)
+        out_psi, out_p = np.array(psis), np.array(ps)
         # coast with the arms held until the body sticks
         Ie = float(a1e + a2e + a3e)
         extra_t, extra_psi, extra_p = [], [], []
         t, settle = T, math.inf
         m = int(math.ceil(max_settle / h))
         run = 0
+        xe, ye = float(Xe[0]), float(Xe[1])
+        gh = 0.5 * c * h / Ie
+        hh, tsh, tch = 0.5 * h, h * ts_, tc * h
         for j in range(m):
-            psi, p, stuck, imp = advance(psi, p, stuck, 0.0, 0.0, Ie, Ie, float(Xe[0]), float(Xe[1]), h)
-            impulse += imp
+            # advance(psi, p, stuck, 0, 0, Ie, Ie, xe, ye, h), inlined
+            w0 = p / Ie
+            pm = psi + hh * w0
+            ext = -kt * (pm - qn)
+            if has_tilt:
+                cs, sn = cos(pm), sin(pm)
+                ext += gs * ((cs * xe - sn * ye) * dy - (sn * xe + cs * ye) * dx)
+            tried, held = False, False
+            if stuck or -vs < w0 < vs:
+                tried = True
+                lam = -p - ext * h
+                if -tsh <= lam <= tsh:
+                    held = True
+                d = -1.0 if lam > 0 else 1.0
+            else:
+                d = 1.0 if w0 > 0 else -1.0
+            if not held:
+                p1 = (p + h * (ext - tc * d) - gh * p) / (1.0 + gh)
+                if not tried and p1 * d < 0.0:
+                    lam = -p - ext * h
+                    held = -tsh <= lam <= tsh
+            if held:
+                p, stuck = 0.0, True
+                impulse += lam
+            else:
+                psi += h * (0.5 * (p + p1) / Ie)
+                p, stuck = p1, False
+                impulse -= tch * d
             t += h
             extra_t.append(t)
             extra_psi.append(psi)
@@ -260,16 +334,34 @@ class BodyModel:
                               np.concatenate([out_p, extra_p]), T, settle, impulse)
 
 
+class Unreachable(PlanError):
+    """The target cannot be reached under the friction model; `reason` is 'hold' (the tilt +
+    tether torque at the target, `torque` [N m], exceeds the break-away torque: the body cannot
+    rest there) or 'slide' (it exceeds the Coulomb torque and no loop count stopped the body
+    there)."""
+
+    def __init__(self, message: str, reason: str, torque: float) -> None:
+        super().__init__(message)
+        self.reason, self.torque = reason, torque
+
+
 class FrictionAwarePlanner:
     """The geometric planner with its loops' phase solved against `BodyModel` (module doc)."""
 
-    def __init__(self, planner: Planner, body: BodyModel, tolerance: float = 5e-5, max_iterations: int = 10) -> None:
+    def __init__(self, planner: Planner, body: BodyModel, tolerance: float = 5e-5, max_iterations: int = 12,
+                 extra_loops: int = 4) -> None:
         if not (1e-9 <= tolerance <= 1e-2):
             raise PlanError(f"friction-aware tolerance = {tolerance!r} rad must be in [1e-9, 1e-2] rad")
         if not (isinstance(max_iterations, int) and 1 <= max_iterations <= 50):
             raise PlanError(f"friction-aware max_iterations = {max_iterations!r} must be an integer in [1, 50]")
         self.planner, self.body = planner, body
-        self.tolerance, self.max_iterations = tolerance, max_iterations
+        if not (isinstance(extra_loops, int) and 0 <= extra_loops <= 50):
+            raise PlanError(f"friction-aware extra_loops = {extra_loops!r} must be an integer in [0, 50]")
+        self.tolerance, self.max_iterations, self.extra_loops = tolerance, max_iterations, extra_loops
+        self.final_speed = 0.2  #: the balanced route's last move, as a fraction of the velocity limit
+        self.stretches = (1.0, 1.13, 1.29)  #: loop time stretches tried when the map jumps over the goal
+        self._grid = None
+        self.trace: Optional[list] = None  #: set to a list to record (loops, offset, miss) of every try
 
     @property
     def system(self):
@@ -287,47 +379,206 @@ class FrictionAwarePlanner:
         plan.friction_offset = offset
         return plan
 
+    def external_torque(self, psi3: float, shape) -> float:
+        """Tilt + tether torque on the free joint at rest [N m] with the arms held at `shape`."""
+        par = self.body.params
+        X = self.body.mass_moment(shape[0], shape[1])[:, 0]
+        c, s = math.cos(psi3), math.sin(psi3)
+        wx, wy = c * X[0] - s * X[1], s * X[0] + c * X[1]
+        tilt = par.gravity * math.sin(par.tilt_angle) * (wx * math.sin(par.tilt_direction) - wy * math.cos(par.tilt_direction))
+        return tilt - par.tether_stiffness * (psi3 - par.tether_neutral)
+
     def plan_reorient(self, start: Sequence[float], target_psi3: float, target_shape=None, method: Optional[str] = None,
                       relative: bool = False) -> Plan:
         """As Planner.plan_reorient, but the friction model's final psi3 (after the body comes to
-        rest) is the target.  @throw PlanError as the planner, or when the solve fails."""
+        rest) is the target within `tolerance`.  The loop count is chosen with friction in the
+        model: from the base plan's (or more, when friction eats phase: estimated from the base
+        plan's simulated loss) up to `extra_loops` more, solving the extra phase for each by a
+        safeguarded secant (bisection inside a sign change, so a jump of the stick-slip map
+        cannot stall it).  @throw Unreachable when the body cannot rest at the target with the arms
+        at the end shape (tilt + tether torque above the break-away torque), or when no loop
+        count reaches it and the torque there exceeds the Coulomb torque (the body slides on
+        whenever it arrives moving downhill); PlanError as the planner, or when the solve fails."""
         base = self.planner.plan_reorient(start, target_psi3, target_shape, method, relative)
         goal = base.target_psi3
         psi30 = base.script.start_psi3
         pred = self.body.simulate(base.script, psi30)
-        if base.loop_count == 0 or not math.isfinite(goal):
+        if not math.isfinite(goal):
             return self._attach(base, pred, goal, 0, 0.0)
-        # f(offset) = simulated final - goal, planning the absolute target goal + offset
-        best = (abs(pred.final_psi3 - goal), base, pred, 0.0)
-        x0, f0 = 0.0, pred.final_psi3 - goal
-        x1 = -f0
-        it = 0
-        while best[0] > self.tolerance and it < self.max_iterations:
-            it += 1
+        end = base.script.end
+        par = self.body.params
+        ext = self.external_torque(goal, end)
+        if abs(ext) > par.static_torque:
+            raise Unreachable(f"psi3 = {goal:.6g} rad is unreachable with the arms ending at ({end[0]:.4g}, {end[1]:.4g}) "
+                              f"rad: the tilt + tether torque there, {ext:.4g} N m, exceeds the break-away torque "
+                              f"{par.static_torque:.4g} N m, so the body cannot rest there (choose another target shape)",
+                              "hold", ext)
+        if abs(pred.final_psi3 - goal) <= self.tolerance:
+            return self._attach(base, pred, goal, 0, 0.0)
+        fam = self.planner.family(method or self.config.method)
+        usable = fam.max_phase * (1.0 - 1e-6)
+        geo = base.phase_per_loop * base.loop_count  # the loops' geometric phase in the base plan
+        nb = max(1, base.loop_count)
+        est = nb
+        if base.loop_count and abs(geo) > 1e-9:
+            got = geo + (pred.final_psi3 - goal)  # what the loops gave under friction
+            if got * geo > 0 and abs(got) < abs(geo):
+                est = int(math.ceil(abs(geo) * abs(geo / got) / usable))
+        counts = range(nb, min(nb + self.extra_loops, self.config.max_loops) + 1)
+        amp = self.tilt_amplitude
+        tc = par.coulomb_torque
+        off = max(amp(end), amp(base.script.start)) > 0.5 * tc
+        balanced = self.balanced_shape(end)
+        routes = ["direct", "balanced"]
+        if off:
+            routes.reverse()  # off balance: loops and slides there cost phase; stop at a balanced shape first
+        if balanced is None or amp(balanced) >= amp(end):
+            routes.remove("balanced")
+        tried, iters, best = [], 0, None
+        for route in routes:
+            for n in sorted(counts, key=lambda n: (abs(n - est), n)):
+                for stretch in self.stretches:
+                    make = self._route(route, start, goal, target_shape, method, balanced, end, stretch)
+                    res, k, jumped = self._solve_count(make, goal, n, psi30, usable)
+                    iters += k
+                    tried.append(n)
+                    if res is not None and (best is None or res[0] < best[0]):
+                        best = res
+                    if best is not None and best[0] <= self.tolerance:
+                        err, plan, pr, off_x = best
+                        return self._attach(plan, pr, goal, iters, off_x)
+                    if not jumped:
+                        break  # slower loops only move a jump of the stick-slip map
+        miss = best[0] if best is not None else math.inf
+        counts = f"{min(tried)}..{max(tried)}" if len(tried) > 1 else str(tried[0])
+        if abs(ext) > par.coulomb_torque:
+            raise Unreachable(f"psi3 = {goal:.6g} rad not reached with {counts} loops (best miss {miss:.3g} rad > tolerance "
+                              f"{self.tolerance:g} rad): with the arms ending at ({end[0]:.4g}, {end[1]:.4g}) rad the tilt + "
+                              f"tether torque there, {ext:.4g} N m, exceeds the Coulomb torque {par.coulomb_torque:.4g} N m, "
+                              f"so the body slides on past it unless it stops there moving uphill (choose a more balanced "
+                              f"target shape)", "slide", ext)
+        raise PlanError(f"friction-aware planning did not converge: simulated final psi3 misses the target by {miss:.3g} rad "
+                        f"(tolerance {self.tolerance:g} rad) with {counts} loops after {iters} iterations")
+
+    def tilt_amplitude(self, shape) -> float:
+        """Largest tilt torque over psi3 with the arms held at `shape`: g sin(alpha) |X| [N m]."""
+        par = self.body.params
+        X = self.body.mass_moment(shape[0], shape[1])[:, 0]
+        return par.gravity * math.sin(par.tilt_angle) * float(np.hypot(X[0], X[1]))
+
+    def balanced_shape(self, near) -> Optional[np.ndarray]:
+        """The shape inside the margin box nearest to `near` whose tilt amplitude is at most a
+        quarter of the Coulomb torque (the most balanced one if none is), on a 61 x 61 grid."""
+        if self._grid is None:
+            box = self.planner.box
+            g1, g2 = (np.linspace(box.lower[i], box.upper[i], 61) for i in range(2))
+            P1, P2 = np.meshgrid(g1, g2)
+            P = np.vstack([P1.ravel(), P2.ravel()])
+            par = self.body.params
+            X = self.body.mass_moment(P[0], P[1])
+            self._grid = (P, par.gravity * math.sin(par.tilt_angle) * np.hypot(X[0], X[1]))
+        P, A = self._grid
+        if not np.any(A > 0):
+            return None
+        ok = A <= 0.25 * self.body.params.coulomb_torque
+        if not np.any(ok):
+            return P[:, int(np.argmin(A))]
+        d = np.sum((P - np.asarray(near, float)[:, None]) ** 2, axis=0)
+        d[~ok] = np.inf
+        return P[:, int(np.argmin(d))]
+
+    def _route(self, route, start, goal, target_shape, method, balanced, end, stretch=1.0):
+        """make(x, n): the plan of the loops' extra phase x with n loops on this route: 'direct'
+        (the planner's steps 1-4 at the end shape), or 'balanced' (steps 1-4 at the balanced
+        shape, then a gentle move to the end shape: at `final_speed` of the planner's limits);
+        the loops run `stretch` times slower (a jump of the stick-slip map moves with it)."""
+        def slow(plan):
+            if stretch != 1.0:
+                plan.script.segments = [s.stretched(stretch) if s.kind == "loop" else s for s in plan.script.segments]
+            return plan
+
+        if route == "direct":
+            return lambda x, n: slow(self.planner.plan_reorient(start, goal + x, target_shape, method, relative=False,
+                                                                shorter_way=False, loop_count=n))
+        c = self.config
+        tail = time_segment(Line(balanced, end), self.final_speed * c.max_velocity,
+                            self.final_speed ** 2 * c.max_acceleration, "move")
+        if tail is not None:
+            tail.phase = line_integral(self.system, tail.curve)
+
+        def make(x, n):
+            plan = self.planner.plan_reorient(start, goal + x - (tail.phase if tail else 0.0), balanced, method,
+                                              relative=False, shorter_way=False, loop_count=n)
+            slow(plan)
+            if tail is not None:
+                plan.script.segments.append(tail)
+            return plan
+
+        return make
+
+    def _solve_count(self, make, goal, n, psi30, usable):
+        """Offset x of the loops' total phase with n loops so that the simulated final psi3 is the
+        goal: a secant until the miss changes sign, then a secant kept inside the bracket (halving
+        when it would not shrink it by 10 %).  Returns ((|miss|, plan, prediction, x) of the best
+        try or None, iterations, True if the bracket closed on a jump of the stick-slip map)."""
+        try:
+            geo = make(0.0, n).phase_per_loop * n
+        except PlanError:
+            geo = 0.0
+        lo, hi = -n * usable - geo, n * usable - geo  # the loops' total phase geo + x within n x usable
+        best, k, pts, good, a, b = None, 0, [], 0.0, None, None
+        x = 0.0
+        while k < self.max_iterations:
+            k += 1
             try:
-                # the same way round as the base plan (goal is its unwrapped target)
-                # and with the base plan's loop count: the phase is then continuous in the offset
-                plan = self.planner.plan_reorient(start, goal + x1, target_shape, method, relative=False,
-                                                  shorter_way=False, loop_count=base.loop_count)
+                plan = make(x, n)
+                pr = self.body.simulate(plan.script, psi30)
+                fx = pr.final_psi3 - goal
             except PlanError:
-                x1 = 0.5 * (x0 + x1)  # too far (a loop too large): step back
+                fx = None
+            if self.trace is not None:
+                self.trace.append((n, x, fx))
+            if fx is None:  # a loop too large for the family: back towards the last good offset
+                if abs(x - good) < 1e-12:
+                    break
+                x = 0.5 * (x + good)
                 continue
-            pr = self.body.simulate(plan.script, psi30)
-            f1 = pr.final_psi3 - goal
-            if abs(f1) < best[0]:
-                best = (abs(f1), plan, pr, x1)
-            if f1 == f0:
-                break
-            x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
-            if abs(x1) > 0.5 * math.pi:  # a friction offset is never this large: keep the step sane
-                x1 = math.copysign(0.5 * math.pi, x1)
-        err, plan, pr, off = best
-        limit = 10 * self.tolerance
-        if err > limit:
-            raise PlanError(f"friction-aware planning did not converge: simulated final psi3 misses the target by "
-                            f"{err:.3g} rad after {it} iterations (accepted up to {limit:g} rad = 10 x tolerance)")
-        plan.target_psi3 = goal
-        return self._attach(plan, pr, goal, it, off)
+            good = x
+            if best is None or abs(fx) < best[0]:
+                best = (abs(fx), plan, pr, x)
+            if abs(fx) <= self.tolerance:
+                return best, k, False
+            if a is None:
+                opp = [p for p in pts if (p[1] > 0) != (fx > 0)]
+                if opp:  # the nearest earlier try of the other sign brackets the root with this one
+                    o = min(opp, key=lambda p: abs(p[0] - x))
+                    a, b = (o, (x, fx)) if o[1] < 0 else ((x, fx), o)
+            elif fx < 0:
+                a = (x, fx)
+            else:
+                b = (x, fx)
+            pts.append((x, fx))
+            if a is not None:
+                (xa, fa), (xb, fb) = a, b
+                if abs(xa - xb) <= 1e-10 * max(1.0, abs(xa)):
+                    return best, k, True  # a jump of the stick-slip map over the goal
+                xs = xa - fa * (xb - xa) / (fb - fa)
+                lo_b, hi_b = min(xa, xb), max(xa, xb)
+                w = hi_b - lo_b
+                x = xs if lo_b + 0.1 * w < xs < hi_b - 0.1 * w else 0.5 * (xa + xb)
+                continue
+            if k >= 5 and best[0] > 100 * self.tolerance:
+                break  # no sign change and far off: leave it to another loop count or route
+            if len(pts) >= 2 and pts[-1][1] != pts[-2][1]:
+                (x0, f0), (x1, f1) = pts[-2], pts[-1]
+                xn = x1 - f1 * (x1 - x0) / (f1 - f0)
+            else:
+                xn = x - fx  # unit slope: the loops' phase moves psi3 one for one without friction
+            xn = min(max(xn, lo), hi)
+            if any(abs(xn - p[0]) < 1e-12 for p in pts):
+                break  # no new point to try (at the end of the range)
+            x = xn
+        return best, k, False
 
     def plan_correction(self, measured: Sequence[float], target_psi3: float, target_shape=None,
                         method: Optional[str] = None) -> Plan:
