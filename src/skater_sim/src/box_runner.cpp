@@ -172,12 +172,37 @@ void BoxRunner::publish()
   const uint64_t c = box_.cycles();
   if (c - last_gt_cycle_ < gt_every_ && last_gt_cycle_ != 0)
     return;
+  last_gt_cycle_ = c == 0 ? 1 : c;
+  const GroundTruth g = box_.groundTruth();
+  // every sample into the ring (single producer: this thread)
+  const size_t h = ring_head_.load(std::memory_order_relaxed);
+  const size_t n = (h + 1) % kGroundTruthRing;
+  if (n == ring_tail_.load(std::memory_order_acquire))
+    ring_lost_.fetch_add(1, std::memory_order_relaxed);  // full: the consumer is far behind
+  else
+  {
+    ring_[h] = g;
+    ring_head_.store(n, std::memory_order_release);
+  }
   std::unique_lock<std::mutex> l(gt_mutex_, std::try_to_lock);
   if (!l.owns_lock())
     return;
-  gt_ = box_.groundTruth();
+  gt_ = g;
   gt_fresh_ = true;
-  last_gt_cycle_ = c == 0 ? 1 : c;
+}
+
+size_t BoxRunner::takeGroundTruthSamples(std::vector<GroundTruth>& out)
+{
+  size_t k = 0;
+  size_t t = ring_tail_.load(std::memory_order_relaxed);
+  while (t != ring_head_.load(std::memory_order_acquire))
+  {
+    out.push_back(ring_[t]);
+    t = (t + 1) % kGroundTruthRing;
+    ring_tail_.store(t, std::memory_order_release);
+    ++k;
+  }
+  return k;
 }
 
 void BoxRunner::loop()

@@ -180,7 +180,7 @@ int main(int argc, char** argv)
     pnh.setParam("effective_physics", tree);
   };
   publishPhysics(cfg.physics);
-  ros::Publisher gt_pub = pnh.advertise<skater_msgs::SimGroundTruth>("ground_truth", 50);
+  ros::Publisher gt_pub = pnh.advertise<skater_msgs::SimGroundTruth>("ground_truth", 1000);
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf;
   if (cfg.publish_tf)
     tf = std::make_unique<tf2_ros::TransformBroadcaster>();
@@ -263,7 +263,8 @@ int main(int argc, char** argv)
   ros::AsyncSpinner spinner(1);  // services
   spinner.start();
   ros::WallRate poll(200.0);
-  skater_sim::GroundTruth g;
+  std::vector<skater_sim::GroundTruth> gts;
+  gts.reserve(skater_sim::BoxRunner::kGroundTruthRing);
   uint64_t strangers_reported = 0;
   while (ros::ok())
   {
@@ -275,7 +276,9 @@ int main(int argc, char** argv)
                (unsigned long long)bs.rx_foreign);
       strangers_reported = bs.rx_foreign;
     }
-    if (runner.takeGroundTruth(g))
+    gts.clear();
+    runner.takeGroundTruthSamples(gts);  // every decimated sample, in order (a bag holds them all)
+    for (const skater_sim::GroundTruth& g : gts)
     {
       skater_msgs::SimGroundTruth m;
       m.header.stamp = ros::Time::now();

@@ -203,7 +203,10 @@ public:
     if (publish_clock_ && !cfg_.loop.lockstep)
       throw ConfigError("parameter '" + pnh_.resolveName("publish_clock") + "' = true needs '" +
                         pnh_.resolveName("clock") + "' = lockstep (real time runs on the wall clock)");
+    // the epoch of /clock: the wall clock at start, or (gated lockstep, where a run is a function
+    // of its inputs, stamps included) a fixed one, ~clock_epoch [s since 1970], default 1e9
     clock_epoch_ = ros::Time(ros::WallTime::now().sec, ros::WallTime::now().nsec);
+    if (cfg_.loop.gated) clock_epoch_ = ros::Time(pnh_.param("clock_epoch", 1.0e9));
 
     PotCalibration cal;
     cal.arm = cfg_.nominal_pot;
@@ -1041,6 +1044,7 @@ int main(int argc, char** argv)
           "  ~interface_name      interface name written in the candump logs\n"
           "  ~rate ~sched_fifo ~rt_priority ~cpu ~lock_memory ~spin_us ~lockstep_timeout   loop timing\n"
           "  ~lockstep_gated      lockstep: the clock runs only for work and ~advance (false)\n"
+          "  ~clock_epoch         gated lockstep: /clock at cycle 0 [s since 1970] (1e9)\n"
           "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
           "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
           "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"

@@ -9,12 +9,14 @@
 
 #include <skater_can/bus.h>
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace skater_sim
 {
@@ -52,6 +54,15 @@ public:
 
   /// Latest decimated ground truth; false if none since the last call.
   bool takeGroundTruth(GroundTruth& out);
+  /// Every decimated ground-truth sample since the last call, oldest first (a lock-free ring of
+  /// kGroundTruthRing; a consumer that falls that far behind loses the oldest, counted).
+  /// One consumer thread. @return how many were appended to `out`.
+  size_t takeGroundTruthSamples(std::vector<GroundTruth>& out);
+  uint64_t groundTruthLost() const
+  {
+    return ring_lost_;
+  }
+  static constexpr size_t kGroundTruthRing = 4096;
   /// Frames sent / bus send failures so far.
   uint64_t framesSent() const
   {
@@ -87,6 +98,9 @@ private:
   bool req_estop_ = false;
   PhysicsConfig physics_now_;
 
+  std::array<GroundTruth, kGroundTruthRing> ring_{};
+  std::atomic<size_t> ring_head_{ 0 }, ring_tail_{ 0 };
+  std::atomic<uint64_t> ring_lost_{ 0 };
   mutable std::mutex gt_mutex_;
   GroundTruth gt_;
   bool gt_fresh_ = false;
