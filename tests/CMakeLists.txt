@@ -21,6 +21,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/e2e_memo_ideal.test)
   add_rostest(test/e2e_rig.test)
   add_rostest(test/joint_states_hz.test)
+  # issue 13: a gated-lockstep experiment run twice (idle, both cores saturated) is identical;
+  # it starts its own masters on free ports
+  catkin_add_nosetests(test/test_repro.py TIMEOUT 900 DEPENDENCIES driver sim)
   catkin_add_nosetests(test/test_friction_model.py DEPENDENCIES sim_prescribed)
   # issue 15: every shipped launch file's arguments documented (roslaunch --ros-args, no master)
   catkin_add_nosetests(test/test_launch_args.py)

@@ -5,9 +5,12 @@ Runs the same short experiment (rig physics, seed 7, +0.5 rad closed loop, calib
 each against its own sim_rig.launch (gated:=true) on its own master and free ports: once on an
 idle machine, once with two busy loops saturating both cores (started and stopped here). The
 summaries must be identical (every number, bitwise: they are written with repr precision by
-yaml), and so must the simulator's ground truth recorded in the bags: the same box cycles, each
-with a bitwise equal state. Only the paths of each run's files differ; wall-clock figures
-(timing.yaml) are not part of the result and not compared.
+yaml), and so must the simulator's ground truth recorded in the bags: at every box cycle both
+bags hold, the state is bitwise equal, and the last cycle and its state are the same. The one
+documented exception: `rosbag record` can drop a few ground-truth messages when the scripts'
+bursts of messages fill its queues (seen: 226 of 2641 in an idle run, none saturated), so the
+two bags may hold different subsets of the same cycles; at least 80 % must be in both. Only the
+paths of each run's files differ otherwise; wall-clock figures (timing.yaml) are not compared.
 """
 import os
 import signal
@@ -117,10 +120,14 @@ class Reproducible(unittest.TestCase):
         self.assertEqual(sa["clock"], "gated lockstep")
         self.assertEqual(yaml.safe_dump(comparable(sa)), yaml.safe_dump(comparable(sb)))
         self.assertGreater(len(ta), 100, "the bag holds the simulator's ground truth")
-        self.assertEqual(sorted(ta), sorted(tb), "the same ground-truth cycles recorded")
-        for c in sorted(ta):
+        common = sorted(set(ta) & set(tb))
+        self.assertGreater(len(common), 0.8 * max(len(ta), len(tb)), "most cycles in both bags")
+        for c in common:
             self.assertEqual(ta[c], tb[c], f"ground truth differs at box cycle {c}")
-        print(f"repro: {len(ta)} ground-truth cycles bitwise identical; summary identical")
+        self.assertEqual(max(ta), max(tb), "the last cycle")
+        self.assertEqual(ta[max(ta)], tb[max(tb)], "the final state")
+        print(f"repro: {len(common)} ground-truth cycles in both bags ({len(ta)}, {len(tb)}), all bitwise "
+              "identical; summary identical")
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@
   <arg name="joint_states_rate" default="$(eval 100.0 if clock == 'lockstep' else 250.0)"
        doc="driver's /joint_states rate [Hz of loop time]; default 100 in lockstep, 250 in realtime (all 2500 Hz samples are in save_data's bag)"/>
   <arg name="lockstep" value="$(eval clock == 'lockstep')"/>
-  <arg name="gated" default="false"
+  <arg name="gated" default="true"
        doc="lockstep only: the gated clock - simulated time stands still while nothing needs it (planning, the experiment deciding, the recorder subscribing), so a run is a function of its inputs (skater_driver doc/driver.md)"/>
   <arg name="gated_clock" value="$(eval gated and clock == 'lockstep')"/>
 
