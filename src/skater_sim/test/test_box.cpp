@@ -409,6 +409,34 @@ TEST(BoxFaults, BoxResetRestartsCountersAndDisables)
   EXPECT_EQ(hb[0].counter, 0);
 }
 
+TEST(BoxFaults, LockstepTimeIsOneCyclePerCommandAndAFutureOneCannotStallTheLink)
+{
+  // a dropped Command costs its cycle once (its Seq is accounted), not again at the next one
+  Box box(rig(), memo(), lockstepConfig());
+  Driver d{ box };
+  for (int k = 0; k < 10; ++k)
+    d.step();
+  ASSERT_EQ(box.cycles(), 10u);
+  FaultSettings f;
+  f.drop_rx = 1.0;
+  box.setFaults(f);
+  EXPECT_EQ(sensors(d.step()).size(), 0u) << "dropped";
+  box.setFaults(FaultSettings());
+  EXPECT_EQ(sensors(d.step()).size(), 1u);
+  EXPECT_EQ(box.cycles(), 12u) << "one cycle per Command sent, the dropped one included";
+  // a Command far ahead (a replay or a stranger's): as in real time, its silence trips the
+  // watchdog and the link resynchronises; the driver's own Commands are answered again within
+  // the watchdog's cycles, never one timeout per cycle for 127 cycles
+  Outbox out;
+  box.handleFrame(command(static_cast<uint8_t>(d.seq + 100), true, 900, 900), out);
+  int unanswered = 0;
+  while (sensors(d.step()).empty() && unanswered < 200)
+    ++unanswered;
+  EXPECT_LE(unanswered, 6) << "answered again within the watchdog";
+  EXPECT_FALSE(box.motorsOn());
+  EXPECT_TRUE(box.faultFlags() & sc::fault::kWatchdog) << "and the box says why";
+}
+
 TEST(BoxFaults, RepeatedAndMalformedCommands)
 {
   Box box(rig(), memo(), lockstepConfig());
