@@ -171,6 +171,49 @@ class FrictionAware(unittest.TestCase):
             k = plan.knots(SYSTEM)
             self.assertAlmostEqual(k["psi3"][0], start[2], places=12)
 
+    def test_loop_count_chosen_with_friction(self):
+        # issue 16: at the shipped speeds (config/planner.yaml: 2 rad/s, 8 rad/s^2) from (3.472,
+        # 1.314) by -2.0 rad friction eats so much of each loop that the base plan's 4 loops (and
+        # the old secant's, which kept them) miss by 0.42 rad or more at every offset
+        base = planner(2.0, 8.0)
+        fa = FrictionAwarePlanner(base, BodyModel(K, RIG, RIGLIKE), tolerance=5e-5)
+        start, delta = [3.472, 1.314, 0.0], -2.0
+        geo = base.plan_reorient(start, delta, relative=True)
+        plan = fa.plan_reorient(start, delta, relative=True)
+        self.assertLessEqual(abs(plan.predicted_final_psi3 - (start[2] + delta)), fa.tolerance)
+        self.assertGreater(plan.loop_count, geo.loop_count)
+        # the fewest loops of the family's largest phase that reach: one fewer cannot, at any offset
+        fam = base.family(base.config.method)
+        short = base.plan_reorient(start, start[2] + delta - (plan.loop_count - 1) * fam.max_phase * (1 - 1e-4)
+                                   - geo.loop_count * geo.phase_per_loop, shorter_way=False,
+                                   loop_count=plan.loop_count - 1)
+        got = BodyModel(K, RIG, RIGLIKE).simulate(short.script, start[2]).final_psi3
+        self.assertGreater(got - (start[2] + delta), fa.tolerance, "one loop fewer at the largest phase still reaches")
+        # the reported prediction is the model's own run of the returned script (not a coarse one);
+        # (at 56 s and many stick-slip transitions the model itself moves by ~1e-3 rad between the
+        # steps 2e-4 and 2.5e-5 s: doc/planner.md)
+        again = BodyModel(K, RIG, RIGLIKE).simulate(plan.script, start[2])
+        self.assertEqual(again.final_psi3, plan.predicted_final_psi3)
+
+    def test_unreachable_when_the_body_cannot_rest_at_the_target(self):
+        # a 10x tilt: the arms held off balance at (1.5, 4.5) give up to ~4.6e-3 N m, far above
+        # the break-away torque, except near two headings; a target where it exceeds it is refused
+        from skater_planner.friction import Unreachable
+
+        par = FreeJointParams(coulomb_torque=4e-4, static_torque=5e-4, tilt_angle=5e-3)
+        fa = FrictionAwarePlanner(planner(), BodyModel(K, RIG, par))
+        shape = (1.5, 4.5)
+        X = RIG.mass_moment(np.array([shape[0]]), np.array([shape[1]]))[:, 0]
+        heading = math.atan2(X[1], X[0])  # torque g sin(a) |X| sin(psi3 + heading) (downhill along +x)
+        goal = math.pi / 2 - heading  # the torque's largest value
+        torque = par.gravity * math.sin(par.tilt_angle) * math.hypot(*X) * math.sin(goal + heading)
+        self.assertGreater(abs(torque), par.static_torque)
+        with self.assertRaises(Unreachable) as cm:
+            fa.plan_reorient([shape[0], shape[1], goal - 0.3], goal, target_shape=shape)
+        self.assertEqual(cm.exception.reason, "hold")
+        self.assertAlmostEqual(abs(cm.exception.torque), abs(torque), delta=1e-9)
+        self.assertIn(f"{par.static_torque:.4g} N m", str(cm.exception))
+
     def test_frictionless_model_leaves_the_plan_alone(self):
         fa = FrictionAwarePlanner(planner(), BodyModel(K, RIG, FreeJointParams()))
         plan = fa.plan_reorient([3.1, 3.1, 0.0], 1.0, relative=True)

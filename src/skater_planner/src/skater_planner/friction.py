@@ -26,6 +26,7 @@ simulator's own model) or one identified on a rig.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from dataclasses import dataclass, fields
@@ -337,8 +338,8 @@ class BodyModel:
 class Unreachable(PlanError):
     """The target cannot be reached under the friction model; `reason` is 'hold' (the tilt +
     tether torque at the target, `torque` [N m], exceeds the break-away torque: the body cannot
-    rest there) or 'slide' (it exceeds the Coulomb torque and no loop count stopped the body
-    there)."""
+    rest there), 'slide' (it exceeds the Coulomb torque and no loop count stopped the body
+    there) or 'short' (max_loops loops of the largest phase fall short under friction)."""
 
     def __init__(self, message: str, reason: str, torque: float) -> None:
         super().__init__(message)
@@ -349,7 +350,7 @@ class FrictionAwarePlanner:
     """The geometric planner with its loops' phase solved against `BodyModel` (module doc)."""
 
     def __init__(self, planner: Planner, body: BodyModel, tolerance: float = 5e-5, max_iterations: int = 12,
-                 extra_loops: int = 4) -> None:
+                 extra_loops: int = 2) -> None:
         if not (1e-9 <= tolerance <= 1e-2):
             raise PlanError(f"friction-aware tolerance = {tolerance!r} rad must be in [1e-9, 1e-2] rad")
         if not (isinstance(max_iterations, int) and 1 <= max_iterations <= 50):
@@ -359,6 +360,10 @@ class FrictionAwarePlanner:
             raise PlanError(f"friction-aware extra_loops = {extra_loops!r} must be an integer in [0, 50]")
         self.tolerance, self.max_iterations, self.extra_loops = tolerance, max_iterations, extra_loops
         self.final_speed = 0.2  #: the balanced route's last move, as a fraction of the velocity limit
+        # the search runs on the same model at a 5x coarser step (5x cheaper), then finishes on the
+        # model itself from the coarse root (a few steps: the map is near one-for-one there)
+        self.coarse = copy.copy(body)
+        self.coarse.step = min(5.0 * body.step, 5e-3)
         self.stretches = (1.0, 1.13, 1.29)  #: loop time stretches tried when the map jumps over the goal
         self._grid = None
         self.trace: Optional[list] = None  #: set to a list to record (loops, offset, miss) of every try
@@ -392,13 +397,16 @@ class FrictionAwarePlanner:
                       relative: bool = False) -> Plan:
         """As Planner.plan_reorient, but the friction model's final psi3 (after the body comes to
         rest) is the target within `tolerance`.  The loop count is chosen with friction in the
-        model: from the base plan's (or more, when friction eats phase: estimated from the base
-        plan's simulated loss) up to `extra_loops` more, solving the extra phase for each by a
-        safeguarded secant (bisection inside a sign change, so a jump of the stick-slip map
-        cannot stall it).  @throw Unreachable when the body cannot rest at the target with the arms
-        at the end shape (tilt + tether torque above the break-away torque), or when no loop
-        count reaches it and the torque there exceeds the Coulomb torque (the body slides on
-        whenever it arrives moving downhill); PlanError as the planner, or when the solve fails."""
+        model: the fewest loops whose largest phase carries the body past the goal (_count_for),
+        then up to `extra_loops` more; per count the loops' extra phase is solved by a safeguarded
+        secant (bisection inside a sign change, so a jump of the stick-slip map cannot stall it;
+        a jump over the goal is retried with slower loops).  Off balance the loops run at a
+        balanced shape first (route 'balanced'), else at the end shape ('direct'); the other
+        route follows if the first fails.  @throw Unreachable when the body cannot rest at the
+        target with the arms at the end shape (tilt + tether torque above the break-away torque),
+        when no loop count reaches it and that torque exceeds the Coulomb torque (the body slides
+        on whenever it arrives moving downhill), or when max_loops loops fall short; PlanError as
+        the planner, or when the solve fails."""
         base = self.planner.plan_reorient(start, target_psi3, target_shape, method, relative)
         goal = base.target_psi3
         psi30 = base.script.start_psi3
@@ -417,14 +425,7 @@ class FrictionAwarePlanner:
             return self._attach(base, pred, goal, 0, 0.0)
         fam = self.planner.family(method or self.config.method)
         usable = fam.max_phase * (1.0 - 1e-6)
-        geo = base.phase_per_loop * base.loop_count  # the loops' geometric phase in the base plan
         nb = max(1, base.loop_count)
-        est = nb
-        if base.loop_count and abs(geo) > 1e-9:
-            got = geo + (pred.final_psi3 - goal)  # what the loops gave under friction
-            if got * geo > 0 and abs(got) < abs(geo):
-                est = int(math.ceil(abs(geo) * abs(geo / got) / usable))
-        counts = range(nb, min(nb + self.extra_loops, self.config.max_loops) + 1)
         amp = self.tilt_amplitude
         tc = par.coulomb_torque
         off = max(amp(end), amp(base.script.start)) > 0.5 * tc
@@ -436,11 +437,21 @@ class FrictionAwarePlanner:
             routes.remove("balanced")
         tried, iters, best = [], 0, None
         for route in routes:
-            for n in sorted(counts, key=lambda n: (abs(n - est), n)):
+            n_star = self._count_for(self._route(route, start, goal, target_shape, method, balanced, end), goal, psi30,
+                                     usable, nb)
+            if n_star is None:
+                continue  # even max_loops loops of the largest phase fall short on this route
+            for n in range(n_star, min(n_star + self.extra_loops, self.config.max_loops) + 1):
                 for stretch in self.stretches:
                     make = self._route(route, start, goal, target_shape, method, balanced, end, stretch)
-                    res, k, jumped = self._solve_count(make, goal, n, psi30, usable)
+                    res, k, jumped = self._solve_count(make, goal, n, psi30, usable, self.coarse, 0.0,
+                                                       max(self.tolerance, 2e-4))
                     iters += k
+                    if self.coarse.step != self.body.step:  # only the model's own result counts
+                        if res is not None:
+                            res, k, jumped = self._solve_count(make, goal, n, psi30, usable, self.body, res[3],
+                                                               self.tolerance)
+                            iters += k
                     tried.append(n)
                     if res is not None and (best is None or res[0] < best[0]):
                         best = res
@@ -450,6 +461,10 @@ class FrictionAwarePlanner:
                     if not jumped:
                         break  # slower loops only move a jump of the stick-slip map
         miss = best[0] if best is not None else math.inf
+        if not tried:
+            raise Unreachable(f"psi3 = {goal:.6g} rad is out of reach: even {self.config.max_loops} loops (max_loops) of "
+                              f"the largest phase per loop ({usable:.4g} rad) do not carry the body there under the "
+                              f"friction model", "short", ext)
         counts = f"{min(tried)}..{max(tried)}" if len(tried) > 1 else str(tried[0])
         if abs(ext) > par.coulomb_torque:
             raise Unreachable(f"psi3 = {goal:.6g} rad not reached with {counts} loops (best miss {miss:.3g} rad > tolerance "
@@ -516,9 +531,44 @@ class FrictionAwarePlanner:
 
         return make
 
-    def _solve_count(self, make, goal, n, psi30, usable):
-        """Offset x of the loops' total phase with n loops so that the simulated final psi3 is the
-        goal: a secant until the miss changes sign, then a secant kept inside the bracket (halving
+    def _count_for(self, make, goal, psi30, usable, n0) -> Optional[int]:
+        """The fewest loops (>= n0) that can reach the goal under the (coarse) model: those whose
+        largest phase per loop carries the body past the goal (the miss changes sign from the
+        plan without offset).  Growing by 1.5x, then bisection; None if max_loops cannot."""
+        body = self.coarse
+        try:
+            g0 = make(0.0, n0).phase_per_loop * n0  # the loops' total phase without offset (any n)
+            f0 = body.simulate(make(0.0, n0).script, psi30).final_psi3 - goal
+        except PlanError:
+            return n0
+        if abs(f0) <= self.tolerance:
+            return n0
+        sign = -math.copysign(1.0, f0)  # more phase the way the body falls short
+
+        def reaches(n):
+            try:
+                plan = make(sign * n * usable * (1.0 - 1e-4) - g0, n)
+            except PlanError:
+                return False
+            f = body.simulate(plan.script, psi30).final_psi3 - goal
+            return (f > 0) != (f0 > 0) or abs(f) <= self.tolerance
+
+        lo, n = n0 - 1, n0
+        while not reaches(n):
+            if n >= self.config.max_loops:
+                return None
+            lo, n = n, min(self.config.max_loops, int(math.ceil(1.5 * n)) + 1)
+        while n - lo > 1:
+            mid = (lo + n) // 2
+            if reaches(mid):
+                n = mid
+            else:
+                lo = mid
+        return n
+
+    def _solve_count(self, make, goal, n, psi30, usable, body, x0, tolerance):
+        """Offset x of the loops' total phase with n loops so that `body`'s final psi3 is the goal
+        within `tolerance`, from x0: a secant until the miss changes sign, then a secant kept inside the bracket (halving
         when it would not shrink it by 10 %).  Returns ((|miss|, plan, prediction, x) of the best
         try or None, iterations, True if the bracket closed on a jump of the stick-slip map)."""
         try:
@@ -526,13 +576,13 @@ class FrictionAwarePlanner:
         except PlanError:
             geo = 0.0
         lo, hi = -n * usable - geo, n * usable - geo  # the loops' total phase geo + x within n x usable
-        best, k, pts, good, a, b = None, 0, [], 0.0, None, None
-        x = 0.0
+        best, k, pts, good, a, b = None, 0, [], x0, None, None
+        x = x0
         while k < self.max_iterations:
             k += 1
             try:
                 plan = make(x, n)
-                pr = self.body.simulate(plan.script, psi30)
+                pr = body.simulate(plan.script, psi30)
                 fx = pr.final_psi3 - goal
             except PlanError:
                 fx = None
@@ -546,7 +596,7 @@ class FrictionAwarePlanner:
             good = x
             if best is None or abs(fx) < best[0]:
                 best = (abs(fx), plan, pr, x)
-            if abs(fx) <= self.tolerance:
+            if abs(fx) <= tolerance:
                 return best, k, False
             if a is None:
                 opp = [p for p in pts if (p[1] > 0) != (fx > 0)]
@@ -567,7 +617,7 @@ class FrictionAwarePlanner:
                 w = hi_b - lo_b
                 x = xs if lo_b + 0.1 * w < xs < hi_b - 0.1 * w else 0.5 * (xa + xb)
                 continue
-            if k >= 5 and best[0] > 100 * self.tolerance:
+            if k >= 5 and best[0] > 100 * tolerance:
                 break  # no sign change and far off: leave it to another loop count or route
             if len(pts) >= 2 and pts[-1][1] != pts[-2][1]:
                 (x0, f0), (x1, f1) = pts[-2], pts[-1]
