@@ -359,7 +359,9 @@ class FrictionAwarePlanner:
         if not (isinstance(extra_loops, int) and 0 <= extra_loops <= 50):
             raise PlanError(f"friction-aware extra_loops = {extra_loops!r} must be an integer in [0, 50]")
         self.tolerance, self.max_iterations, self.extra_loops = tolerance, max_iterations, extra_loops
-        self.final_speed = 0.2  #: the balanced route's last move, as a fraction of the velocity limit
+        #: the balanced route's last move, as fractions of the velocity limit (the first is tried
+        #: with the direct route, the others after both)
+        self.final_speeds = (0.2, 0.35)
         # the search runs on the same model at a 5x coarser step (5x cheaper), then finishes on the
         # model itself from the coarse root (a few steps: the map is near one-for-one there)
         self.coarse = copy.copy(body)
@@ -430,20 +432,21 @@ class FrictionAwarePlanner:
         tc = par.coulomb_torque
         off = max(amp(end), amp(base.script.start)) > 0.5 * tc
         balanced = self.balanced_shape(end)
-        routes = ["direct", "balanced"]
+        routes = [("direct", None), ("balanced", self.final_speeds[0])]
         if off:
             routes.reverse()  # off balance: loops and slides there cost phase; stop at a balanced shape first
+        routes += [("balanced", v) for v in self.final_speeds[1:]]  # last resorts: another last move
         if balanced is None or amp(balanced) >= amp(end):
-            routes.remove("balanced")
+            routes = [r for r in routes if r[0] != "balanced"]
         tried, iters, best = [], 0, None
-        for route in routes:
-            n_star = self._count_for(self._route(route, start, goal, target_shape, method, balanced, end), goal, psi30,
-                                     usable, nb)
+        for route, speed in routes:
+            n_star = self._count_for(self._route(route, start, goal, target_shape, method, balanced, end, 1.0, speed),
+                                     goal, psi30, usable, nb)
             if n_star is None:
                 continue  # even max_loops loops of the largest phase fall short on this route
             for n in range(n_star, min(n_star + self.extra_loops, self.config.max_loops) + 1):
                 for stretch in self.stretches:
-                    make = self._route(route, start, goal, target_shape, method, balanced, end, stretch)
+                    make = self._route(route, start, goal, target_shape, method, balanced, end, stretch, speed)
                     res, k, jumped = self._solve_count(make, goal, n, psi30, usable, self.coarse, 0.0,
                                                        max(self.tolerance, 2e-4))
                     iters += k
@@ -502,10 +505,11 @@ class FrictionAwarePlanner:
         d[~ok] = np.inf
         return P[:, int(np.argmin(d))]
 
-    def _route(self, route, start, goal, target_shape, method, balanced, end, stretch=1.0):
+    def _route(self, route, start, goal, target_shape, method, balanced, end, stretch=1.0, speed=None):
         """make(x, n): the plan of the loops' extra phase x with n loops on this route: 'direct'
         (the planner's steps 1-4 at the end shape), or 'balanced' (steps 1-4 at the balanced
-        shape, then a gentle move to the end shape: at `final_speed` of the planner's limits);
+        shape, then a gentle move to the end shape: at `speed` of the planner's velocity limit and
+        its square of the acceleration limit);
         the loops run `stretch` times slower (a jump of the stick-slip map moves with it)."""
         def slow(plan):
             if stretch != 1.0:
@@ -516,8 +520,7 @@ class FrictionAwarePlanner:
             return lambda x, n: slow(self.planner.plan_reorient(start, goal + x, target_shape, method, relative=False,
                                                                 shorter_way=False, loop_count=n))
         c = self.config
-        tail = time_segment(Line(balanced, end), self.final_speed * c.max_velocity,
-                            self.final_speed ** 2 * c.max_acceleration, "move")
+        tail = time_segment(Line(balanced, end), speed * c.max_velocity, speed ** 2 * c.max_acceleration, "move")
         if tail is not None:
             tail.phase = line_integral(self.system, tail.curve)
 
@@ -610,7 +613,7 @@ class FrictionAwarePlanner:
             pts.append((x, fx))
             if a is not None:
                 (xa, fa), (xb, fb) = a, b
-                if abs(xa - xb) <= 1e-10 * max(1.0, abs(xa)):
+                if abs(xa - xb) <= 1e-9 * max(1.0, abs(xa)):
                     return best, k, True  # a jump of the stick-slip map over the goal
                 xs = xa - fa * (xb - xa) / (fb - fa)
                 lo_b, hi_b = min(xa, xb), max(xa, xb)
@@ -628,7 +631,7 @@ class FrictionAwarePlanner:
             if any(abs(xn - p[0]) < 1e-12 for p in pts):
                 break  # no new point to try (at the end of the range)
             x = xn
-        return best, k, False
+        return best, k, a is not None  # a bracket that did not close in the budget: a jump, or steep
 
     def plan_correction(self, measured: Sequence[float], target_psi3: float, target_shape=None,
                         method: Optional[str] = None) -> Plan:
