@@ -214,7 +214,8 @@ class DriverSimTest(unittest.TestCase):
             lines = [ln for ln in f if ln.strip()]
         self.assertEqual(len(lines), res.frames)
         self.assertGreaterEqual(res.frames, 2 * res.samples - 2)  # a command and its answer per cycle
-        self.assertRegex(lines[0], r"^\(\d+\.\d{6}\) \S+ [0-9A-F]{3}#[0-9A-F]*$")
+        self.assertRegex(lines[0], r"^\(\d+\.\d{6}\) \S+ [0-9A-F]{3}#[0-9A-F]* [TR]$")  # candump -x direction
+        self.assertEqual({ln.rsplit(" ", 1)[1].strip() for ln in lines}, {"T", "R"})
 
     def test_script_topic_is_run(self):
         pub = rospy.Publisher("/planner/script", JointScript, queue_size=1, latch=True)

@@ -7,6 +7,8 @@
 // sender) - and asserts the named fault, the cycles from injection to detection against the
 // bound of doc/driver.md, zero DAC from the latching cycle on, and a clean reset afterwards.
 // It prints one table row per case (fault, cycles to detect, DAC counts x cycles before zero).
+// The loop runs on the gated lockstep clock: it stands still while the test injects, so each
+// injection takes effect at a fixed cycle and every count below is exact and repeatable.
 #include "skater_driver/recorder.h"
 #include "skater_driver/rt_loop.h"
 
@@ -83,7 +85,8 @@ struct Rig
   Recorder rec{ 200000, 10 };
   uint32_t next_id = 1;
 
-  Rig(std::unique_ptr<sc::Bus> drv_bus, std::unique_ptr<sc::Bus> bx_bus) : box_bus(std::move(bx_bus))
+  Rig(std::unique_ptr<sc::Bus> drv_bus, std::unique_ptr<sc::Bus> bx_bus, double lockstep_timeout = 30.0)
+    : box_bus(std::move(bx_bus))
   {
     skater_sim::BoxConfig bc = skater_sim::BoxConfig::defaults();
     bc.lockstep = true;
@@ -104,7 +107,8 @@ struct Rig
     lc.lockstep = true;
     lc.sched_fifo = false;
     lc.lock_memory = false;
-    lc.lockstep_timeout = 0.5;
+    lc.lockstep_timeout = lockstep_timeout;  // wall time for a lost answer (only the corruption case has any)
+    lc.gated = true;
     lc.link.encoder_max_rate = 30.0 * p.encoder_counts_per_rev / (2 * M_PI);  // driver.yaml's 30 rad/s
     auto m = std::make_unique<MitmBus>(std::move(drv_bus));
     mitm = m.get();
@@ -123,16 +127,27 @@ struct Rig
     while (loop->popRecord(r)) rec.add(r);
     while (loop->popFrame(f)) {}
   }
+  /// Runs the gated clock to cycle n (or on, while the controller is busy) and waits till it stands.
   bool waitCycles(uint64_t n)
   {
+    const uint64_t now = loop->cycles();
+    const uint64_t target = loop->grant(n > now ? n - now : 0);
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-    while (loop->cycles() < n && std::chrono::steady_clock::now() < end)
+    while (!loop->reached(target) && std::chrono::steady_clock::now() < end)
     {
       drain();
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     drain();
     return loop->cycles() >= n;
+  }
+  /// The clock standing still (after start-up or a request's one cycle).
+  void settle()
+  {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!loop->idle() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    drain();
   }
   Event::Type ask(Request r)
   {
@@ -143,7 +158,11 @@ struct Rig
     while (std::chrono::steady_clock::now() < end)
     {
       while (loop->popEvent(e))
-        if (e.id == r.id && (e.type == Event::kAccepted || e.type == Event::kRejected)) return e.type;
+        if (e.id == r.id && (e.type == Event::kAccepted || e.type == Event::kRejected))
+        {
+          settle();  // the request's cycle, and any work it started, done: the clock stands
+          return e.type;
+        }
       drain();
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -152,6 +171,7 @@ struct Rig
   /// Start-up, hold, then a move to a known shape and 0.3 s of hold.
   void start()
   {
+    settle();  // start-up (the fault clearing), then the clock stands
     ASSERT_TRUE(waitCycles(300));
     ASSERT_EQ(ctl->faults(), 0u) << faultNames(ctl->faults());
     Request h;
@@ -216,7 +236,9 @@ struct Campaign : ::testing::Test
   void SetUp() override
   {
     hub = std::string("campaign_") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    r.reset(new Rig(loopBus(hub, true), loopBus(hub, false)));
+    // the corruption case loses answers: each costs the lockstep link its timeout (wall time)
+    const bool lossy = hub.find("Corrupted") != std::string::npos;
+    r.reset(new Rig(loopBus(hub, true), loopBus(hub, false), lossy ? 0.2 : 30.0));
     r->start();
   }
   void TearDown() override { r.reset(); }
@@ -279,21 +301,25 @@ TEST_F(Campaign, StuckPotWhileHoldingIsFoundBeforeTheArmMovesFar)
 {
   skater_sim::FaultSettings f;
   f.pot[0] = skater_sim::PotFault::kStuck;
-  skater_sim::GroundTruth g0;
-  r->waitCycles(r->loop->cycles() + 20);
-  while (!r->runner->takeGroundTruth(g0)) r->waitCycles(r->loop->cycles() + 5);
+  std::vector<skater_sim::GroundTruth> gts;
+  r->runner->takeGroundTruthSamples(gts);
+  ASSERT_FALSE(gts.empty());
   const uint64_t c0 = r->loop->cycles();
+  const double q0 = gts.back().q(1);
   r->runner->requestFaults(f);
   // holding, the torque on a stuck arm is the quiet hold's or the law's small correction: the
   // bound is the time a 25 mrad/s^2 push needs to carry a healthy arm 16 counts (1.4 s)
-  r->expectLatch("sensor_stuck (hold)", fault::kSensorStuck, c0, 2500 * 5);
-  skater_sim::GroundTruth g1;
-  while (!r->runner->takeGroundTruth(g1)) r->waitCycles(r->loop->cycles() + 5);
-  // (without the check the arm ran 2.5 rad onto its stop; here it is cut within the tracking
-  // bound, the coast after the cut included)
-  std::printf("fault campaign: stuck pot (hold): arm 1 moved %.4f rad by the check after the latch\n",
-              std::abs(g1.q(1) - g0.q(1)));
-  EXPECT_LT(std::abs(g1.q(1) - g0.q(1)), 0.3) << "safety/tracking_error_max";
+  const long k = r->expectLatch("sensor_stuck (hold)", fault::kSensorStuck, c0, 2500 * 5);
+  gts.clear();
+  r->runner->takeGroundTruthSamples(gts);
+  double moved = -1.0;
+  for (const auto& g : gts)
+    if (g.cycle <= c0 + static_cast<uint64_t>(k)) moved = std::abs(g.q(1) - q0);
+  // (without the check the arm ran 2.5 rad onto its stop.) At the latch it has moved about what
+  // the check allows: stuck_counts (16) plus the reading's +-1 and the window's start, 20 counts
+  std::printf("fault campaign: stuck pot (hold): arm 1 had moved %.4f rad when it latched\n", moved);
+  EXPECT_GE(moved, 0.0);
+  EXPECT_LT(moved, 20 * 5.93 / 4095) << "more than the check lets pass";
   r->runner->requestFaults(skater_sim::FaultSettings());
   r->waitCycles(r->loop->cycles() + 20);
   r->expectCleanReset("stuck pot (hold)");
@@ -301,16 +327,17 @@ TEST_F(Campaign, StuckPotWhileHoldingIsFoundBeforeTheArmMovesFar)
 
 TEST_F(Campaign, StuckPotDuringAMoveIsFoundWithinTheDerivedTime)
 {
-  Request m;
-  m.type = Request::kMove;
-  m.target = { { 3.6, 3.4 } };
-  m.duration = 1.0;
-  ASSERT_EQ(r->ask(m), Event::kAccepted);
-  r->waitCycles(r->loop->cycles() + 400);
+  // the pot sticks as a 1 s move begins (the gated clock stands still between the two requests)
   skater_sim::FaultSettings f;
   f.pot[0] = skater_sim::PotFault::kStuck;
   const uint64_t c0 = r->loop->cycles();
   r->runner->requestFaults(f);
+  Request m;
+  m.type = Request::kMove;
+  m.id = 999;
+  m.target = { { 3.6, 3.4 } };
+  m.duration = 1.0;
+  ASSERT_TRUE(r->loop->request(m));
   // the tracking law saturates within tens of ms; then <= 35 ms to detect (doc/driver.md): bound
   // 0.2 s, the tracking_error_max bound (0.3 rad at the move's 1.4 rad/s) is later
   r->expectLatch("sensor_stuck (move)", fault::kSensorStuck, c0, 500);
@@ -351,7 +378,11 @@ TEST_F(Campaign, AStrangersCommandOnTheBusLatchesAndTheForgedEmergencyDoesNot)
   r->waitCycles(r->loop->cycles() + 250);
   EXPECT_EQ(r->ctl->faults(), 0u) << faultNames(r->ctl->faults());
   sc::CommandFrame c;
-  c.seq = 200;
+  // far ahead of the driver's sequence (its Seq is its cycle count mod 256): the box rejects it
+  // (rule 4's bound). One within the bound would be applied for a cycle and hold the driver's
+  // next Commands out until its Seq passes it (in lockstep one timeout each): CAN cannot tell
+  // the sender, doc/protocol.md "Threat model"
+  c.seq = static_cast<uint8_t>((r->loop->cycles() + 100) % 256);
   c.enable = true;
   c.setpoint = { { 1500, 1500 } };
   const uint64_t c0 = r->loop->cycles();

@@ -218,14 +218,17 @@ void Box::handleFrame(const sc::Frame& in, Outbox& out)
   {
     // lockstep: the driver's Commands are the clock, one per 400 us cycle. Commands that never
     // arrived (a gap in Seq since the last one that did: lost, or dropped by drop_rx, which
-    // accounts its own cycle below) are their cycles, as real time would have run them; a gap
-    // beyond the watchdog therefore trips it, as in real time, and the link resynchronises.
+    // accounts its own cycle below) are their cycles, as real time would have run them, up to
+    // the largest gap the protocol accepts; a Seq further ahead is no driver's (a replay, a
+    // stranger's): not time, and - rejected by the protocol - it cannot move the box's
+    // sequence, so the driver's next Command is answered as usual (no stalled link)
     if (have_clock_seq_)
     {
       const int d = sc::seqDiff(clock_seq_, cmd.seq);
-      for (int k = 1; k < d; ++k)
-        cycle(out);
-      if (d > 0)
+      if (d > 1 && d <= proto_.maxJump())
+        for (int k = 1; k < d; ++k)
+          cycle(out);
+      if (d > 0 && d <= proto_.maxJump())
         clock_seq_ = cmd.seq;
     }
     else

@@ -176,12 +176,20 @@ TEST(Box, WatchdogTripsLatchesAndClearsOnlyWhenDisabled)
     d.step(true, 300, 300);
   ASSERT_TRUE(box.motorsOn());
   // 9 commands lost on the way: 3.6 ms of silence > 2 ms watchdog
-  d.seq = static_cast<uint8_t>(d.seq + 9);
+  FaultSettings lose;
+  lose.drop_rx = 1.0;
+  box.setFaults(lose);
+  std::vector<sc::Emergency> em;
+  for (int k = 0; k < 9; ++k)
+    for (const auto& e : decoded<sc::Emergency>(d.step(true, 300, 300), sc::MessageKind::kEmergency))
+      em.push_back(e);  // the watchdog trips during the silence, in its cycle
+  box.setFaults(FaultSettings());
   Outbox& out = d.step(true, 300, 300);
   EXPECT_TRUE(box.faultFlags() & sc::fault::kWatchdog);
   EXPECT_FALSE(box.motorsOn());
   EXPECT_EQ(box.state(), sc::BoxState::kFault);
-  const auto em = decoded<sc::Emergency>(out, sc::MessageKind::kEmergency);
+  for (const auto& e : decoded<sc::Emergency>(out, sc::MessageKind::kEmergency))
+    em.push_back(e);
   ASSERT_EQ(em.size(), 1u);
   EXPECT_EQ(em[0].code, sc::FaultCode::kWatchdog);
   auto s = sensors(out);
@@ -235,7 +243,9 @@ TEST(Box, WatchdogInRealTimeOnALoopbackBus)
   EXPECT_TRUE(tripped);
   EXPECT_FALSE(box.motorsOn());
   EXPECT_TRUE(box.faultFlags() & sc::fault::kWatchdog);
-  EXPECT_GT(box.cycles(), 20u);  // the clock ran on without commands
+  // (the trip itself shows the box's clock ran on without commands: after the last one no frame
+  // arrives, so only its own cycle() can find the silence; how many cycles it ran by then
+  // depends on the scheduler, so it is not asserted)
 }
 
 TEST(Box, LockstepIsBitForBitReproducibleFromTheSeed)
@@ -424,17 +434,17 @@ TEST(BoxFaults, LockstepTimeIsOneCyclePerCommandAndAFutureOneCannotStallTheLink)
   box.setFaults(FaultSettings());
   EXPECT_EQ(sensors(d.step()).size(), 1u);
   EXPECT_EQ(box.cycles(), 12u) << "one cycle per Command sent, the dropped one included";
-  // a Command far ahead (a replay or a stranger's): as in real time, its silence trips the
-  // watchdog and the link resynchronises; the driver's own Commands are answered again within
-  // the watchdog's cycles, never one timeout per cycle for 127 cycles
+  // a Command far ahead (a replay or a stranger's) is not applied, takes one cycle (a frame on
+  // the bus) and does not move the box's sequence: the driver's next Command is answered at once
+  // (before, the box jumped to it and ignored the driver's Commands for up to 127 cycles, each
+  // one lockstep timeout of the driver's)
   Outbox out;
+  const uint64_t c = box.cycles();
   box.handleFrame(command(static_cast<uint8_t>(d.seq + 100), true, 900, 900), out);
-  int unanswered = 0;
-  while (sensors(d.step()).empty() && unanswered < 200)
-    ++unanswered;
-  EXPECT_LE(unanswered, 6) << "answered again within the watchdog";
-  EXPECT_FALSE(box.motorsOn());
-  EXPECT_TRUE(box.faultFlags() & sc::fault::kWatchdog) << "and the box says why";
+  EXPECT_EQ(sensors(out).size(), 0u) << "not answered";
+  EXPECT_EQ(box.cycles(), c + 1);
+  EXPECT_EQ(sensors(d.step()).size(), 1u) << "the driver's next Command is answered";
+  EXPECT_EQ(box.cycles(), c + 2);
 }
 
 TEST(BoxFaults, RepeatedAndMalformedCommands)
