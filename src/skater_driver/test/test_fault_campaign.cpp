@@ -66,7 +66,12 @@ struct Row
   const char* fault;
   long cycles;
   long dac_cycles;
+  long saturated;
 };
+/// DAC counts at the supply voltage: 24 V / (3 V/V x 10/2048 V per count) (driver.yaml's motor)
+constexpr int kDacSaturated = 1638;
+/// doc/driver.md: at most this many saturated cycles before a stuck pot latches (35 ms)
+constexpr long kStuckSaturatedBound = 88;
 std::vector<Row>& table()
 {
   static std::vector<Row> t;
@@ -84,6 +89,7 @@ struct Rig
   std::unique_ptr<RtLoop> loop;
   Recorder rec{ 200000, 10 };
   uint32_t next_id = 1;
+  long last_saturated = 0;  ///< saturated cycles before the last expectLatch's latch
 
   Rig(std::unique_ptr<sc::Bus> drv_bus, std::unique_ptr<sc::Bus> bx_bus, double lockstep_timeout = 30.0)
     : box_bus(std::move(bx_bus))
@@ -191,12 +197,13 @@ struct Rig
   {
     waitCycles(from + static_cast<uint64_t>(max_cycles) + 50);
     const Recorder::Window w = rec.cycles(from, from + static_cast<uint64_t>(max_cycles) + 50);
-    long latch = -1, dac = 0;
+    long latch = -1, dac = 0, saturated = 0;
     for (const auto& r : w.records)
     {
       const long k = static_cast<long>(r.cycle) - static_cast<long>(from);
       if (latch < 0 && (r.faults & bit)) latch = k;
       if (latch < 0) dac += std::abs(r.dac[0]) + std::abs(r.dac[1]);
+      if (latch < 0 && (std::abs(r.dac[0]) >= kDacSaturated || std::abs(r.dac[1]) >= kDacSaturated)) ++saturated;
       if (latch >= 0)
       {
         EXPECT_EQ(r.dac[0], 0) << name << " cycle " << k;
@@ -206,9 +213,11 @@ struct Rig
     EXPECT_GE(latch, 0) << name << " never latched within " << max_cycles << " cycles (" << faultNames(ctl->faults())
                         << ")";
     EXPECT_LE(latch, max_cycles) << name;
-    table().push_back({ name, latch, dac });
-    std::printf("fault campaign: %-22s detected after %5ld cycles, DAC counts x cycles before zero %ld\n", name, latch,
-                dac);
+    table().push_back({ name, latch, dac, saturated });
+    std::printf("fault campaign: %-22s detected after %5ld cycles, DAC counts x cycles before zero %ld, "
+                "saturated cycles %ld\n",
+                name, latch, dac, saturated);
+    last_saturated = saturated;
     return latch;
   }
   /// Reset is accepted and leaves no fault.
@@ -341,6 +350,7 @@ TEST_F(Campaign, StuckPotDuringAMoveIsFoundWithinTheDerivedTime)
   // the tracking law saturates within tens of ms; then <= 35 ms to detect (doc/driver.md): bound
   // 0.2 s, the tracking_error_max bound (0.3 rad at the move's 1.4 rad/s) is later
   r->expectLatch("sensor_stuck (move)", fault::kSensorStuck, c0, 500);
+  EXPECT_LE(r->last_saturated, kStuckSaturatedBound) << "saturated DAC before the latch beyond doc/driver.md's bound";
   r->runner->requestFaults(skater_sim::FaultSettings());
   r->waitCycles(r->loop->cycles() + 20);
   r->expectCleanReset("stuck pot (move)");
@@ -462,6 +472,7 @@ TEST(CampaignUdp, AHostileLocalSenderMovesNothingAndIsNamed)
 TEST(CampaignTable, Print)
 {
   // (rows of the cases above when run in one process; each case asserts its own bound)
-  for (const Row& r : table()) std::printf("| %s | %ld | %ld |\n", r.fault, r.cycles, r.dac_cycles);
+  for (const Row& r : table())
+    std::printf("| %s | %ld | %ld | %ld |\n", r.fault, r.cycles, r.dac_cycles, r.saturated);
   SUCCEED();
 }
