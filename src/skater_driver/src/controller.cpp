@@ -45,17 +45,25 @@ void Controller::applyMaps(const std::array<PotMap, 2>& maps)
   checks_.reset();
   if (have_state_)
   {
+    restartEstimators();
     for (int j = 0; j < 2; ++j)
     {
-      q_[j] = maps_[j].angle(pot_[j]);
-      vel_[j].reset(q_[j]);
-      vel_slow_[j].reset(q_[j]);
-      qd_[j] = 0.0;
-      qd_slow_[j] = 0.0;
-      q_lp_[j] = q_[j];
       quiet_[j] = false;  // settle again on the new map
       quiet_count_[j] = 0;
     }
+  }
+}
+
+void Controller::restartEstimators()
+{
+  for (int j = 0; j < 2; ++j)
+  {
+    q_[j] = maps_[j].angle(pot_[j]);
+    vel_[j].reset(q_[j]);
+    vel_slow_[j].reset(q_[j]);
+    qd_[j] = 0.0;
+    qd_slow_[j] = 0.0;
+    q_lp_[j] = q_[j];
   }
 }
 
@@ -411,15 +419,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     // estimators never do: restarted at it, zero velocity; the fault zeroes the motors now
     sensor_causes_ |= fault::kSensorJump;
     pot_ = in.sensor.pot;
-    for (int j = 0; j < 2; ++j)
-    {
-      q_[j] = maps_[j].angle(pot_[j]);
-      vel_[j].reset(q_[j]);
-      vel_slow_[j].reset(q_[j]);
-      qd_[j] = 0.0;
-      qd_slow_[j] = 0.0;
-      q_lp_[j] = q_[j];
-    }
+    restartEstimators();
     checks_.reset();
     sensor_dt_ = 0.0;
   }

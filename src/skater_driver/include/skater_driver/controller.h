@@ -235,6 +235,8 @@ private:
   /// Hands the active script (if any) back to the non-RT side (Event::kRetired); no script after.
   void retireScript();
   void applyMaps(const std::array<PotMap, 2>& maps);
+  /// The arms' angles from pot_ on the current maps, the estimators restarted there at rest.
+  void restartEstimators();
   void enterHold();
   void allowFrom(const std::array<double, 2>& q);
   void reference(double t, Reference& r);
