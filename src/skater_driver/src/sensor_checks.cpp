@@ -2,8 +2,6 @@
 #include "skater_driver/sensor_checks.h"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace skater_driver
 {
@@ -55,9 +53,7 @@ bool SensorChecks::stuck(int j, double counts, double rad_per_count, double dt, 
   const double p0 = w.p;
   w.p += tau_eff * dt;
   w.d += (w.v0 + 0.5 * (p0 + w.p) / inertia) * dt;
-  const bool st = std::abs(w.d) > p_.stuck_counts * rad_per_count && std::abs(counts - w.anchor) <= 1.0;
-  if (st && getenv("DBG")) fprintf(stderr, "stuck j=%d counts=%g anchor=%g d=%g v0=%g p=%g tau=%g J=%g c=%g\n", j, counts, w.anchor, w.d, w.v0, w.p, tau, inertia, rad_per_count);
-  return st;
+  return std::abs(w.d) > p_.stuck_counts * rad_per_count && std::abs(counts - w.anchor) <= 1.0;
 }
 
 }  // namespace skater_driver

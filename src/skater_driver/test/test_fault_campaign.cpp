@@ -68,8 +68,9 @@ struct Row
   long dac_cycles;
   long saturated;
 };
-/// DAC counts at the supply voltage: 24 V / (3 V/V x 10/2048 V per count) (driver.yaml's motor)
-constexpr int kDacSaturated = 1638;
+/// DAC counts at the supply voltage (the controller's motor model: V / (amp_gain x volts per count))
+const int kDacSaturated = static_cast<int>(MotorParams().supply_voltage /
+                                           (MotorParams().amp_gain * sc::kDacVoltsPerCount));
 /// doc/driver.md: at most this many saturated cycles before a stuck pot latches (35 ms)
 constexpr long kStuckSaturatedBound = 88;
 std::vector<Row>& table()
@@ -469,10 +470,14 @@ TEST(CampaignUdp, AHostileLocalSenderMovesNothingAndIsNamed)
   EXPECT_EQ(rig.ctl->faults(), 0u) << faultNames(rig.ctl->faults());
 }
 
-TEST(CampaignTable, Print)
+// The table of every case run in this process, printed once at the end (a report, not a test).
+class PrintTable : public ::testing::Environment
 {
-  // (rows of the cases above when run in one process; each case asserts its own bound)
-  for (const Row& r : table())
-    std::printf("| %s | %ld | %ld | %ld |\n", r.fault, r.cycles, r.dac_cycles, r.saturated);
-  SUCCEED();
-}
+public:
+  void TearDown() override
+  {
+    for (const Row& r : table())
+      std::printf("| %s | %ld | %ld | %ld |\n", r.fault, r.cycles, r.dac_cycles, r.saturated);
+  }
+};
+const ::testing::Environment* const kPrintTable = ::testing::AddGlobalTestEnvironment(new PrintTable);
