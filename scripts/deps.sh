@@ -19,6 +19,7 @@ PKGS=(
   python3-actionlib python3-actionlib-msgs libvisualization-msgs-dev python3-visualization-msgs
   libtf2-ros-dev python3-tf2-ros libtf2-msgs-dev python3-tf2-msgs libtf2-dev
   librosbag-dev python3-rosbag ros-robot-state-publisher joint-state-publisher
+  libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev  # driver + sim in one process (lockstep)
   # python libraries
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-lxml python3-venv python3-pip
   python3-nose python3-pytest

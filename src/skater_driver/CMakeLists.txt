@@ -4,7 +4,7 @@ project(skater_driver)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater rosbag roscpp rosgraph_msgs sensor_msgs skater_can
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs skater_can
   skater_description skater_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -13,7 +13,7 @@ find_package(Threads REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater rosbag roscpp sensor_msgs skater_can skater_description
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp sensor_msgs skater_can skater_description
     skater_msgs
   DEPENDS EIGEN3 YAML_CPP)
 
@@ -41,10 +41,15 @@ target_link_libraries(${PROJECT_NAME}_core ${skater_description_LIBRARIES} ${ska
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
-# The roscpp node (thin shell): rosrun skater_driver driver
-add_executable(driver src/node/driver_node.cpp)
-target_link_libraries(driver ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(driver ${catkin_EXPORTED_TARGETS})
+# The roscpp shell (src/node/driver_node.h), once, for the node (rosrun skater_driver driver) and
+# the nodelet skater_driver/Driver (nodelet_plugins.xml: the in-process lockstep rig)
+add_library(${PROJECT_NAME}_node src/node/driver_node.cpp)
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
+add_executable(driver src/node/driver_main.cpp)
+target_link_libraries(driver ${PROJECT_NAME}_node)
+add_library(${PROJECT_NAME}_nodelet src/node/driver_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node ${catkin_LIBRARIES})
 
 # The monitor command-line program: rosrun skater_driver monitor [COMMAND ...]. Its parsing and
 # formatting are a ROS-free static library (gtest test_monitor_commands); line editing and
@@ -69,12 +74,14 @@ target_compile_definitions(jitter_bench PRIVATE SKATER_URDF="${SKATER_URDF_PATH}
 
 install(TARGETS driver jitter_bench monitor
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS ${PROJECT_NAME}_core
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY config doc launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/benchmark_jitter

@@ -16,6 +16,8 @@
   <build_depend>rosgraph_msgs</build_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <depend>diagnostic_updater</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>diagnostic_msgs</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
@@ -23,4 +25,7 @@
   <test_depend>skater_sim</test_depend>
   <depend>yaml-cpp</depend>
   <depend>libedit-dev</depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -1,13 +1,13 @@
 cmake_minimum_required(VERSION 3.10)
 project(skater_sim)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs roscpp roslib skater_can skater_description skater_msgs tf2_ros)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs nodelet pluginlib roscpp roslib skater_can skater_description skater_msgs tf2_ros)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_physics ${PROJECT_NAME}_box
-  CATKIN_DEPENDS geometry_msgs roscpp roslib skater_can skater_description skater_msgs tf2_ros
+  CATKIN_DEPENDS geometry_msgs nodelet pluginlib roscpp roslib skater_can skater_description skater_msgs tf2_ros
   DEPENDS EIGEN3)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -26,10 +26,15 @@ add_library(${PROJECT_NAME}_box src/box.cpp src/box_runner.cpp src/node_config.c
 target_link_libraries(${PROJECT_NAME}_box ${PROJECT_NAME}_physics ${skater_can_LIBRARIES} pthread)
 add_dependencies(${PROJECT_NAME}_box ${catkin_EXPORTED_TARGETS})
 
-# The node: rosrun skater_sim sim
-add_executable(sim src/sim_node.cpp)
-target_link_libraries(sim ${PROJECT_NAME}_box ${catkin_LIBRARIES})
-add_dependencies(sim ${catkin_EXPORTED_TARGETS})
+# The ROS shell (src/node/sim_node.h), once, for the node (rosrun skater_sim sim) and the
+# nodelet skater_sim/Sim (nodelet_plugins.xml: the in-process lockstep rig beside the driver)
+add_library(${PROJECT_NAME}_node src/node/sim_node.cpp)
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_box ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
+add_executable(sim src/node/sim_main.cpp)
+target_link_libraries(sim ${PROJECT_NAME}_node)
+add_library(${PROJECT_NAME}_nodelet src/node/sim_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node ${catkin_LIBRARIES})
 
 # Benchmark (prints figures): scripts/bench_sim runs it.
 add_executable(sim_bench tools/sim_bench.cpp)
@@ -41,13 +46,15 @@ target_link_libraries(sim_prescribed ${PROJECT_NAME}_box)
 
 install(TARGETS sim sim_bench sim_prescribed
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS ${PROJECT_NAME}_box ${PROJECT_NAME}_physics
+install(TARGETS ${PROJECT_NAME}_box ${PROJECT_NAME}_physics ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY doc launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/bench_sim
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

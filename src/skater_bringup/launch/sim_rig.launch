@@ -1,7 +1,10 @@
 <launch>
   <!-- The simulated rig: skater_sim (rig physics and the interface box) + skater_driver (the
-       monitor) on the fallback UDP transport + skater_planner + robot_state_publisher and the
-       view helpers; rviz only with rviz:=true (headless by default).
+       monitor) + skater_planner + robot_state_publisher and the view helpers; rviz only with
+       rviz:=true (headless by default). The box and the driver speak the CAN protocol over
+       transport:=in_process (lockstep default: both nodelets in the manager /rig, the box steps
+       inside the driver's Command send) or transport:=udp (the fallback UDP pair, two processes;
+       real time always).
        clock:=lockstep (default): the box advances one 400 us cycle per command frame, the driver
        publishes that simulated time on /clock and the whole graph runs on use_sim_time, so an
        experiment runs as fast as the machine allows and is recorded in simulated time.
@@ -33,6 +36,9 @@
   <arg name="joint_states_rate" default="$(eval 100.0 if clock == 'lockstep' else 250.0)"
        doc="driver's /joint_states rate [Hz of loop time]; default 100 in lockstep, 250 in realtime (all 2500 Hz samples are in save_data's bag)"/>
   <arg name="lockstep" value="$(eval clock == 'lockstep')"/>
+  <arg name="transport" default="$(eval 'in_process' if clock == 'lockstep' else 'udp')"
+       doc="in_process (lockstep only; its default): sim and driver as nodelets of one manager, /rig, on loopback://rig - no datagram or thread switch per cycle | udp: two processes on the UDP pair sim_port/driver_port (realtime's default)"/>
+  <arg name="in_process" value="$(eval transport == 'in_process')"/>
   <arg name="gated" default="true"
        doc="lockstep only: the gated clock - simulated time stands still while nothing needs it (planning, the experiment deciding, the recorder subscribing), so a run is a function of its inputs (skater_driver doc/driver.md)"/>
   <arg name="gated_clock" value="$(eval gated and clock == 'lockstep')"/>
@@ -40,16 +46,21 @@
   <param name="use_sim_time" value="$(arg lockstep)"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
 
-  <node pkg="skater_sim" type="sim" name="sim" output="screen" required="true">
+  <group ns="sim">
     <param name="mode" value="$(arg mode)"/>
     <param name="clock" value="$(arg clock)"/>
-    <param name="transport" value="udp://127.0.0.1:$(arg sim_port)?local=$(arg driver_port)"/>
+    <param name="transport" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(sim_port) + '?local=' + str(driver_port))"/>
     <param name="seed" value="$(arg seed)"/>
-  </node>
+  </group>
+  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="rig" args="manager" output="screen" required="true"/>
+  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="sim" args="load skater_sim/Sim rig" output="screen" required="true"/>
+  <node unless="$(arg in_process)" pkg="skater_sim" type="sim" name="sim" output="screen" required="true"/>
 
-  <node pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true">
+  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="skater_driver" args="load skater_driver/Driver rig" output="screen" required="true"/>
+  <node unless="$(arg in_process)" pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true"/>
+  <group ns="skater_driver">
     <rosparam command="load" file="$(find skater_driver)/config/driver.yaml"/>
-    <param name="bus" value="udp://127.0.0.1:$(arg driver_port)?local=$(arg sim_port)"/>
+    <param name="bus" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(driver_port) + '?local=' + str(sim_port))"/>
     <param name="clock" value="$(arg clock)"/>
     <param name="publish_clock" value="$(arg lockstep)"/>
     <!-- a box answer may come late on a loaded machine: wait up to 2 s (wall) before a miss -->
@@ -59,7 +70,7 @@
     <param name="joint_states_rate" value="$(arg joint_states_rate)"/>
     <param name="script_topic" value="/planner/script"/>
     <param name="run_on_receive" value="true"/>
-  </node>
+  </group>
 
   <include file="$(find skater_planner)/launch/planner.launch">
     <arg name="load_description" value="false"/>

@@ -2,6 +2,7 @@
 #include "skater_can/loopback_bus.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <map>
 
 namespace skater_can
@@ -35,23 +36,58 @@ std::shared_ptr<LoopbackHub> LoopbackHub::named(const std::string& name)
 std::unique_ptr<LoopbackBus> LoopbackHub::connect(const BusOptions& options, const std::string& description)
 {
   std::unique_ptr<LoopbackBus> bus(new LoopbackBus(shared_from_this(), options, description));
-  std::lock_guard<std::mutex> lock(mutex_);
-  buses_.push_back(bus.get());
+  attach(bus.get());
   return bus;
+}
+
+std::unique_ptr<LoopbackBus> LoopbackHub::connectSynchronous(Handler handler, const BusOptions& options,
+                                                             const std::string& description)
+{
+  if (!handler)
+    throw std::invalid_argument("LoopbackHub::connectSynchronous: empty handler");
+  std::unique_ptr<LoopbackBus> bus(new LoopbackBus(shared_from_this(), options, description));
+  bus->handler_ = std::move(handler);  // before it is attached: no frame can miss the handler
+  attach(bus.get());
+  return bus;
+}
+
+void LoopbackHub::attach(LoopbackBus* bus)
+{
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    buses_.push_back(bus);
+  }
+  changed_.notify_all();
+}
+
+size_t LoopbackHub::endpoints() const
+{
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return buses_.size();
+}
+
+bool LoopbackHub::waitForEndpoints(size_t n, std::chrono::nanoseconds timeout) const
+{
+  std::unique_lock<std::recursive_mutex> lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] { return buses_.size() >= n; });
 }
 
 void LoopbackHub::deliver(const LoopbackBus* from, const Frame& frame)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  for (LoopbackBus* bus : buses_)
-    if (bus != from)
-      bus->push(frame);
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  // by index: a handler's own sends re-enter here (same thread) but never attach or detach
+  for (size_t i = 0; i < buses_.size(); ++i)
+    if (buses_[i] != from)
+      buses_[i]->push(frame);
 }
 
 void LoopbackHub::detach(const LoopbackBus* bus)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  buses_.erase(std::remove(buses_.begin(), buses_.end(), bus), buses_.end());
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    buses_.erase(std::remove(buses_.begin(), buses_.end(), bus), buses_.end());
+  }
+  changed_.notify_all();
 }
 
 LoopbackBus::LoopbackBus(std::shared_ptr<LoopbackHub> hub, const BusOptions& options, std::string description)
@@ -83,6 +119,15 @@ void LoopbackBus::push(const Frame& frame)
     return;
   Frame copy = frame;
   copy.timestamp = realtimeNow();
+  if (handler_)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.rx_frames;
+    }
+    handler_(copy);
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.push_back(copy);

@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -149,6 +150,91 @@ TEST(Loopback, NamedHubsThroughTheFactory)
   EXPECT_EQ(b->receive(got, 100ms).status, ReceiveStatus::kFrame);
   EXPECT_EQ(other->receive(got, 0ns).status, ReceiveStatus::kTimeout);
   EXPECT_EQ(a->description(), "loopback://test_named");
+}
+
+TEST(Loopback, SynchronousEndpointAnswersInsideTheSendersSend)
+{
+  auto hub = std::make_shared<LoopbackHub>();
+  BusOptions driver_opts;
+  driver_opts.rx_ids = driverRxIds();
+  auto drv = hub->connect(driver_opts);
+  std::unique_ptr<LoopbackBus> box;
+  std::vector<std::thread::id> handler_threads;
+  BusOptions box_opts;
+  box_opts.rx_ids = boxRxIds();
+  box = hub->connectSynchronous(
+      [&](const Frame& in) {
+        handler_threads.push_back(std::this_thread::get_id());
+        CommandFrame c;
+        ASSERT_TRUE(decode(in, c).ok());
+        SensorFrame s;
+        s.seq_echo = c.seq;
+        box->send(encode(s));  // re-enters the hub from inside its delivery
+      },
+      box_opts);
+  EXPECT_EQ(hub->endpoints(), 2U);
+  for (uint8_t seq = 1; seq <= 3; ++seq)
+  {
+    CommandFrame c;
+    c.seq = seq;
+    ASSERT_TRUE(drv->send(encode(c)));
+    Frame got;
+    // already there when send() returned: a zero timeout finds it
+    ASSERT_EQ(drv->receive(got, 0ns).status, ReceiveStatus::kFrame) << "seq " << int(seq);
+    SensorFrame s;
+    ASSERT_TRUE(decode(got, s).ok());
+    EXPECT_EQ(s.seq_echo, seq);
+  }
+  drv->send(encode(Heartbeat()));  // not a box RX ID: filtered before the handler
+  ASSERT_EQ(handler_threads.size(), 3U);
+  for (const auto& id : handler_threads)
+    EXPECT_EQ(id, std::this_thread::get_id()) << "the handler runs in the sender's thread";
+  Frame got;
+  EXPECT_EQ(box->receive(got, 0ns).status, ReceiveStatus::kTimeout) << "a synchronous endpoint queues nothing";
+  EXPECT_EQ(box->stats().rx_frames, 3U);
+  EXPECT_THROW(hub->connectSynchronous(LoopbackHub::Handler()), std::invalid_argument);
+}
+
+TEST(Loopback, SynchronousEndpointIsNeverCalledAfterItIsGone)
+{
+  auto hub = std::make_shared<LoopbackHub>();
+  auto drv = hub->connect();
+  std::atomic<int> calls{ 0 };
+  std::atomic<bool> alive{ true };
+  auto box = hub->connectSynchronous([&](const Frame&) {
+    EXPECT_TRUE(alive.load()) << "called after its endpoint was destroyed";
+    std::this_thread::sleep_for(50us);
+    ++calls;
+  });
+  std::atomic<bool> stop{ false };
+  std::thread sender([&] {
+    while (!stop)
+      drv->send(encode(CommandFrame()));
+  });
+  while (calls < 20)
+    std::this_thread::sleep_for(1ms);
+  box.reset();  // waits for a delivery in progress
+  alive = false;
+  const int after = calls;
+  std::this_thread::sleep_for(5ms);
+  stop = true;
+  sender.join();
+  EXPECT_EQ(calls.load(), after);
+  EXPECT_EQ(hub->endpoints(), 1U);
+}
+
+TEST(Loopback, WaitForEndpoints)
+{
+  auto hub = std::make_shared<LoopbackHub>();
+  auto a = hub->connect();
+  EXPECT_FALSE(hub->waitForEndpoints(2, 10ms));
+  std::thread late([&] {
+    std::this_thread::sleep_for(10ms);
+    auto b = hub->connect();
+    std::this_thread::sleep_for(50ms);
+  });
+  EXPECT_TRUE(hub->waitForEndpoints(2, 5s));
+  late.join();
 }
 
 // ------------------------------------------------------------------ scripted

@@ -84,6 +84,14 @@ double RtLoop::now() const
   return (monotonicNs() - t0_ns_.load()) * 1e-9;
 }
 
+bool RtLoop::stoppedRecord(CycleRecord& out) const
+{
+  std::lock_guard<std::mutex> l(stopped_mutex_);
+  if (!have_stopped_record_) return false;
+  out = stopped_record_;
+  return true;
+}
+
 uint64_t RtLoop::grant(uint64_t cycles)
 {
   std::lock_guard<std::mutex> l(grant_mutex_);
@@ -280,7 +288,15 @@ void RtLoop::run()
                cycle_.load(std::memory_order_relaxed) >= granted_.load(std::memory_order_acquire) &&
                requests_.size() == 0)
         {
-          if (!waited) idle_.store(true, std::memory_order_release);
+          if (!waited)
+          {
+            {
+              std::lock_guard<std::mutex> l(stopped_mutex_);
+              stopped_record_ = rec;  // the last cycle's
+              have_stopped_record_ = cycle_.load(std::memory_order_relaxed) > 0;
+            }
+            idle_.store(true, std::memory_order_release);
+          }
           waited = true;
           const timespec ts{ 0, 100000 };  // 0.1 ms: polled, the loop takes no lock
           clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);

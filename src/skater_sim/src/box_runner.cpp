@@ -115,12 +115,22 @@ bool BoxRunner::takeGroundTruth(GroundTruth& out)
   return true;
 }
 
-void BoxRunner::applyRequests()
+void BoxRunner::onFrame(const sc::Frame& in)
+{
+  applyRequests(true);
+  box_.handleFrame(in, driven_out_);
+  flush(driven_out_);
+  publish();
+}
+
+void BoxRunner::applyRequests(bool block)
 {
   if (!pending_.load(std::memory_order_acquire))
     return;
-  std::unique_lock<std::mutex> l(req_mutex_, std::try_to_lock);
-  if (!l.owns_lock())
+  std::unique_lock<std::mutex> l(req_mutex_, std::defer_lock);
+  if (block)
+    l.lock();
+  else if (!l.try_lock())
     return;  // a ROS thread is writing: next cycle
   if (req_physics_)
   {

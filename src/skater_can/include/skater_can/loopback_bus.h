@@ -27,12 +27,29 @@ public:
   /// A new endpoint on this hub.
   std::unique_ptr<LoopbackBus> connect(const BusOptions& options = BusOptions(),
                                        const std::string& description = "loopback");
+  /// Called with each frame delivered to a synchronous endpoint.
+  using Handler = std::function<void(const Frame&)>;
+  /// A new synchronous endpoint: every frame another endpoint sends (and that passes
+  /// `options`' filter) is handed to `handler` at once, in the sender's thread, before the
+  /// sender's send() returns; frames the handler sends from there are queued at the other
+  /// endpoints as usual. So a simulated box answers a Command within the driver's send(), and
+  /// a lockstep cycle costs no thread switch. The endpoint's own receive() never sees a frame.
+  /// The handler is never called after the endpoint is destroyed (delivery holds the hub).
+  std::unique_ptr<LoopbackBus> connectSynchronous(Handler handler, const BusOptions& options = BusOptions(),
+                                                  const std::string& description = "loopback (synchronous)");
+  /// Endpoints on the hub now.
+  size_t endpoints() const;
+  /// Waits up to `timeout` (wall clock) until the hub has at least `n` endpoints.
+  bool waitForEndpoints(size_t n, std::chrono::nanoseconds timeout) const;
 
 private:
   friend class LoopbackBus;
+  void attach(LoopbackBus* bus);
   void deliver(const LoopbackBus* from, const Frame& frame);
   void detach(const LoopbackBus* bus);
-  std::mutex mutex_;
+  // recursive: a synchronous endpoint's handler sends (delivers) from inside a delivery
+  mutable std::recursive_mutex mutex_;
+  mutable std::condition_variable_any changed_;
   std::vector<LoopbackBus*> buses_;
 };
 
@@ -52,6 +69,7 @@ private:
   LoopbackBus(std::shared_ptr<LoopbackHub> hub, const BusOptions& options, std::string description);
   void push(const Frame& frame);
   std::shared_ptr<LoopbackHub> hub_;
+  LoopbackHub::Handler handler_;  ///< set: a synchronous endpoint (LoopbackHub::connectSynchronous)
   BusOptions options_;
   std::string description_;
   mutable std::mutex mutex_;

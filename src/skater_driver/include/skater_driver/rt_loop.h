@@ -109,6 +109,9 @@ public:
   bool reached(uint64_t cycle) const { return cycle_.load() >= cycle && (!cfg_.gated || idle_.load()); }
   /// Gated lockstep: the clock stands still (nothing to do, no grant left).
   bool idle() const { return idle_.load(); }
+  /// Gated lockstep, while idle(): the record of the last cycle before the clock stood still
+  /// (written once per stop, not per cycle). False if the clock has not stopped yet.
+  bool stoppedRecord(CycleRecord& out) const;
   const TimingStats& timing() const { return timing_; }
   void clearTiming() { timing_.clear(); }
   const LoopCounters& counters() const { return counters_; }
@@ -149,6 +152,9 @@ private:
   std::atomic<uint64_t> granted_{ 0 };  ///< gated lockstep: time may run up to this cycle
   std::atomic<bool> idle_{ false };     ///< gated lockstep: the loop waits for work
   std::mutex grant_mutex_;              // ROS side only (grant() callers)
+  mutable std::mutex stopped_mutex_;    // the loop takes it once per stop of the gated clock
+  CycleRecord stopped_record_;
+  bool have_stopped_record_ = false;
   std::atomic<int64_t> t0_ns_{ 0 };
   mutable std::mutex warn_mutex_;
   std::string warnings_;

@@ -2,6 +2,8 @@
 // a validated DriverConfig, opens the bus, runs the real-time loop (RtLoop) and wires it to the
 // monitor's services, /joint_states, the controller-state and script-progress topics,
 // /diagnostics and the planner's script topic. No control computation happens here.
+#include "driver_node.h"
+
 #include "skater_driver/config.h"
 #include "skater_driver/recorder.h"
 #include "skater_driver/rt_loop.h"
@@ -13,6 +15,7 @@
 #include <rosbag/bag.h>
 #include <sensor_msgs/JointState.h>
 #include <skater_can/candump_log.h>
+#include <skater_can/loopback_bus.h>
 #include <skater_msgs/ControllerState.h>
 #include <skater_msgs/DriverAdvance.h>
 #include <skater_msgs/DriverCalibrate.h>
@@ -196,7 +199,8 @@ public:
     pnh_.param("run_on_receive", run_on_receive_, true);
     start_stamp_ = ros::Time::now();
     pnh_.param<std::string>("interface_name", iface_name_, "");
-    if (iface_name_.empty()) iface_name_ = cfg_.bus.rfind("udp://", 0) == 0 ? "udp0" : cfg_.bus;
+    if (iface_name_.empty())
+      iface_name_ = cfg_.bus.rfind("udp://", 0) == 0 ? "udp0" : cfg_.bus.rfind("loopback://", 0) == 0 ? "loop0" : cfg_.bus;
     // ~publish_clock (lockstep only): the loop's simulated time becomes ROS time (/clock), and the
     // driver's messages are stamped with it, so a lockstep run records a bag in simulated time.
     pnh_.param("publish_clock", publish_clock_, false);
@@ -229,6 +233,14 @@ public:
     skater_can::BusOptions bo;
     bo.rx_ids = skater_can::driverRxIds();
     std::unique_ptr<skater_can::Bus> bus = skater_can::openBus(cfg_.bus, bo);
+    const std::string loopback = "loopback://";
+    if (cfg_.bus.rfind(loopback, 0) == 0)
+    {
+      if (!cfg_.loop.lockstep)
+        throw ConfigError("parameter '" + pnh_.resolveName("bus") + "' = '" + cfg_.bus + "' needs '" +
+                          pnh_.resolveName("clock") + "' = lockstep (an in-process box has no clock of its own)");
+      in_process_hub_ = skater_can::LoopbackHub::named(cfg_.bus.substr(loopback.size()));
+    }
     controller_.reset(new Controller(model_, cfg_.controller, cal));
     const double rate = 1.0 / cfg_.loop.period;
     recorder_.reset(new Recorder(static_cast<std::size_t>(cfg_.record_seconds * rate) + 16,
@@ -260,14 +272,31 @@ public:
     updater_.add("calibration", this, &DriverNode::diagCalibration);
     diag_timer_ = nh_.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_.update(); });
 
-    loop_->start();
-    // the loop sets its warnings before its first cycle
-    for (int i = 0; i < 100 && loop_->cycles() == 0; ++i) ros::WallDuration(0.01).sleep();
-    const std::string w = loop_->warnings();
-    if (!w.empty()) ROS_WARN("real-time loop: %s", w.c_str());
-    ROS_INFO("skater_driver: %s mode at %.0f Hz on %s, SCHED_FIFO %s, mlockall %s", cfg_.loop.lockstep ? "lockstep" : "real-time",
-             rate, cfg_.bus.c_str(), loop_->rtGranted() ? "granted" : "refused", loop_->memoryLocked() ? "granted" : "refused");
     running_ = true;
+    if (in_process_hub_)
+      // in-process rig: the box is another endpoint of the hub (the simulator's nodelet, loaded in
+      // any order, maybe after this one returns: a nodelet manager loads one at a time); the first
+      // Command must find it, or lockstep would wait out a lost frame
+      starter_ = std::thread([this] {
+        const double wait_s = 60.0;
+        ROS_INFO("skater_driver: waiting for the box on %s (the simulator's nodelet in this manager)", cfg_.bus.c_str());
+        const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wait_s);
+        while (running_ && ros::WallTime::now() < end && !in_process_hub_->waitForEndpoints(2, std::chrono::milliseconds(100)))
+        {
+        }
+        if (!running_) return;
+        if (in_process_hub_->endpoints() < 2)
+        {
+          ROS_FATAL("skater_driver: no box on '%s' after %.0f s: load skater_sim/Sim with ~transport %s into the same "
+                    "nodelet manager",
+                    cfg_.bus.c_str(), wait_s, cfg_.bus.c_str());
+          ros::requestShutdown();
+          return;
+        }
+        if (running_) startLoop();
+      });
+    else
+      startLoop();
     pump_ = std::thread(&DriverNode::pumpThread, this);
     events_thread_ = std::thread(&DriverNode::eventThread, this);
   }
@@ -275,6 +304,7 @@ public:
   void shutdown()
   {
     running_ = false;
+    if (starter_.joinable()) starter_.join();
     if (loop_) loop_->stop();
     cv_.notify_all();
     if (pump_.joinable()) pump_.join();
@@ -282,6 +312,18 @@ public:
   }
 
 private:
+  void startLoop()
+  {
+    loop_->start();
+    // the loop sets its warnings before its first cycle
+    for (int i = 0; i < 100 && loop_->cycles() == 0; ++i) ros::WallDuration(0.01).sleep();
+    const std::string w = loop_->warnings();
+    if (!w.empty()) ROS_WARN("real-time loop: %s", w.c_str());
+    ROS_INFO("skater_driver: %s mode at %.0f Hz on %s, SCHED_FIFO %s, mlockall %s", cfg_.loop.lockstep ? "lockstep" : "real-time",
+             1.0 / cfg_.loop.period, cfg_.bus.c_str(), loop_->rtGranted() ? "granted" : "refused",
+             loop_->memoryLocked() ? "granted" : "refused");
+  }
+
   // ---------------------------------------------------------------- plumbing
   uint32_t submit(Request r)
   {
@@ -799,32 +841,64 @@ private:
     }
   }
 
-  /// Gated lockstep: run the clock `seconds`, answer with the state where it stood still again.
+  /// Gated lockstep: run the clock `seconds` (or, with still_velocity, in steps until the body is
+  /// still), answer with the state where it stood still again.
   bool advance(skater_msgs::DriverAdvance::Request& req, skater_msgs::DriverAdvance::Response& res)
   {
-    const double cycles = req.seconds / cfg_.loop.period;
-    if (!std::isfinite(cycles) || cycles < 0.0 || cycles > 1e9)
-    {
-      res.success = false;
-      res.message = "seconds = " + std::to_string(req.seconds) + " outside [0, " +
-                    std::to_string(1e9 * cfg_.loop.period) + "]";
+    res.success = false;
+    const double max_s = 1e9 * cfg_.loop.period;
+    const auto bad = [&](const char* name, double v, const std::string& range) {
+      res.message = std::string(name) + " = " + std::to_string(v) + " outside " + range;
       return true;
-    }
-    const uint64_t target = loop_->grant(static_cast<uint64_t>(std::llround(cycles)));
+    };
+    if (!std::isfinite(req.seconds) || req.seconds < 0.0 || req.seconds > max_s)
+      return bad("seconds", req.seconds, "[0, " + std::to_string(max_s) + "]");
+    const bool until_still = req.still_velocity > 0.0;
+    if (!std::isfinite(req.still_velocity) || req.still_velocity < 0.0)
+      return bad("still_velocity", req.still_velocity, "[0, inf)");
+    if (until_still && !(std::isfinite(req.check_period) && req.check_period >= cfg_.loop.period && req.check_period <= max_s))
+      return bad("check_period", req.check_period, "[" + std::to_string(cfg_.loop.period) + ", " + std::to_string(max_s) + "] with still_velocity > 0");
+    if (until_still && !(std::isfinite(req.still_time) && req.still_time >= 0.0))
+      return bad("still_time", req.still_time, "[0, inf) with still_velocity > 0");
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(600.0);
-    CycleRecord r;
-    // the clock stood still again at or after `target`, and the recorder has that cycle
-    while (ros::ok() && ros::WallTime::now() < end)
-    {
-      if (loop_->reached(target) && current(r) && r.cycle >= loop_->cycles()) break;
-      ros::WallDuration(0.0005).sleep();
-    }
-    if (!current(r) || r.cycle < target)
-    {
-      res.success = false;
+    // runs `cycles` and waits until the clock stands still again; the state of its last cycle
+    const auto run = [&](uint64_t cycles, CycleRecord& at) {
+      const uint64_t target = loop_->grant(cycles);
+      while (ros::ok() && ros::WallTime::now() < end)
+      {
+        if (loop_->reached(target) && loop_->stoppedRecord(at) && at.cycle >= target) return true;
+        ros::WallDuration(0.0001).sleep();
+      }
       res.message = "the loop did not reach cycle " + std::to_string(target) + " within 600 s of wall time";
-      return true;
+      return false;
+    };
+    CycleRecord r;
+    if (!until_still)
+    {
+      if (!run(static_cast<uint64_t>(std::llround(req.seconds / cfg_.loop.period)), r)) return true;
     }
+    else
+    {
+      // the experiment's settle rule (skater_bringup experiment, settle_still), step by step
+      const uint64_t step = static_cast<uint64_t>(std::llround(req.check_period / cfg_.loop.period));
+      const double step_s = step * cfg_.loop.period;
+      double waited = 0.0, still = 0.0;
+      while (waited <= req.seconds)
+      {
+        if (!run(step, r)) return true;
+        waited += step_s;
+        still = std::abs(r.psi3_dot) < req.still_velocity ? still + step_s : 0.0;
+        if (still >= req.still_time - 1e-9)
+        {
+          res.still = true;
+          break;
+        }
+      }
+    }
+    // the recorder (save_data, the topics) has every cycle up to the stop before the answer
+    CycleRecord latest;
+    while (ros::ok() && ros::WallTime::now() < end && !(current(latest) && latest.cycle >= r.cycle))
+      ros::WallDuration(0.0002).sleep();
     res.success = true;
     res.message = "ok";
     res.time = r.time;
@@ -1008,7 +1082,8 @@ private:
   ros::Subscriber script_sub_;
   ros::Timer diag_timer_;
   std::atomic<bool> running_{ false };
-  std::thread pump_, events_thread_;
+  std::thread pump_, events_thread_, starter_;
+  std::shared_ptr<skater_can::LoopbackHub> in_process_hub_;  ///< loopback:// bus: the in-process rig
   std::atomic<uint32_t> next_id_{ 1 };
   std::mutex ev_mutex_;
   std::condition_variable cv_;
@@ -1025,49 +1100,41 @@ private:
 
 }  // namespace skater_driver
 
-int main(int argc, char** argv)
+namespace skater_driver
 {
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "-h" || std::string(argv[i]) == "--help")
-    {
-      std::printf(
-          "usage: rosrun skater_driver driver [_PARAM:=VALUE ...] [__name:=NAME]\n"
-          "The skater monitor: 2500 Hz sliding-mode joint loops over CAN to the interface box.\n"
-          "Parameters (private, read once at start; defaults and ranges: config/driver.yaml, doc/driver.md):\n"
-          "  ~bus                 can0 | vcan0 | udp://HOST:PORT?local=PORT (the simulator's UDP pair)\n"
-          "  ~clock               realtime | lockstep (one box cycle per command frame, simulator only)\n"
-          "  ~publish_clock       lockstep: publish the loop time on /clock (false)\n"
-          "  ~calibration_file    pot calibration YAML, loaded if it exists, written by ~calibrate (\"\" = nominal)\n"
-          "  ~script_topic        skater_msgs/JointScript topic to load scripts from (/planner/script)\n"
-          "  ~run_on_receive      run a script as soon as it arrives on ~script_topic (true)\n"
-          "  ~urdf_file           URDF file (else the robot_description parameter)\n"
-          "  ~interface_name      interface name written in the candump logs\n"
-          "  ~rate ~sched_fifo ~rt_priority ~cpu ~lock_memory ~spin_us ~lockstep_timeout   loop timing\n"
-          "  ~lockstep_gated      lockstep: the clock runs only for work and ~advance (false)\n"
-          "  ~clock_epoch         gated lockstep: /clock at cycle 0 [s since 1970] (1e9)\n"
-          "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
-          "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
-          "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"
-          "~save_data; topics /joint_states ~controller_state ~script_progress /diagnostics.\n"
-          "The CLI: rosrun skater_driver monitor.\n");
-      return 0;
-    }
-  ros::init(argc, argv, "skater_driver");
-  ros::NodeHandle nh, pnh("~");
-  skater_driver::DriverNode node(nh, pnh);
-  try
-  {
-    node.init();
-  }
-  catch (const std::exception& e)
-  {
-    ROS_FATAL("skater_driver: %s", e.what());
-    node.shutdown();
-    return 1;
-  }
-  ros::AsyncSpinner spinner(4);
-  spinner.start();
-  ros::waitForShutdown();
-  node.shutdown();
-  return 0;
+const char* driverUsage()
+{
+  return
+      "usage: rosrun skater_driver driver [_PARAM:=VALUE ...] [__name:=NAME]\n"
+      "The skater monitor: 2500 Hz sliding-mode joint loops over CAN to the interface box.\n"
+      "Parameters (private, read once at start; defaults and ranges: config/driver.yaml, doc/driver.md):\n"
+      "  ~bus                 can0 | vcan0 | udp://HOST:PORT?local=PORT (the simulator's UDP pair) |\n"
+      "                       loopback://NAME (lockstep, the nodelet beside the simulator's: same process)\n"
+      "  ~clock               realtime | lockstep (one box cycle per command frame, simulator only)\n"
+      "  ~publish_clock       lockstep: publish the loop time on /clock (false)\n"
+      "  ~calibration_file    pot calibration YAML, loaded if it exists, written by ~calibrate (\"\" = nominal)\n"
+      "  ~script_topic        skater_msgs/JointScript topic to load scripts from (/planner/script)\n"
+      "  ~run_on_receive      run a script as soon as it arrives on ~script_topic (true)\n"
+      "  ~urdf_file           URDF file (else the robot_description parameter)\n"
+      "  ~interface_name      interface name written in the candump logs\n"
+      "  ~rate ~sched_fifo ~rt_priority ~cpu ~lock_memory ~spin_us ~lockstep_timeout   loop timing\n"
+      "  ~lockstep_gated      lockstep: the clock runs only for work and ~advance (false)\n"
+      "  ~clock_epoch         gated lockstep: /clock at cycle 0 [s since 1970] (1e9)\n"
+      "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
+      "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
+      "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"
+      "~save_data; topics /joint_states ~controller_state ~script_progress /diagnostics.\n"
+      "The CLI: rosrun skater_driver monitor.\n";
 }
+
+DriverRosNode::DriverRosNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
+{
+  node_.reset(new DriverNode(nh_, pnh_));
+}
+DriverRosNode::~DriverRosNode() { shutdown(); }
+void DriverRosNode::init() { node_->init(); }
+void DriverRosNode::shutdown()
+{
+  if (node_) node_->shutdown();
+}
+}  // namespace skater_driver

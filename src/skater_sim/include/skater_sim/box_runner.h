@@ -33,6 +33,12 @@ public:
   void start(bool realtime_priority = false);
   /// Stops and joins the loop thread.
   void stop();
+  /// Lockstep without a thread (the in-process rig: skater_can::LoopbackHub::connectSynchronous
+  /// calls it inside the driver's send): the requests pending since the last frame take effect,
+  /// then `in` is handled (a Command = one cycle) and the answer sent on the bus before this
+  /// returns. Pending requests are waited for, never deferred, so a request made while the
+  /// gated clock stands still acts at the next cycle, every run. Not with start().
+  void onFrame(const skater_can::Frame& in);
   bool running() const
   {
     return running_;
@@ -75,7 +81,9 @@ public:
 
 private:
   void loop();
-  void applyRequests();
+  /// block: wait for a ROS thread writing a request (lockstep on the caller's thread) instead
+  /// of trying again next cycle (the box's own loop thread).
+  void applyRequests(bool block = false);
   void flush(Outbox& out);
   void publish();
 
@@ -87,6 +95,7 @@ private:
   std::atomic<bool> stop_{ false };
   std::atomic<uint64_t> sent_{ 0 }, send_failures_{ 0 };
   std::string warning_;
+  Outbox driven_out_;  ///< onFrame's answer
 
   mutable std::mutex req_mutex_;
   std::atomic<bool> pending_{ false };
