@@ -36,6 +36,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <future>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -873,6 +874,7 @@ private:
       return false;
     };
     CycleRecord r;
+    res.start_time = loop_->stoppedRecord(r) ? r.time : 0.0;
     if (!until_still)
     {
       if (!run(static_cast<uint64_t>(std::llround(req.seconds / cfg_.loop.period)), r)) return true;
@@ -940,29 +942,43 @@ private:
     }
     try
     {
-      rosbag::Bag bag(res.bag_file, rosbag::bagmode::Write);
-      const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
-      for (const CycleRecord& r : w.records)
+      // the candump log beside the bag, on another thread (each takes about as long; the gated
+      // clock stands still while an experiment saves)
+      const std::string candump_file = res.candump_file;
+      auto candump = std::async(std::launch::async, [&w, &candump_file, this] {
+        std::ofstream log(candump_file);
+        if (!log) throw std::runtime_error("cannot write " + candump_file);
+        skater_can::CandumpWriter wr(log, iface_name_);
+        for (const RawFrame& f : w.frames)
+        {
+          // transmitted frames carry their send time (CLOCK_REALTIME, RtLoop), received ones the
+          // kernel's receive time: one clock, the wall clock (the bag's is the ROS clock)
+          skater_can::Frame fr = f.frame;
+          if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
+          wr.write(fr, f.tx ? 'T' : 'R');
+        }
+        if (!log) throw std::runtime_error("error writing " + candump_file);
+      });
+      try
       {
-        skater_msgs::ControllerState m = toMsg(r);
-        const ros::Time t = publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
-        m.header.stamp = t;
-        m.header.seq = static_cast<uint32_t>(r.cycle);
-        bag.write("/skater_driver/samples", t, m);
+        rosbag::Bag bag(res.bag_file, rosbag::bagmode::Write);
+        const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
+        for (const CycleRecord& r : w.records)
+        {
+          skater_msgs::ControllerState m = toMsg(r);
+          const ros::Time t = publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
+          m.header.stamp = t;
+          m.header.seq = static_cast<uint32_t>(r.cycle);
+          bag.write("/skater_driver/samples", t, m);
+        }
+        bag.close();
       }
-      bag.close();
-      std::ofstream log(res.candump_file);
-      if (!log) throw std::runtime_error("cannot write " + res.candump_file);
-      skater_can::CandumpWriter wr(log, iface_name_);
-      for (const RawFrame& f : w.frames)
+      catch (...)
       {
-        // transmitted frames carry their send time (CLOCK_REALTIME, RtLoop), received ones the
-        // kernel's receive time: one clock, the wall clock (the bag's is the ROS clock)
-        skater_can::Frame fr = f.frame;
-        if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
-        wr.write(fr, f.tx ? 'T' : 'R');
+        candump.wait();  // it reads the window: finish before it goes out of scope
+        throw;
       }
-      if (!log) throw std::runtime_error("error writing " + res.candump_file);
+      candump.get();  // rethrows its error
     }
     catch (const std::exception& e)
     {
