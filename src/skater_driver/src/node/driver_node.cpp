@@ -38,6 +38,9 @@
 #include <fstream>
 #include <future>
 #include <map>
+#include <cerrno>
+#include <cstring>
+#include <list>
 #include <memory>
 #include <sstream>
 
@@ -306,6 +309,10 @@ public:
   {
     running_ = false;
     if (starter_.joinable()) starter_.join();
+    {
+      std::lock_guard<std::mutex> l(saves_mutex_);
+      for (auto& f : saves_) f.wait();
+    }
     if (loop_) loop_->stop();
     cv_.notify_all();
     if (pump_.joinable()) pump_.join();
@@ -912,6 +919,56 @@ private:
     return true;
   }
 
+  /// Writes a window's samples (rosbag) and frames (candump log) as NAME.partial, then renames.
+  /// @throw std::runtime_error naming the file
+  void writeWindow(const Recorder::Window& w, const std::string& bag_file, const std::string& candump_file) const
+  {
+    {
+      // the candump log beside the bag, on another thread (each takes about as long; the gated
+      // clock stands still while an experiment saves)
+      const std::string candump_tmp = candump_file + ".partial";
+      auto candump = std::async(std::launch::async, [&w, &candump_tmp, this] {
+        std::ofstream log(candump_tmp);
+        if (!log) throw std::runtime_error("cannot write " + candump_tmp);
+        skater_can::CandumpWriter wr(log, iface_name_);
+        for (const RawFrame& f : w.frames)
+        {
+          // transmitted frames carry their send time (CLOCK_REALTIME, RtLoop), received ones the
+          // kernel's receive time: one clock, the wall clock (the bag's is the ROS clock)
+          skater_can::Frame fr = f.frame;
+          if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
+          wr.write(fr, f.tx ? 'T' : 'R');
+        }
+        log.close();
+        if (!log) throw std::runtime_error("error writing " + candump_tmp);
+      });
+      try
+      {
+        rosbag::Bag bag(bag_file + ".partial", rosbag::bagmode::Write);
+        const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
+        for (const CycleRecord& r : w.records)
+        {
+          skater_msgs::ControllerState m = toMsg(r);
+          const ros::Time t = publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
+          m.header.stamp = t;
+          m.header.seq = static_cast<uint32_t>(r.cycle);
+          bag.write("/skater_driver/samples", t, m);
+        }
+        bag.close();
+      }
+      catch (...)
+      {
+        candump.wait();  // it reads the window: finish before it goes out of scope
+        throw;
+      }
+      candump.get();  // rethrows its error
+      // complete files appear under their names (a background save is waited for by name)
+      if (std::rename(candump_tmp.c_str(), candump_file.c_str()) != 0 ||
+          std::rename((bag_file + ".partial").c_str(), bag_file.c_str()) != 0)
+        throw std::runtime_error("cannot rename " + bag_file + ".partial: " + std::strerror(errno));
+    }
+  }
+
   bool saveData(skater_msgs::DriverSaveData::Request& req, skater_msgs::DriverSaveData::Response& res)
   {
     const Recorder::Window w = req.last_seconds > 0 ? recorder_->lastSeconds(req.last_seconds) : recorder_->lastScript();
@@ -940,51 +997,40 @@ private:
     {
       res.candump_file = req.candump_path;
     }
-    try
+    const auto write = [this](const Recorder::Window& w, const std::string& bag_file, const std::string& candump_file) {
+      writeWindow(w, bag_file, candump_file);
+    };
+    if (req.background)
     {
-      // the candump log beside the bag, on another thread (each takes about as long; the gated
-      // clock stands still while an experiment saves)
-      const std::string candump_file = res.candump_file;
-      auto candump = std::async(std::launch::async, [&w, &candump_file, this] {
-        std::ofstream log(candump_file);
-        if (!log) throw std::runtime_error("cannot write " + candump_file);
-        skater_can::CandumpWriter wr(log, iface_name_);
-        for (const RawFrame& f : w.frames)
-        {
-          // transmitted frames carry their send time (CLOCK_REALTIME, RtLoop), received ones the
-          // kernel's receive time: one clock, the wall clock (the bag's is the ROS clock)
-          skater_can::Frame fr = f.frame;
-          if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
-          wr.write(fr, f.tx ? 'T' : 'R');
-        }
-        if (!log) throw std::runtime_error("error writing " + candump_file);
+      std::lock_guard<std::mutex> l(saves_mutex_);
+      saves_.remove_if([](std::future<void>& f) {
+        return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
       });
+      auto shared = std::make_shared<Recorder::Window>(w);
+      const std::string bag_file = res.bag_file, candump_file = res.candump_file;
+      saves_.push_back(std::async(std::launch::async, [write, shared, bag_file, candump_file] {
+        try
+        {
+          write(*shared, bag_file, candump_file);
+        }
+        catch (const std::exception& e)
+        {
+          ROS_ERROR("save_data (background) %s: %s", bag_file.c_str(), e.what());
+        }
+      }));
+    }
+    else
+    {
       try
       {
-        rosbag::Bag bag(res.bag_file, rosbag::bagmode::Write);
-        const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
-        for (const CycleRecord& r : w.records)
-        {
-          skater_msgs::ControllerState m = toMsg(r);
-          const ros::Time t = publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
-          m.header.stamp = t;
-          m.header.seq = static_cast<uint32_t>(r.cycle);
-          bag.write("/skater_driver/samples", t, m);
-        }
-        bag.close();
+        write(w, res.bag_file, res.candump_file);
       }
-      catch (...)
+      catch (const std::exception& e)
       {
-        candump.wait();  // it reads the window: finish before it goes out of scope
-        throw;
+        res.success = false;
+        res.message = std::string("save failed: ") + e.what();
+        return true;
       }
-      candump.get();  // rethrows its error
-    }
-    catch (const std::exception& e)
-    {
-      res.success = false;
-      res.message = std::string("save failed: ") + e.what();
-      return true;
     }
     res.samples = w.records.size();
     res.frames = w.frames.size();
@@ -1099,6 +1145,8 @@ private:
   ros::Timer diag_timer_;
   std::atomic<bool> running_{ false };
   std::thread pump_, events_thread_, starter_;
+  std::mutex saves_mutex_;
+  std::list<std::future<void>> saves_;  ///< background save_data writes (waited for at shutdown)
   std::shared_ptr<skater_can::LoopbackHub> in_process_hub_;  ///< loopback:// bus: the in-process rig
   std::atomic<uint32_t> next_id_{ 1 };
   std::mutex ev_mutex_;
