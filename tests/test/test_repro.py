@@ -1,19 +1,29 @@
 #!/usr/bin/env python3
 """Issue 13: a gated-lockstep experiment is a function of its inputs.
 
-Runs the same short experiment (rig physics, seed 7, +0.5 rad closed loop, calibration) twice,
-each against its own sim_rig.launch (gated:=true) on its own master and free ports: once on an
-idle machine, once with two busy loops saturating both cores (started and stopped here). The
-summaries must be identical (every number, bitwise: they are written with repr precision by
-yaml), and so must the simulator's ground truth recorded in the bags: at every box cycle both
-bags hold, the state is bitwise equal, and the last cycle and its state are the same. The one
-documented exception: `rosbag record` can drop a few ground-truth messages when the scripts'
-bursts of messages fill its queues (seen: 226 of 2641 in an idle run, none saturated), so the
-two bags may hold different subsets of the same cycles; at least 80 % must be in both. Only the
-paths of each run's files differ otherwise; wall-clock figures (timing.yaml) are not compared.
+Runs the same short experiment (rig physics, seed 7, +0.5 rad closed loop, calibration) three
+times, each against its own sim_rig.launch (gated:=true) on its own master and free ports: on an
+idle machine and with two busy loops saturating both cores (started and stopped here), both with
+the driver and the sim in one process (transport:=in_process, the lockstep default), and once
+more idle on the UDP pair between two processes (transport:=udp). Compared with the first run:
+- the summaries: identical (every number, bitwise: yaml writes them with repr precision);
+- the driver's 2500 Hz samples of every script (save_data, merged into the bag as
+  /skater_driver/samples; lossless, the experiment checks they are contiguous): the same cycles,
+  each message byte for byte (stamps included: the gated clock's time) but for its last two
+  fields, the loop's wall-clock timing (wake_latency_ns, compute_ns);
+- the simulator's ground truth in the bags (/sim/ground_truth, every 50th cycle): bitwise equal
+  at every cycle both bags hold. The one documented exception is which cycles they hold:
+  `rosbag record` drops messages when its subscriber queue (100 per topic) overflows, i.e. when
+  its process gets too little CPU for the rig's bursts (seen: 226 of 2641 idle on the UDP rig;
+  more with two busy loops on the faster in-process rig), so the bags may hold different
+  subsets of the same cycles; how many is printed, not bounded (it depends on the load, which is
+  the point of the test).
+Only the paths of each run's files differ otherwise; wall-clock figures (timing.yaml) are not
+compared.
 """
 import os
 import signal
+import struct
 import socket
 import subprocess
 import sys
@@ -58,7 +68,7 @@ def kill_group(proc, sig=signal.SIGINT, wait=30.0):
         proc.wait()
 
 
-def run_once(outdir, busy):
+def run_once(outdir, busy, transport="in_process"):
     """One experiment on its own master; returns (summary, {cycle: truth tuple})."""
     port = free_port()
     sim_port, drv_port = free_udp_pair()
@@ -71,7 +81,8 @@ def run_once(outdir, busy):
         loops = [subprocess.Popen(["/usr/bin/python3", "-c", "while True: pass"], start_new_session=True)
                  for _ in range(max(2, os.cpu_count() or 2))]
     launch = subprocess.Popen(["roslaunch", "-p", str(port), "skater_bringup", "sim_rig.launch", "mode:=rig",
-                               "gated:=true", "seed:=7", f"sim_port:={sim_port}", f"driver_port:={drv_port}"],
+                               "gated:=true", "seed:=7", f"sim_port:={sim_port}", f"driver_port:={drv_port}",
+                               f"transport:={transport}"],
                               env=env, stdout=open(os.path.join(outdir, "launch.log"), "w"),
                               stderr=subprocess.STDOUT, start_new_session=True)
     try:
@@ -86,12 +97,17 @@ def run_once(outdir, busy):
         raise AssertionError(f"experiment exit {exp.returncode}:\n{exp.stdout[-3000:]}")
     with open(os.path.join(outdir, "summary.yaml")) as f:
         summary = yaml.safe_load(f)
-    truth = {}
+    truth, samples = {}, {}
     with rosbag.Bag(summary["bag"]) as bag:
         for _, m, _ in bag.read_messages(topics=["/sim/ground_truth"]):
             truth[int(m.cycle)] = (m.psi1, m.psi2, m.psi3, m.psi1_dot, m.psi2_dot, m.psi3_dot,
                                    m.angular_momentum, m.energy, m.motors_enabled)
-    return summary, truth
+        for _, raw, _ in bag.read_messages(topics=["/skater_driver/samples"], raw=True):
+            # ControllerState ends with wake_latency_ns, compute_ns (uint32): the loop's wall-clock
+            # timing, the one part of a sample that is not the run's; the rest byte for byte
+            data = bytes(raw[1])
+            samples[struct.unpack_from("<I", data, 0)[0]] = data[:-8]  # Header.seq = the driver's cycle
+    return summary, truth, samples
 
 
 def comparable(summary):
@@ -108,26 +124,34 @@ def comparable(summary):
 class Reproducible(unittest.TestCase):
     def test_idle_and_saturated_runs_are_identical(self):
         base = tempfile.mkdtemp(prefix="skater_repro_")
-        a_dir, b_dir = os.path.join(base, "idle"), os.path.join(base, "busy")
-        os.makedirs(a_dir)
-        os.makedirs(b_dir)
+        dirs = {k: os.path.join(base, k) for k in ("idle", "busy", "udp")}
+        for d in dirs.values():
+            os.makedirs(d)
         t0 = time.monotonic()
-        sa, ta = run_once(a_dir, busy=False)
+        sa, ta, da = run_once(dirs["idle"], busy=False)
         t1 = time.monotonic()
-        sb, tb = run_once(b_dir, busy=True)
+        sb, tb, db = run_once(dirs["busy"], busy=True)
         t2 = time.monotonic()
-        print(f"repro: idle run {t1 - t0:.1f} s, saturated run {t2 - t1:.1f} s of wall time")
+        su, tu, du = run_once(dirs["udp"], busy=False, transport="udp")
+        t3 = time.monotonic()
+        print(f"repro: idle run {t1 - t0:.1f} s, saturated run {t2 - t1:.1f} s, idle run over UDP {t3 - t2:.1f} s "
+              "of wall time")
         self.assertEqual(sa["clock"], "gated lockstep")
-        self.assertEqual(yaml.safe_dump(comparable(sa)), yaml.safe_dump(comparable(sb)))
         self.assertGreater(len(ta), 100, "the bag holds the simulator's ground truth")
-        common = sorted(set(ta) & set(tb))
-        self.assertGreater(len(common), 0.8 * max(len(ta), len(tb)), "most cycles in both bags")
-        for c in common:
-            self.assertEqual(ta[c], tb[c], f"ground truth differs at box cycle {c}")
-        self.assertEqual(max(ta), max(tb), "the last cycle")
-        self.assertEqual(ta[max(ta)], tb[max(tb)], "the final state")
-        print(f"repro: {len(common)} ground-truth cycles in both bags ({len(ta)}, {len(tb)}), all bitwise "
-              "identical; summary identical")
+        scripts = sum(len(st["scripts"]) for st in sa["steps"])
+        self.assertGreater(len(da), 2500 * scripts, "the bag holds the driver's samples of every script")
+        for name, sx, tx, dx in (("saturated", sb, tb, db), ("UDP", su, tu, du)):
+            self.assertEqual(yaml.safe_dump(comparable(sa)), yaml.safe_dump(comparable(sx)), f"summary, {name} run")
+            self.assertEqual(sorted(da), sorted(dx), f"the driver's sampled cycles ({name} run)")
+            for c in da:
+                self.assertEqual(da[c], dx[c], f"the driver's sample of cycle {c} differs ({name} run)")
+            common = sorted(set(ta) & set(tx))
+            self.assertGreater(len(common), 0, f"ground-truth cycles in both bags ({name} run)")
+            for c in common:
+                self.assertEqual(ta[c], tx[c], f"ground truth differs at box cycle {c} ({name} run)")
+            print(f"repro: {name} run: summary identical; {len(da)} driver samples, byte for byte identical; "
+                  f"{len(common)} ground-truth cycles in both bags (of {len(ta)} and {len(tx)}: rosbag record's "
+                  "drops), all bitwise identical")
 
 
 if __name__ == "__main__":
