@@ -1,13 +1,23 @@
 cmake_minimum_required(VERSION 3.10)
 project(skater_planner)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS skater_description skater_msgs)
 
 catkin_python_setup()
 
-catkin_package()
+catkin_package(CATKIN_DEPENDS skater_description skater_msgs)
 
-catkin_install_python(PROGRAMS scripts/scripter nodes/planner bench/bench_planner
+# The body model's step loop in C (friction.BodyModel.simulate, src/body_loop.c), loaded with
+# ctypes from the library path; without it the same loop runs in Python. No FMA contraction and
+# no sin/cos builtins (no sincos): the Python loop's IEEE operations exactly, bit for bit.
+include_directories(${catkin_INCLUDE_DIRS})
+add_library(${PROJECT_NAME}_body SHARED src/body_loop.c)
+target_compile_options(${PROJECT_NAME}_body PRIVATE -ffp-contract=off -fno-builtin-sin -fno-builtin-cos)
+target_link_libraries(${PROJECT_NAME}_body m)
+install(TARGETS ${PROJECT_NAME}_body
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+catkin_install_python(PROGRAMS scripts/scripter nodes/planner bench/bench_planner bench/bench_friction
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config doc launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -2,6 +2,7 @@
 """skater_planner.friction: the free joint's body model against closed forms and conservation
 laws, and the friction-aware planner's solve.  (The cross-check against skater_sim's C++ physics
 is the system test tests/test/test_friction_model.py.)"""
+import dataclasses
 import math
 import unittest
 
@@ -143,6 +144,87 @@ class BodyModelPhysics(unittest.TestCase):
                            "friction should matter for a 10 mrad correction")
         self.assertLess(abs(a.final_psi3 - b.final_psi3), 2e-5)
         self.assertTrue(math.isfinite(a.settle_time))
+
+
+def step_by_step(bm, script, psi, p=0.0, max_settle=30.0):
+    """BodyModel.simulate written as plain calls of BodyModel.advance (the scheme's definition):
+    (psi3, momentum, friction impulse, settle time)."""
+    T, ts, dt, arm, inertia, X, _ = bm._script_samples(script)
+    stuck = abs((p - arm[0]) / float(inertia[0])) < bm.params.stick_velocity
+    psis, ps, impulse = [psi], [p], 0.0
+    for k in range(ts.size - 1):
+        psi, p, stuck, lam = bm.advance(psi, p, stuck, arm[k], arm[k + 1], inertia[k], inertia[k + 1],
+                                        0.5 * (X[0, k] + X[0, k + 1]), 0.5 * (X[1, k] + X[1, k + 1]), dt)
+        impulse += lam
+        psis.append(psi)
+        ps.append(p)
+    ie = float(sum(bm.a(script.end[0], script.end[1])))
+    par, t, run, settle = bm.params, T, 0, math.inf
+    free = par.static_torque == 0.0 and par.tether_stiffness == 0.0 and par.tilt_angle == 0.0
+    for _ in range(int(math.ceil(max_settle / bm.step))):
+        psi, p, stuck, lam = bm.advance(psi, p, stuck, 0.0, 0.0, ie, ie, float(X[0, -1]), float(X[1, -1]), bm.step)
+        impulse += lam
+        psis.append(psi)
+        ps.append(p)
+        t += bm.step
+        run = run + 1 if stuck else 0
+        if run >= 2 or (free and abs(p) < 1e-15):
+            settle = t - T
+            break
+    return np.array(psis), np.array(ps), impulse, settle
+
+
+class StepLoop(unittest.TestCase):
+    """simulate's loop (Python, and the compiled src/body_loop.c when built) is BodyModel.advance
+    step by step, bit for bit: stick, break-away both ways, slip stopping within a step, the hold
+    after the script, tilt in any direction, the frictionless rest."""
+
+    @staticmethod
+    def cases():
+        tilted = dataclasses.replace(RIGLIKE, tilt_direction=0.7, tether_neutral=0.3)
+        sticky = FreeJointParams(coulomb_torque=1.5e-3, static_torque=2e-3, damping=2e-5, tether_stiffness=1e-5,
+                                 tilt_angle=5e-4, tilt_direction=-2.0)
+        p = planner()
+        return [
+            (RIGLIKE, p.plan_reorient([3.1, 3.1, 0.0], 0.01, relative=True).script, 0.0, 0.0),
+            (tilted, p.plan_reorient([2.6, 3.4, 1.0], -0.6, relative=True).script, 1.0, 0.0),
+            (sticky, line_script((2.0, 2.0), (2.6, 2.3), 5.0, 60.0), -0.4, 0.0),
+            (RIGLIKE, line_script((2.0, 2.0), (2.3, 2.2), 0.05, 0.002), 0.2, 0.0),
+            (RIGLIKE, held((3.0, 2.5)), 0.0, 2e-4),
+            (RIGLIKE, held((3.0, 2.5)), 0.0, -2e-4),
+            (FreeJointParams(), p.plan_reorient([2.5, 2.5, 0.3], 0.4, relative=True).script, 0.3, 0.0),
+        ]
+
+    def test_simulate_is_advance_step_by_step(self):
+        for i, (par, script, psi, p) in enumerate(self.cases()):
+            bm = BodyModel(K, RIG, par, step=2e-4)
+            bm.compiled = False
+            pr = bm.simulate(script, psi, momentum_0=p)
+            psis, ps, impulse, settle = step_by_step(bm, script, psi, p)
+            np.testing.assert_array_equal(pr.psi3, psis, err_msg=f"case {i}")
+            np.testing.assert_array_equal(pr.momentum, ps, err_msg=f"case {i}")
+            self.assertEqual(pr.friction_impulse, impulse, f"case {i}")
+            self.assertEqual(pr.settle_time, settle, f"case {i}")
+
+    def test_compiled_loop_is_the_python_loop(self):
+        from skater_planner.friction import compiled_loop_available
+
+        if not compiled_loop_available():
+            self.skipTest("libskater_planner_body.so is not built or not on the library path (catkin_make builds it, "
+                          "devel/setup.bash puts devel/lib on LD_LIBRARY_PATH): only the Python loop runs here")
+        fa = FrictionAwarePlanner(planner(), BodyModel(K, RIG, RIGLIKE))
+        cases = self.cases() + [(RIGLIKE, fa.plan_reorient([3.11, 3.108, 0.77], math.pi / 2, relative=True).script,
+                                 0.77, 0.0)]
+        for i, (par, script, psi, p) in enumerate(cases):
+            for step in (2e-4, 1e-3):
+                bm = BodyModel(K, RIG, par, step=step)
+                a = bm.simulate(script, psi, momentum_0=p)
+                bm.compiled = False
+                b = bm.simulate(script, psi, momentum_0=p)
+                for f in ("t", "psi3", "momentum"):
+                    np.testing.assert_array_equal(getattr(a, f), getattr(b, f), err_msg=f"case {i}, step {step}: {f}")
+                self.assertEqual((a.friction_impulse, a.settle_time, a.duration),
+                                 (b.friction_impulse, b.settle_time, b.duration), f"case {i}, step {step}")
 
 
 class FrictionAware(unittest.TestCase):

@@ -26,6 +26,14 @@ class Curve:
     def d2(self, s: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
+    def d01(self, s: np.ndarray):
+        """(d0(s), d1(s)) together (a curve may share work between them; the same values)."""
+        return self.d0(s), self.d1(s)
+
+    def d12(self, s: np.ndarray):
+        """(d1(s), d2(s)) together (as d01)."""
+        return self.d1(s), self.d2(s)
+
     @property
     def start(self) -> np.ndarray:
         return self.d0(np.array([0.0]))[:, 0]
@@ -119,23 +127,38 @@ class FourierLoop(Curve):
         s = np.atleast_1d(np.asarray(s, dtype=float))
         return 2.0 * math.pi * self.turns * s
 
+    def _cos_sin(self, s):
+        na = np.outer(self.n, self._phi(s))
+        return np.cos(na), np.sin(na)
+
+    def _d0(self, cs, sn):
+        return self.c[:, None] + self.A.T @ cs + self.B.T @ sn
+
+    def _d1(self, cs, sn):
+        w = 2.0 * math.pi * self.turns
+        return w * ((self.B * self.n[:, None]).T @ cs - (self.A * self.n[:, None]).T @ sn)
+
+    def _d2(self, cs, sn):
+        w = 2.0 * math.pi * self.turns
+        n2 = (self.n ** 2)[:, None]
+        return -w * w * ((self.A * n2).T @ cs + (self.B * n2).T @ sn)
+
     def d0(self, s):
-        ph = self._phi(s)
-        na = np.outer(self.n, ph)
-        return self.c[:, None] + self.A.T @ np.cos(na) + self.B.T @ np.sin(na)
+        return self._d0(*self._cos_sin(s))
 
     def d1(self, s):
-        ph = self._phi(s)
-        w = 2.0 * math.pi * self.turns
-        na = np.outer(self.n, ph)
-        return w * ((self.B * self.n[:, None]).T @ np.cos(na) - (self.A * self.n[:, None]).T @ np.sin(na))
+        return self._d1(*self._cos_sin(s))
 
     def d2(self, s):
-        ph = self._phi(s)
-        w = 2.0 * math.pi * self.turns
-        na = np.outer(self.n, ph)
-        n2 = (self.n ** 2)[:, None]
-        return -w * w * ((self.A * n2).T @ np.cos(na) + (self.B * n2).T @ np.sin(na))
+        return self._d2(*self._cos_sin(s))
+
+    def d01(self, s):
+        cs, sn = self._cos_sin(s)  # once for both (the same cos/sin as d0 and d1 each compute)
+        return self._d0(cs, sn), self._d1(cs, sn)
+
+    def d12(self, s):
+        cs, sn = self._cos_sin(s)
+        return self._d1(cs, sn), self._d2(cs, sn)
 
     def panels(self) -> int:
         return max(4, 4 * self.turns * self.A.shape[0])

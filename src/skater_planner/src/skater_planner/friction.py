@@ -27,6 +27,7 @@ simulator's own model) or one identified on a rig.
 from __future__ import annotations
 
 import copy
+import ctypes
 import dataclasses
 import math
 from dataclasses import dataclass, fields
@@ -37,7 +38,39 @@ import numpy as np
 from .curves import Line
 from .planner import Plan, PlanError, Planner
 from .reconstruction import line_integral
-from .script import time_segment
+from .script import Script, time_segment
+
+#: the compiled step loop (src/body_loop.c, a shared library of this package, found on the
+#: library path that the workspace's setup.bash sets): loaded on first use, None if not built
+_LIB_NAME = "libskater_planner_body.so"
+_LIB_ABI = 1
+_lib_loop = False  # not looked for yet
+
+
+def _compiled_loop():
+    """The C function skater_planner_body_loop, or None when the library is not built (or is
+    of another ABI): then BodyModel runs the same loop in Python (slower, the same result)."""
+    global _lib_loop
+    if _lib_loop is False:
+        _lib_loop = None
+        try:
+            lib = ctypes.CDLL(_LIB_NAME)
+            if lib.skater_planner_body_abi() == _LIB_ABI:
+                f = lib.skater_planner_body_loop
+                arr = np.ctypeslib.ndpointer(dtype=np.float64, ndim=1, flags="C_CONTIGUOUS")
+                dbl, lng = ctypes.c_double, ctypes.c_long
+                f.restype = lng
+                f.argtypes = [arr, arr, arr, arr, lng, dbl, dbl, lng, dbl, dbl, dbl, arr, arr, arr, arr, arr, arr]
+                _lib_loop = f
+        except (OSError, AttributeError):
+            pass
+    return _lib_loop
+
+
+def compiled_loop_available() -> bool:
+    """True if BodyModel.simulate runs the compiled loop (libskater_planner_body.so built)."""
+    return _compiled_loop() is not None
+
 
 #: skater_sim physics keys -> FreeJointParams fields
 PARAM_KEYS = {
@@ -158,6 +191,8 @@ class BodyModel:
         # direct drive: each rotor turns with its arm (as skater_sim's RigDynamics)
         self.k = dataclasses.replace(k, k11=k.k11 + jr, k22=k.k22 - 2 * jr, k33=k.k33 + jr)
         self.rig = rig
+        #: run the compiled step loop when it is built (False: the Python loop; the same result)
+        self.compiled = True
 
     def a(self, p1, p2):
         """(a1, a2, a3) of Prop. 2 with the rotors [kg m^2]."""
@@ -167,172 +202,228 @@ class BodyModel:
         """sum_i m_i x_i in the middle body's frame (2, M) [kg m] (Rig.mass_moment)."""
         return self.rig.mass_moment(np.atleast_1d(p1), np.atleast_1d(p2))
 
+    def _script_samples(self, script):
+        """(duration T, the n + 1 grid times, step dt = T / n, the arms' momentum a1 psi1' + a3 psi2',
+        the inertia a1 + a2 + a3, the mass moment X (2, n + 1), the end shape) of `script` on the
+        integration grid."""
+        T = float(script.duration)
+        n = max(1, int(math.ceil(T / self.step)))
+        ts = np.linspace(0.0, T, n + 1)
+        if isinstance(script, Script):  # no accelerations needed
+            pos, vel = script.eval(ts, accelerations=False)
+        else:  # any script view: eval(t) -> pos, vel, acc
+            pos, vel = script.eval(ts)[:2]
+        a1, a2, a3 = self.a(pos[0], pos[1])
+        return T, ts, T / n, a1 * vel[0] + a3 * vel[1], a1 + a2 + a3, self.mass_moment(pos[0], pos[1]), pos[:, -1]
+
+    def advance(self, psi: float, p: float, stuck: bool, L0: float, L1: float, I0: float, I1: float,
+                xm: float, ym: float, dt: float):
+        """One step of the free joint from (psi [rad], p [N m s], stuck) over dt [s], the arms'
+        momentum a1 psi1' + a3 psi2' going L0 -> L1 and the inertia I0 -> I1, the mass moment
+        (xm, ym) at the midpoint; returns (psi, p, stuck, friction impulse [N m s]).  The
+        definition of the scheme: `simulate` runs the same arithmetic inlined (the hot loop)."""
+        par = self.params
+        kt, qn, vs, ts_, tc, c = (par.tether_stiffness, par.tether_neutral, par.stick_velocity, par.static_torque,
+                                  par.coulomb_torque, par.damping)
+        gs = par.gravity * math.sin(par.tilt_angle)
+        Im = 0.5 * (I0 + I1)
+        Lm = 0.5 * (L0 + L1)
+        w0 = (p - L0) / I0
+        pm = psi + 0.5 * dt * w0  # potential forces at the predicted midpoint (2nd order)
+        ext = -kt * (pm - qn)
+        if gs > 0.0:  # tilt: g sin(alpha) (X x d)_z with X in the world frame
+            cs, sn = math.cos(pm), math.sin(pm)
+            ext += gs * ((cs * xm - sn * ym) * math.sin(par.tilt_direction) -
+                         (sn * xm + cs * ym) * math.cos(par.tilt_direction))
+        tried = False
+        if stuck or abs(w0) < vs:
+            tried = True
+            lam = (L1 - p) - ext * dt  # friction impulse that keeps psi3' = 0 over the step
+            if abs(lam) <= dt * ts_:
+                return psi, L1, True, lam
+            d = -1.0 if lam > 0 else 1.0  # breaks away the way the other torques push
+        else:
+            d = 1.0 if w0 > 0 else -1.0
+        # slip with kinetic friction -tc d; damping implicit (midpoint)
+        # p1 = p + dt (ext - tc d - c ((p + p1)/2 - Lm) / Im)
+        g = 0.5 * c * dt / Im
+        p1 = (p + dt * (ext - tc * d) - g * (p - 2.0 * Lm)) / (1.0 + g)
+        w1 = (p1 - L1) / I1
+        if w1 * d < 0.0 and not tried:
+            # kinetic friction would reverse the motion: it stops within this step
+            lam = (L1 - p) - ext * dt
+            if abs(lam) <= dt * ts_:
+                return psi, L1, True, lam  # as skater_sim: the stuck step has no increment
+        wm = (0.5 * (p + p1) - Lm) / Im
+        return psi + dt * wm, p1, False, -tc * d * dt
+
     def simulate(self, script, psi3_0: float = 0.0, momentum_0: float = 0.0, max_settle: float = 30.0) -> BodyPrediction:
         """psi3 while the arms run `script` (skater_planner Script: eval(t) -> pos, vel, acc)
         from rest at psi3_0 (or with momentum_0), then with the arms held at the end until the
-        body sticks (at most max_settle s)."""
+        body sticks (at most max_settle s).  Every step is `advance`'s, run by the compiled loop
+        (src/body_loop.c) when it is built and `self.compiled`, else by the same loop in Python:
+        the same floating-point operations in the same order either way, so the result is bit
+        for bit that of calling `advance` (test_friction)."""
         par, h = self.params, self.step
-        T = float(script.duration)
-        n = max(1, int(math.ceil(T / h)))
-        ts = np.linspace(0.0, T, n + 1)
-        pos, vel, _ = script.eval(ts)
-        a1, a2, a3 = self.a(pos[0], pos[1])
-        inertia = a1 + a2 + a3
-        arm = a1 * vel[0] + a3 * vel[1]  # a1 psi1' + a3 psi2'
-        X = self.mass_moment(pos[0], pos[1])
-        # hold: arms at rest at the end shape
-        a1e, a2e, a3e = self.a(pos[0, -1], pos[1, -1])
-        Xe = X[:, -1]
-        gs = par.gravity * math.sin(par.tilt_angle)
-        dx, dy = math.cos(par.tilt_direction), math.sin(par.tilt_direction)
-        tc, ts_, c, vs = par.coulomb_torque, par.static_torque, par.damping, par.stick_velocity
-        kt, qn = par.tether_stiffness, par.tether_neutral
-        has_tilt = gs > 0.0
-
-        def tilt(psi3, xm, ym):
-            if not has_tilt:
-                return 0.0
-            cs, sn = math.cos(psi3), math.sin(psi3)
-            wx, wy = cs * xm - sn * ym, sn * xm + cs * ym  # world
-            return gs * (wx * dy - wy * dx)
-
+        T, ts, dt, arm, inertia, X, end = self._script_samples(script)
+        a1e, a2e, a3e = self.a(end[0], end[1])  # hold: arms at rest at the end shape
+        hold = (float(a1e + a2e + a3e), float(X[0, -1]), float(X[1, -1]), h, int(math.ceil(max_settle / h)))
         psi, p = float(psi3_0), float(momentum_0)
-        i0 = float(inertia[0])
-        stuck = abs((p - arm[0]) / i0) < vs
+        stuck = abs((p - arm[0]) / float(inertia[0])) < par.stick_velocity
+        loop = _compiled_loop() if self.compiled else None
+        run = self._run_compiled if loop is not None else self._run
+        out_psi, out_p, hold_psi, hold_p, impulse, rested = run(arm, inertia, X, dt, hold, psi, p, stuck)
+        k = len(hold_psi)
+        # the times T + h + h + ... of the hold: a running sum, as a step loop adds them (cumsum is sequential)
+        hold_t = np.cumsum(np.concatenate([[T], np.full(k, h)]))[1:]
+        settle = float(hold_t[-1]) - T if rested else math.inf
+        return BodyPrediction(np.concatenate([ts, hold_t]), np.concatenate([out_psi, hold_psi]),
+                              np.concatenate([out_p, hold_p]), T, settle, impulse)
+
+    def _loop_params(self):
+        par = self.params
+        return (par.tether_stiffness, par.tether_neutral, par.stick_velocity, par.static_torque, par.coulomb_torque,
+                par.damping, par.gravity * math.sin(par.tilt_angle), math.cos(par.tilt_direction),
+                math.sin(par.tilt_direction))
+
+    def _run_compiled(self, arm, inertia, X, dt, hold, psi, p, stuck):
+        """`_run` by src/body_loop.c."""
+        Ie, xe, ye, h, m = hold
+        n = arm.size - 1
+        state = np.array([psi, p, 1.0 if stuck else 0.0, 0.0, 0.0])
+        out_psi, out_p, hold_psi, hold_p = np.empty(n + 1), np.empty(n + 1), np.empty(m), np.empty(m)
+        c = np.ascontiguousarray
+        k = _compiled_loop()(c(arm, dtype=float), c(inertia, dtype=float), c(X[0], dtype=float), c(X[1], dtype=float),
+                             n, dt, h, m, Ie, xe, ye, np.array(self._loop_params()), state, out_psi, out_p,
+                             hold_psi, hold_p)
+        return out_psi, out_p, hold_psi[:k], hold_p[:k], float(state[3]), bool(state[4])
+
+    def _run(self, arm, inertia, X, dt, hold, psi, p, stuck):
+        """The step loop: the script's n = arm.size - 1 steps of dt (`advance` with L0, L1 = arm[k],
+        arm[k + 1], I0, I1 = inertia[k], inertia[k + 1] and the midpoint mass moment), then the
+        hold = (Ie, xe, ye, h, m): `advance` with L0 = L1 = 0, I0 = I1 = Ie (so Im = Ie and Lm = 0
+        exactly), the mass moment (xe, ye), in steps of h until the body has stuck two steps in a
+        row (or, with nothing to stick or move it, has no momentum left), at most m steps.
+        Returns psi and p over the script (n + 1) and the hold, the friction impulse and whether
+        the body came to rest.  `advance` inlined and specialised: the terms that do not depend on
+        the state are computed first, elementwise with the same operations (Lm, Im, g = 0.5 c dt
+        / Im, 1 + g, 2 Lm exactly, the midpoint mass moment); with d = +-1, tc d and tc dt d are
+        +-tc and +-tc dt exactly, (p1 - L1) d < 0 is the sign test of p1 - L1, -kt (pm - qn) is
+        mkt (pm - qn)."""
+        kt, qn, vs, ts_, tc, c, gs, dx, dy = self._loop_params()
+        has_tilt = gs > 0.0
+        mkt = -kt
         impulse = 0.0
-        arm_l, inertia_l, Xx, Xy = arm.tolist(), inertia.tolist(), X[0].tolist(), X[1].tolist()
-
         cos, sin = math.cos, math.sin
-
-        def advance(psi, p, stuck, L0, L1, I0, I1, xm, ym, dt):
-            """One step; returns psi, p, stuck, friction impulse."""
-            Im = 0.5 * (I0 + I1)
-            Lm = 0.5 * (L0 + L1)
-            w0 = (p - L0) / I0
-            pm = psi + 0.5 * dt * w0  # potential forces at the predicted midpoint (2nd order)
-            ext = -kt * (pm - qn)
-            if has_tilt:  # tilt(pm, xm, ym), inlined (the hot loop)
-                cs, sn = cos(pm), sin(pm)
-                ext += gs * ((cs * xm - sn * ym) * dy - (sn * xm + cs * ym) * dx)
-            tried = False
-            if stuck or abs(w0) < vs:
-                tried = True
-                lam = (L1 - p) - ext * dt  # friction impulse that keeps psi3' = 0 over the step
-                if abs(lam) <= dt * ts_:
-                    return psi, L1, True, lam
-                d = -1.0 if lam > 0 else 1.0  # breaks away the way the other torques push
-            else:
-                d = 1.0 if w0 > 0 else -1.0
-            # slip with kinetic friction -tc d; damping implicit (midpoint)
-            # p1 = p + dt (ext - tc d - c ((p + p1)/2 - Lm) / Im)
-            g = 0.5 * c * dt / Im
-            p1 = (p + dt * (ext - tc * d) - g * (p - 2.0 * Lm)) / (1.0 + g)
-            w1 = (p1 - L1) / I1
-            if w1 * d < 0.0 and not tried:
-                # kinetic friction would reverse the motion: it stops within this step
-                lam = (L1 - p) - ext * dt
-                if abs(lam) <= dt * ts_:
-                    return psi, L1, True, lam  # as skater_sim: the stuck step has no increment
-            wm = (0.5 * (p + p1) - Lm) / Im
-            return psi + dt * wm, p1, False, -tc * d * dt
-
-        # the script: advance() inlined (the hot loop; the same arithmetic, step by step)
-        dt = T / n
-        Lm_l = (0.5 * (arm[:-1] + arm[1:])).tolist()
-        Im_l = (0.5 * (inertia[:-1] + inertia[1:])).tolist()
-        xm_l = (0.5 * (X[0, :-1] + X[0, 1:])).tolist()
-        ym_l = (0.5 * (X[1, :-1] + X[1, 1:])).tolist()
+        Lm_a = 0.5 * (arm[:-1] + arm[1:])
+        Im_a = 0.5 * (inertia[:-1] + inertia[1:])
+        g_a = 0.5 * c * dt / Im_a
+        steps = zip(arm[:-1].tolist(), arm[1:].tolist(), inertia[:-1].tolist(), Im_a.tolist(), Lm_a.tolist(),
+                    (2.0 * Lm_a).tolist(), g_a.tolist(), (1.0 + g_a).tolist(),
+                    (0.5 * (X[0, :-1] + X[0, 1:])).tolist(), (0.5 * (X[1, :-1] + X[1, 1:])).tolist())
         hdt, tsdt, tcdt = 0.5 * dt, dt * ts_, tc * dt
         psis, ps = [psi], [p]
-        for k in range(n):
-            L0, L1, I0, Im, Lm = arm_l[k], arm_l[k + 1], inertia_l[k], Im_l[k], Lm_l[k]
+        add_psi, add_p = psis.append, ps.append
+        for L0, L1, I0, Im, Lm, Lm2, g, g1, xm, ym in steps:
             w0 = (p - L0) / I0
             pm = psi + hdt * w0
-            ext = -kt * (pm - qn)
+            ext = mkt * (pm - qn)
             if has_tilt:
-                xm, ym = xm_l[k], ym_l[k]
                 cs, sn = cos(pm), sin(pm)
                 ext += gs * ((cs * xm - sn * ym) * dy - (sn * xm + cs * ym) * dx)
-            tried = False
             if stuck or -vs < w0 < vs:
-                tried = True
                 lam = (L1 - p) - ext * dt
                 if -tsdt <= lam <= tsdt:
                     p, stuck = L1, True
                     impulse += lam
-                    psis.append(psi)
-                    ps.append(p)
+                    add_psi(psi)
+                    add_p(p)
                     continue
-                d = -1.0 if lam > 0 else 1.0
-            else:
-                d = 1.0 if w0 > 0 else -1.0
-            g = 0.5 * c * dt / Im
-            p1 = (p + dt * (ext - tc * d) - g * (p - 2.0 * Lm)) / (1.0 + g)
-            if not tried and (p1 - L1) * d < 0.0:
-                lam = (L1 - p) - ext * dt
-                if -tsdt <= lam <= tsdt:
-                    p, stuck = L1, True
-                    impulse += lam
-                    psis.append(psi)
-                    ps.append(p)
-                    continue
+                if lam > 0:  # breaks away backwards: d = -1
+                    p1 = (p + dt * (ext + tc) - g * (p - Lm2)) / g1
+                    impulse += tcdt
+                else:  # d = +1
+                    p1 = (p + dt * (ext - tc) - g * (p - Lm2)) / g1
+                    impulse -= tcdt
+            elif w0 > 0:  # slipping forwards: d = +1
+                p1 = (p + dt * (ext - tc) - g * (p - Lm2)) / g1
+                if p1 - L1 < 0.0:  # friction would reverse the motion: it stops within this step
+                    lam = (L1 - p) - ext * dt
+                    if -tsdt <= lam <= tsdt:
+                        p, stuck = L1, True
+                        impulse += lam
+                        add_psi(psi)
+                        add_p(p)
+                        continue
+                impulse -= tcdt
+            else:  # d = -1
+                p1 = (p + dt * (ext + tc) - g * (p - Lm2)) / g1
+                if p1 - L1 > 0.0:
+                    lam = (L1 - p) - ext * dt
+                    if -tsdt <= lam <= tsdt:
+                        p, stuck = L1, True
+                        impulse += lam
+                        add_psi(psi)
+                        add_p(p)
+                        continue
+                impulse += tcdt
             psi += dt * ((0.5 * (p + p1) - Lm) / Im)
             p, stuck = p1, False
-            impulse -= tcdt * d
-            psis.append(psi)
-            ps.append(p)
-        out_psi, out_p = np.array(psis), np.array(ps)
-        # coast with the arms held until the body sticks
-        Ie = float(a1e + a2e + a3e)
-        extra_t, extra_psi, extra_p = [], [], []
-        t, settle = T, math.inf
-        m = int(math.ceil(max_settle / h))
-        run = 0
-        xe, ye = float(Xe[0]), float(Xe[1])
+            add_psi(psi)
+            add_p(p)
+        Ie, xe, ye, h, m = hold
         gh = 0.5 * c * h / Ie
+        gh1 = 1.0 + gh
         hh, tsh, tch = 0.5 * h, h * ts_, tc * h
-        for j in range(m):
-            # advance(psi, p, stuck, 0, 0, Ie, Ie, xe, ye, h), inlined
+        at_rest_free = ts_ == 0.0 and kt == 0.0 and not has_tilt
+        run, rested = 0, False
+        hold_psi, hold_p = [], []
+        add_psi, add_p = hold_psi.append, hold_p.append
+        for _ in range(m):
             w0 = p / Ie
             pm = psi + hh * w0
-            ext = -kt * (pm - qn)
+            ext = mkt * (pm - qn)
             if has_tilt:
                 cs, sn = cos(pm), sin(pm)
                 ext += gs * ((cs * xe - sn * ye) * dy - (sn * xe + cs * ye) * dx)
-            tried, held = False, False
+            held = False
             if stuck or -vs < w0 < vs:
-                tried = True
                 lam = -p - ext * h
                 if -tsh <= lam <= tsh:
                     held = True
-                d = -1.0 if lam > 0 else 1.0
-            else:
-                d = 1.0 if w0 > 0 else -1.0
-            if not held:
-                p1 = (p + h * (ext - tc * d) - gh * p) / (1.0 + gh)
-                if not tried and p1 * d < 0.0:
+                elif lam > 0:
+                    p1 = (p + h * (ext + tc) - gh * p) / gh1
+                    impulse += tch
+                else:
+                    p1 = (p + h * (ext - tc) - gh * p) / gh1
+                    impulse -= tch
+            elif w0 > 0:
+                p1 = (p + h * (ext - tc) - gh * p) / gh1
+                if p1 < 0.0:
                     lam = -p - ext * h
                     held = -tsh <= lam <= tsh
+                if not held:
+                    impulse -= tch
+            else:
+                p1 = (p + h * (ext + tc) - gh * p) / gh1
+                if p1 > 0.0:
+                    lam = -p - ext * h
+                    held = -tsh <= lam <= tsh
+                if not held:
+                    impulse += tch
             if held:
-                p, stuck = 0.0, True
+                p = 0.0
                 impulse += lam
+                stuck, run = True, run + 1
             else:
                 psi += h * (0.5 * (p + p1) / Ie)
-                p, stuck = p1, False
-                impulse -= tch * d
-            t += h
-            extra_t.append(t)
-            extra_psi.append(psi)
-            extra_p.append(p)
-            run = run + 1 if stuck else 0
-            if run >= 2:  # stuck with the arms at rest: stays stuck
-                settle = t - T
+                p, stuck, run = p1, False, 0
+            add_psi(psi)
+            add_p(p)
+            if run >= 2 or (at_rest_free and abs(p) < 1e-15):  # stuck with the arms at rest: stays stuck
+                rested = True
                 break
-            if ts_ == 0.0 and abs(p) < 1e-15 and kt == 0.0 and not has_tilt:
-                settle = t - T  # no friction to stick, nothing left to move it: at rest
-                break
-        return BodyPrediction(np.concatenate([ts, extra_t]), np.concatenate([out_psi, extra_psi]),
-                              np.concatenate([out_p, extra_p]), T, settle, impulse)
+        return psis, ps, hold_psi, hold_p, impulse, rested
 
 
 class Unreachable(PlanError):
@@ -344,6 +435,30 @@ class Unreachable(PlanError):
     def __init__(self, message: str, reason: str, torque: float) -> None:
         super().__init__(message)
         self.reason, self.torque = reason, torque
+
+
+class _Tries:
+    """The plans and body simulations of one friction-aware request, each computed once.  The
+    search asks for some more than once (the plan without offset in the loop count and in the
+    solve, the coarse root again on the model itself); both are deterministic functions of their
+    arguments, so a repeat is the same object, looked up, not recomputed.  One per request (the
+    node may plan a service call and an action goal at once)."""
+
+    def __init__(self) -> None:
+        self._plans: Dict[tuple, Plan] = {}
+        self._sims: Dict[tuple, tuple] = {}
+
+    def plan(self, key: tuple, build) -> Plan:
+        """build() once per key (a PlanError is not kept: raised again by the next build)."""
+        if key not in self._plans:
+            self._plans[key] = build()
+        return self._plans[key]
+
+    def simulate(self, body: BodyModel, plan: Plan, psi30: float) -> BodyPrediction:
+        key = (id(body), id(plan), psi30)  # the plan is kept with its prediction: its id stays unique
+        if key not in self._sims:
+            self._sims[key] = (plan, body.simulate(plan.script, psi30))
+        return self._sims[key][1]
 
 
 class FrictionAwarePlanner:
@@ -439,20 +554,21 @@ class FrictionAwarePlanner:
         if balanced is None or amp(balanced) >= amp(end):
             routes = [r for r in routes if r[0] != "balanced"]
         tried, iters, best = [], 0, None
+        tries = _Tries()
         for route, speed in routes:
-            n_star = self._count_for(self._route(route, start, goal, target_shape, method, balanced, end, 1.0, speed),
-                                     goal, psi30, usable, nb)
+            n_star = self._count_for(self._route(tries, route, start, goal, target_shape, method, balanced, end, 1.0,
+                                                 speed), tries, goal, psi30, usable, nb)
             if n_star is None:
                 continue  # even max_loops loops of the largest phase fall short on this route
             for n in range(n_star, min(n_star + self.extra_loops, self.config.max_loops) + 1):
                 for stretch in self.stretches:
-                    make = self._route(route, start, goal, target_shape, method, balanced, end, stretch, speed)
-                    res, k, jumped = self._solve_count(make, goal, n, psi30, usable, self.coarse, 0.0,
+                    make = self._route(tries, route, start, goal, target_shape, method, balanced, end, stretch, speed)
+                    res, k, jumped = self._solve_count(make, tries, goal, n, psi30, usable, self.coarse, 0.0,
                                                        max(self.tolerance, 2e-4))
                     iters += k
                     if self.coarse.step != self.body.step:  # only the model's own result counts
                         if res is not None:
-                            res, k, jumped = self._solve_count(make, goal, n, psi30, usable, self.body, res[3],
+                            res, k, jumped = self._solve_count(make, tries, goal, n, psi30, usable, self.body, res[3],
                                                                self.tolerance)
                             iters += k
                     tried.append(n)
@@ -505,26 +621,29 @@ class FrictionAwarePlanner:
         d[~ok] = np.inf
         return P[:, int(np.argmin(d))]
 
-    def _route(self, route, start, goal, target_shape, method, balanced, end, stretch=1.0, speed=None):
+    def _route(self, tries, route, start, goal, target_shape, method, balanced, end, stretch=1.0, speed=None):
         """make(x, n): the plan of the loops' extra phase x with n loops on this route: 'direct'
         (the planner's steps 1-4 at the end shape), or 'balanced' (steps 1-4 at the balanced
         shape, then a gentle move to the end shape: at `speed` of the planner's velocity limit and
         its square of the acceleration limit);
-        the loops run `stretch` times slower (a jump of the stick-slip map moves with it)."""
+        the loops run `stretch` times slower (a jump of the stick-slip map moves with it).
+        Each plan is built once per request (`tries`: the same plan for the same x and n)."""
         def slow(plan):
             if stretch != 1.0:
                 plan.script.segments = [s.stretched(stretch) if s.kind == "loop" else s for s in plan.script.segments]
             return plan
 
         if route == "direct":
-            return lambda x, n: slow(self.planner.plan_reorient(start, goal + x, target_shape, method, relative=False,
-                                                                shorter_way=False, loop_count=n))
+            return lambda x, n: tries.plan(
+                (route, speed, stretch, x, n),
+                lambda: slow(self.planner.plan_reorient(start, goal + x, target_shape, method, relative=False,
+                                                        shorter_way=False, loop_count=n)))
         c = self.config
         tail = time_segment(Line(balanced, end), speed * c.max_velocity, speed ** 2 * c.max_acceleration, "move")
         if tail is not None:
             tail.phase = line_integral(self.system, tail.curve)
 
-        def make(x, n):
+        def build(x, n):
             plan = self.planner.plan_reorient(start, goal + x - (tail.phase if tail else 0.0), balanced, method,
                                               relative=False, shorter_way=False, loop_count=n)
             slow(plan)
@@ -532,16 +651,16 @@ class FrictionAwarePlanner:
                 plan.script.segments.append(tail)
             return plan
 
-        return make
+        return lambda x, n: tries.plan((route, speed, stretch, x, n), lambda: build(x, n))
 
-    def _count_for(self, make, goal, psi30, usable, n0) -> Optional[int]:
+    def _count_for(self, make, tries, goal, psi30, usable, n0) -> Optional[int]:
         """The fewest loops (>= n0) that can reach the goal under the (coarse) model: those whose
         largest phase per loop carries the body past the goal (the miss changes sign from the
         plan without offset).  Growing by 1.5x, then bisection; None if max_loops cannot."""
         body = self.coarse
         try:
             g0 = make(0.0, n0).phase_per_loop * n0  # the loops' total phase without offset (any n)
-            f0 = body.simulate(make(0.0, n0).script, psi30).final_psi3 - goal
+            f0 = tries.simulate(body, make(0.0, n0), psi30).final_psi3 - goal
         except PlanError:
             return n0
         if abs(f0) <= self.tolerance:
@@ -553,7 +672,7 @@ class FrictionAwarePlanner:
                 plan = make(sign * n * usable * (1.0 - 1e-4) - g0, n)
             except PlanError:
                 return False
-            f = body.simulate(plan.script, psi30).final_psi3 - goal
+            f = tries.simulate(body, plan, psi30).final_psi3 - goal
             return (f > 0) != (f0 > 0) or abs(f) <= self.tolerance
 
         lo, n = n0 - 1, n0
@@ -569,7 +688,7 @@ class FrictionAwarePlanner:
                 lo = mid
         return n
 
-    def _solve_count(self, make, goal, n, psi30, usable, body, x0, tolerance):
+    def _solve_count(self, make, tries, goal, n, psi30, usable, body, x0, tolerance):
         """Offset x of the loops' total phase with n loops so that `body`'s final psi3 is the goal
         within `tolerance`, from x0: a secant until the miss changes sign, then a secant kept inside the bracket (halving
         when it would not shrink it by 10 %).  Returns ((|miss|, plan, prediction, x) of the best
@@ -585,7 +704,7 @@ class FrictionAwarePlanner:
             k += 1
             try:
                 plan = make(x, n)
-                pr = body.simulate(plan.script, psi30)
+                pr = tries.simulate(body, plan, psi30)
                 fx = pr.final_psi3 - goal
             except PlanError:
                 fx = None

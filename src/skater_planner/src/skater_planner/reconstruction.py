@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Optional, Sequence
 
 import numpy as np
@@ -24,20 +25,22 @@ _GL_X = 0.5 * (_GL_X + 1.0)
 _GL_W = 0.5 * _GL_W
 
 
+@functools.lru_cache(maxsize=64)
 def _nodes(panels: int):
-    """Composite Gauss-Legendre nodes/weights on [0, 1]."""
+    """Composite Gauss-Legendre nodes/weights on [0, 1] (cached per panel count: read-only)."""
     edges = np.linspace(0.0, 1.0, panels + 1)
     h = np.diff(edges)
     s = (edges[:-1, None] + h[:, None] * _GL_X[None, :]).ravel()
     w = (h[:, None] * _GL_W[None, :]).ravel()
+    s.flags.writeable = False
+    w.flags.writeable = False
     return s, w
 
 
 def line_integral(system: System, curve: Curve, panels: Optional[int] = None) -> float:
     """delta psi3 along the curve: int b . dpsi (eq. 3.3, first line) [rad]."""
     s, w = _nodes(panels or curve.panels())
-    p = curve.d0(s)
-    dp = curve.d1(s)
+    p, dp = curve.d01(s)
     b1, b2 = system.b(p[0], p[1])
     return float(np.sum(w * (b1 * dp[0] + b2 * dp[1])))
 

@@ -24,22 +24,22 @@ def plan_to_msg(plan: Plan, system: System, frame_id: str = "", stamp=None):
     traj = JointTrajectory()
     traj.joint_names = list(ARM_JOINTS)
     traj.header.frame_id = frame_id
-    pts = []
-    for i in range(len(k["t"])):
-        pt = JointTrajectoryPoint()
-        pt.positions = [float(k["pos"][i, 0]), float(k["pos"][i, 1])]
-        pt.velocities = [float(k["vel"][i, 0]), float(k["vel"][i, 1])]
-        pt.accelerations = [float(k["acc"][i, 0]), float(k["acc"][i, 1])]
-        pt.time_from_start = genpy.Duration.from_sec(float(k["t"][i]))
-        pts.append(pt)
-    traj.points = pts
+    # time_from_start as genpy.Duration.from_sec computes it (secs = int(t), nsecs = int((t - secs)
+    # 1e9)), for all knots at once, and the points' fields positionally (positions, velocities,
+    # accelerations, effort, time_from_start): the same message in about half the time
+    t = np.asarray(k["t"], dtype=float)
+    secs = t.astype(np.int64)
+    nsecs = ((t - secs) * 1000000000).astype(np.int64)
+    Point, Duration = JointTrajectoryPoint, genpy.Duration
+    traj.points = [Point(p, v, a, [], Duration(s, n)) for p, v, a, s, n in
+                   zip(k["pos"].tolist(), k["vel"].tolist(), k["acc"].tolist(), secs.tolist(), nsecs.tolist())]
     msg = JointScript()
     if stamp is not None:
         msg.header.stamp = stamp
         traj.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.trajectory = traj
-    msg.predicted_psi3 = [float(x) for x in k["psi3"]]
+    msg.predicted_psi3 = np.asarray(k["psi3"], dtype=float).tolist()
     msg.start_psi3 = float(plan.script.start_psi3)
     msg.target_psi3 = float(plan.target_psi3)
     msg.predicted_final_psi3 = float(plan.predicted_final_psi3)

@@ -35,6 +35,12 @@ def _ih(x):  # integral of h from 0 to x
     return x ** 4 * (2.5 + x * (-3.0 + x))
 
 
+def _ascending(t: np.ndarray) -> bool:
+    """t non-decreasing (no NaN): then the samples of each piece form one slice of t (the same
+    elements in the same order as a boolean mask picks, in less time)."""
+    return t.size < 2 or bool(np.all(t[:-1] <= t[1:]))
+
+
 @dataclass
 class Segment:
     """One curve run in `duration` s with ramps of `ramp` s (2 ramp <= duration)."""
@@ -53,9 +59,17 @@ class Segment:
         s = np.empty_like(t)
         sd = np.empty_like(t)
         sdd = np.empty_like(t)
-        up = t < Ta
-        dn = t > T - Ta
-        mid = ~(up | dn)
+        if t.ndim == 1 and math.isfinite(T) and math.isfinite(Ta) and _ascending(t):
+            i, j = int(np.searchsorted(t, Ta, "left")), int(np.searchsorted(t, T - Ta, "right"))
+            if i <= j:  # up = t < Ta: t[:i], dn = t > T - Ta: t[j:], mid between
+                up, dn, mid = slice(0, i), slice(j, None), slice(i, j)
+            else:
+                up, dn = t < Ta, t > T - Ta
+                mid = ~(up | dn)
+        else:
+            up = t < Ta
+            dn = t > T - Ta
+            mid = ~(up | dn)
         x = t[up] / Ta
         s[up], sd[up], sdd[up] = V * Ta * _ih(x), V * _h(x), V * _dh(x) / Ta
         x = (T - t[dn]) / Ta
@@ -63,11 +77,20 @@ class Segment:
         s[mid], sd[mid], sdd[mid] = V * (0.5 * Ta + t[mid] - Ta), V, 0.0
         return s, sd, sdd
 
-    def eval(self, t):
-        """Shape position, velocity, acceleration (each (2, M)) at local times t."""
+    def eval(self, t, accelerations: bool = True):
+        """Shape position, velocity, acceleration (each (2, M)) at local times t (without the
+        acceleration if not `accelerations`)."""
         s, sd, sdd = self.sigma(t)
-        p, d1, d2 = self.curve.d0(s), self.curve.d1(s), self.curve.d2(s)
-        return p, d1 * sd, d2 * sd * sd + d1 * sdd
+        p, d1 = self.curve.d01(s)
+        if not accelerations:
+            return p, d1 * sd
+        return p, d1 * sd, self.curve.d2(s) * sd * sd + d1 * sdd
+
+    def velocity_acceleration(self, t):
+        """Shape velocity and acceleration (each (2, M)) at local times t (eval without positions)."""
+        s, sd, sdd = self.sigma(t)
+        d1, d2 = self.curve.d12(s)
+        return d1 * sd, d2 * sd * sd + d1 * sdd
 
     def stretched(self, f: float) -> "Segment":
         return Segment(self.curve, self.duration * f, self.ramp * f, self.kind, self.phase)
@@ -80,8 +103,9 @@ def time_segment(curve: Curve, vmax: float, amax: float, kind: str = "move", pha
     velocity by f and the acceleration by f^2).  None for a zero-length curve."""
     vmax, amax = vmax * (1.0 - 1e-4), amax * (1.0 - 1e-4)  # headroom for the sampled maxima
     s = np.linspace(0.0, 1.0, samples)
-    D1 = float(np.max(np.abs(curve.d1(s))))
-    D2 = float(np.max(np.abs(curve.d2(s))))
+    d1, d2 = curve.d12(s)
+    D1 = float(np.max(np.abs(d1)))
+    D2 = float(np.max(np.abs(d2)))
     if D1 < 1e-15:
         return None
     V = min(vmax / D1, math.sqrt(amax / (2.0 * D2)) if D2 > 0 else math.inf)
@@ -92,7 +116,7 @@ def time_segment(curve: Curve, vmax: float, amax: float, kind: str = "move", pha
     Ta = min(Ta, 0.5 * T)
     seg = Segment(curve, T, Ta, kind, phase)
     tt = np.linspace(0.0, T, 4 * samples)
-    _, v, a = seg.eval(tt)
+    v, a = seg.velocity_acceleration(tt)
     f = max(1.0, float(np.max(np.abs(v))) / vmax, math.sqrt(float(np.max(np.abs(a))) / amax))
     return seg.stretched(f * (1.0 + 1e-9)) if f > 1.0 else seg
 
@@ -121,20 +145,29 @@ class Script:
     def predicted_final_psi3(self) -> float:
         return self.start_psi3 + float(sum(s.phase for s in self.segments))
 
-    def eval(self, t):
-        """(pos, vel, acc), each (2, M), at script times t [s] (clamped to [0, duration])."""
+    def eval(self, t, accelerations: bool = True):
+        """(pos, vel, acc), each (2, M), at script times t [s] (clamped to [0, duration]);
+        (pos, vel) if not `accelerations`."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        out = [np.repeat(np.asarray(self.start, float)[:, None], t.size, axis=1),
-               np.zeros((2, t.size)), np.zeros((2, t.size))]
+        out = [np.repeat(np.asarray(self.start, float)[:, None], t.size, axis=1), np.zeros((2, t.size))]
+        if accelerations:
+            out.append(np.zeros((2, t.size)))
         if not self.segments:
             return tuple(out)
         off = self.offsets
         idx = np.clip(np.searchsorted(off, t, side="right") - 1, 0, len(self.segments) - 1)
+        ascending = _ascending(t)
         for i, seg in enumerate(self.segments):
-            m = idx == i
-            if np.any(m):
-                p, v, a = seg.eval(t[m] - off[i])
-                out[0][:, m], out[1][:, m], out[2][:, m] = p, v, a
+            if ascending:  # the samples of segment i: one slice
+                m = slice(int(np.searchsorted(idx, i, "left")), int(np.searchsorted(idx, i, "right")))
+                if m.start == m.stop:
+                    continue
+            else:
+                m = idx == i
+                if not np.any(m):
+                    continue
+            for o, v in zip(out, seg.eval(t[m] - off[i], accelerations)):
+                o[:, m] = v
         return tuple(out)
 
     def knot_times(self, dt: float) -> np.ndarray:
@@ -156,8 +189,7 @@ class Script:
             sg = seg.sigma(loc)[0]
             a, b = sg[:-1], sg[1:]
             nodes = a[:, None] + (b - a)[:, None] * _GL_X[None, :]
-            p = seg.curve.d0(nodes.ravel())
-            d = seg.curve.d1(nodes.ravel())
+            p, d = seg.curve.d01(nodes.ravel())
             b1, b2 = system.b(p[0], p[1])
             f = ((b1 * d[0] + b2 * d[1]).reshape(nodes.shape) * _GL_W[None, :]).sum(axis=1) * (b - a)
             out[m] = acc + np.cumsum(f)
@@ -171,5 +203,5 @@ class Script:
         if T <= 0:
             return 0.0
         t = np.linspace(0.0, T, max(2001, int(T * samples_per_s)))
-        _, v, _ = self.eval(t)
+        _, v = self.eval(t, accelerations=False)
         return float(np.trapz(np.sum(v * v, axis=0), t))
