@@ -31,10 +31,13 @@
        doc="true: the planner solves each script against the simulator's free-joint model (/sim/effective_physics); false: the frictionless geometric planner; default true with mode rig"/>
   <arg name="calibration_file" default="none"
        doc="potentiometer calibration file, loaded at start if it exists and written by the calibrate service; none = nominal pot map until calibrate runs, not saved"/>
-  <!-- lockstep runs several times faster than real time: 100 Hz of simulated time keeps every
-       subscriber (rosbag, robot_state_publisher) up; the 2500 Hz data is in the saved samples -->
-  <arg name="joint_states_rate" default="$(eval 100.0 if clock == 'lockstep' else 250.0)"
-       doc="driver's /joint_states rate [Hz of loop time]; default 100 in lockstep, 250 in realtime (all 2500 Hz samples are in save_data's bag)"/>
+  <!-- lockstep runs 20-50x faster than real time: 20 Hz of simulated time (1000 messages per wall
+       second at 50x) keeps every subscriber (rosbag, robot_state_publisher, the Python nodes) up;
+       the 2500 Hz data is in the saved samples (save_data) -->
+  <arg name="joint_states_rate" default="$(eval 20.0 if clock == 'lockstep' else 250.0)"
+       doc="driver's /joint_states (and lockstep /clock) rate [Hz of loop time]; default 20 in lockstep, 250 in realtime (all 2500 Hz samples are in save_data's bag)"/>
+  <arg name="controller_state_rate" default="$(eval 10.0 if clock == 'lockstep' else 50.0)"
+       doc="driver's ~controller_state rate [Hz of loop time]; default 10 in lockstep, 50 in realtime"/>
   <arg name="lockstep" value="$(eval clock == 'lockstep')"/>
   <arg name="transport" default="$(eval 'in_process' if clock == 'lockstep' else 'udp')"
        doc="in_process (lockstep only; its default): sim and driver as nodelets of one manager, /rig, on loopback://rig - no datagram or thread switch per cycle | udp: two processes on the UDP pair sim_port/driver_port (realtime's default)"/>
@@ -68,6 +71,7 @@
     <param name="lockstep_gated" value="$(arg gated_clock)"/>
     <param name="calibration_file" value="$(eval '' if calibration_file in ('', 'none') else calibration_file)"/>
     <param name="joint_states_rate" value="$(arg joint_states_rate)"/>
+    <param name="controller_state_rate" value="$(arg controller_state_rate)"/>
     <param name="script_topic" value="/planner/script"/>
     <param name="run_on_receive" value="true"/>
   </group>
