@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -90,6 +91,23 @@ bool RtLoop::stoppedRecord(CycleRecord& out) const
   if (!have_stopped_record_) return false;
   out = stopped_record_;
   return true;
+}
+
+void RtLoop::grantUntilStill(uint64_t step, double step_s, double max_s, double still_velocity, double still_time)
+{
+  std::lock_guard<std::mutex> l(grant_mutex_);
+  const uint64_t from = std::max(granted_.load(), cycle_.load());
+  settle_from_ = from;
+  settle_step_ = std::max<uint64_t>(1, step);
+  settle_step_s_ = step_s;
+  settle_max_s_ = max_s;
+  settle_velocity_ = still_velocity;
+  settle_time_ = still_time;
+  settle_waited_ = 0.0;
+  settle_quiet_ = 0.0;
+  settle_still_.store(false);
+  settle_active_.store(true, std::memory_order_release);
+  granted_.store(from + settle_step_);
 }
 
 uint64_t RtLoop::grant(uint64_t cycles)
@@ -378,7 +396,24 @@ void RtLoop::run()
     timing_.work.record(t_end - wake);
     timing_.cycles.fetch_add(1, std::memory_order_relaxed);
     if (!records_.push(rec)) counters_.records_dropped.fetch_add(1, std::memory_order_relaxed);
-    cycle_.fetch_add(1, std::memory_order_relaxed);
+    const uint64_t done_cycles = cycle_.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (cfg_.gated && settle_active_.load(std::memory_order_acquire) && done_cycles > settle_from_ &&
+        (done_cycles - settle_from_) % settle_step_ == 0)
+    {
+      // the end of a settle step: the rule of DriverAdvance's still_velocity on this cycle's state
+      settle_waited_ += settle_step_s_;
+      settle_quiet_ = std::abs(rec.psi3_dot) < settle_velocity_ ? settle_quiet_ + settle_step_s_ : 0.0;
+      const bool still = settle_quiet_ >= settle_time_ - 1e-9;
+      if (still || !(settle_waited_ <= settle_max_s_))
+      {
+        settle_still_.store(still, std::memory_order_relaxed);
+        settle_active_.store(false, std::memory_order_release);
+      }
+      else
+      {
+        granted_.store(done_cycles + settle_step_, std::memory_order_release);
+      }
+    }
     if (!cfg_.lockstep)
     {
       next += period_ns;

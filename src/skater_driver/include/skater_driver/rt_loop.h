@@ -105,6 +105,15 @@ public:
   /// Gated lockstep: let the clock run `cycles` more cycles (counted from now, or from the end of
   /// an earlier grant still running). @return the cycle count at which this grant ends.
   uint64_t grant(uint64_t cycles);
+  /// Gated lockstep: let the clock run in steps of `step` cycles (step_s seconds each) and stop
+  /// after the first step whose end finds |psi3_dot| below `still_velocity` for the last
+  /// `still_time` seconds of steps, or once more than `max_s` seconds of steps have run: the
+  /// experiment's settle rule, evaluated by the loop itself at the steps' last cycles (no round
+  /// trip per step). Done when settling() is false and the clock stands still again; then
+  /// settledStill() says which way it ended.
+  void grantUntilStill(uint64_t step, double step_s, double max_s, double still_velocity, double still_time);
+  bool settling() const { return settle_active_.load(std::memory_order_acquire); }
+  bool settledStill() const { return settle_still_.load(std::memory_order_acquire); }
   /// True once the loop has run to `cycle` and the clock stands still again (or is not gated).
   bool reached(uint64_t cycle) const { return cycle_.load() >= cycle && (!cfg_.gated || idle_.load()); }
   /// Gated lockstep: the clock stands still (nothing to do, no grant left).
@@ -152,6 +161,11 @@ private:
   std::atomic<uint64_t> granted_{ 0 };  ///< gated lockstep: time may run up to this cycle
   std::atomic<bool> idle_{ false };     ///< gated lockstep: the loop waits for work
   std::mutex grant_mutex_;              // ROS side only (grant() callers)
+  // grantUntilStill: set by the ROS side before settle_active_ (release), then the loop's alone
+  std::atomic<bool> settle_active_{ false }, settle_still_{ false };
+  uint64_t settle_from_ = 0, settle_step_ = 1;
+  double settle_step_s_ = 0.0, settle_max_s_ = 0.0, settle_velocity_ = 0.0, settle_time_ = 0.0;
+  double settle_waited_ = 0.0, settle_quiet_ = 0.0;  // loop thread only
   mutable std::mutex stopped_mutex_;    // the loop takes it once per stop of the gated clock
   CycleRecord stopped_record_;
   bool have_stopped_record_ = false;

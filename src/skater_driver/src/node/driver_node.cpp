@@ -888,21 +888,26 @@ private:
     }
     else
     {
-      // the experiment's settle rule (skater_bringup experiment, settle_still), step by step
+      // the experiment's settle rule (skater_bringup experiment, settle_still), evaluated by the
+      // loop at each step's last cycle
       const uint64_t step = static_cast<uint64_t>(std::llround(req.check_period / cfg_.loop.period));
-      const double step_s = step * cfg_.loop.period;
-      double waited = 0.0, still = 0.0;
-      while (waited <= req.seconds)
+      loop_->grantUntilStill(step, step * cfg_.loop.period, req.seconds, req.still_velocity, req.still_time);
+      bool done = false;
+      while (ros::ok() && ros::WallTime::now() < end)
       {
-        if (!run(step, r)) return true;
-        waited += step_s;
-        still = std::abs(r.psi3_dot) < req.still_velocity ? still + step_s : 0.0;
-        if (still >= req.still_time - 1e-9)
+        if (!loop_->settling() && loop_->idle() && loop_->stoppedRecord(r) && r.cycle >= loop_->cycles())
         {
-          res.still = true;
+          done = true;
           break;
         }
+        ros::WallDuration(0.0001).sleep();
       }
+      if (!done)
+      {
+        res.message = "the loop did not settle within 600 s of wall time";
+        return true;
+      }
+      res.still = loop_->settledStill();
     }
     // the recorder (save_data, the topics) has every cycle up to the stop before the answer
     CycleRecord latest;
