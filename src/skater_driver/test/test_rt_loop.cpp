@@ -109,6 +109,41 @@ TEST(RtLoop, GatedLockstepClockRunsOnlyForWorkAndGrants)
   EXPECT_EQ(s.ctl->mode(), Mode::kHold);
 }
 
+TEST(RtLoop, GatedSettleStopsAtTheFirstStillStepOrAfterItsMaximum)
+{
+  // the experiment's settle rule, evaluated by the loop at each step's last cycle: the clock
+  // stands still again at a whole number of steps from the grant, and never between steps
+  LoopRig s(true, "rt_settle", true);
+  s.loop->start();
+  const auto until_settled = [&] {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while ((s.loop->settling() || !s.loop->idle()) && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return s.loop->cycles();
+  };
+  const auto until_idle = [&] {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!s.loop->idle() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return s.loop->cycles();
+  };
+  const uint64_t c0 = until_idle();
+  const uint64_t step = 125;
+  const double step_s = step * 0.0004;
+  // any |psi3'| is below 1e9 rad/s: still from the first step on; 0.12 s of still steps = 3 steps
+  s.loop->grantUntilStill(step, step_s, 10.0, 1e9, 0.12);
+  const uint64_t c1 = until_settled();
+  EXPECT_EQ(c1, c0 + 3 * step) << "stopped at the third still step";
+  EXPECT_TRUE(s.loop->settledStill());
+  // nothing is below 0 rad/s: never still; the steps run while waited <= 0.3 s: 7 of them
+  s.loop->grantUntilStill(step, step_s, 0.3, 0.0, 0.1);
+  const uint64_t c2 = until_settled();
+  EXPECT_EQ(c2, c1 + 7 * step) << "the maximum: 7 steps of 0.05 s (the 7th ends at 0.35 s > 0.3 s)";
+  EXPECT_FALSE(s.loop->settledStill());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(s.loop->cycles(), c2) << "and then the clock stands still";
+}
+
 TEST(RtLoop, LockstepContiguousAndEstopInNextFrame)
 {
   LoopRig s(true, "rt_lockstep");
