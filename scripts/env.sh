@@ -10,6 +10,7 @@ skater_setup() {
   "$SKATER_WS/scripts/deps.sh"
   "$SKATER_WS/scripts/pydeps.sh"
   mkdir -p "$ROS_HOME"
+  echo "build: catkin_make (log: build.log; a first build takes a few minutes)" >&2
   (cd "$SKATER_WS" && catkin_make -j"$(nproc)" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCATKIN_ENABLE_TESTING=ON "$@" > build.log 2>&1) || {
     tail -n 60 "$SKATER_WS/build.log"; echo "build failed (full log: build.log)" >&2; return 1; }

@@ -12,6 +12,6 @@ want=$(sha256sum "$req" | cut -d' ' -f1)
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then exit 0; fi
 echo "pydeps: installing $(grep -vc '^\s*#' "$req") pinned packages into $dest"
 rm -rf "$dest"; mkdir -p "$dest"
-/usr/bin/python3 -m pip install --quiet --disable-pip-version-check --no-deps --no-compile \
+/usr/bin/python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore --no-deps --no-compile \
   --target "$dest" -r "$req"
 echo "$want" > "$stamp"
