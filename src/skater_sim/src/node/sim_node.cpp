@@ -227,17 +227,15 @@ private:
     pnh_.setParam("effective_physics", tree);
   }
 
-  bool reset(skater_msgs::SimReset::Request& rq, skater_msgs::SimReset::Response& rs)
+  /// A service's answer: `ok` if `apply` returns, else its exception's message (nothing changed).
+  template <typename Res, typename F>
+  static bool answer(Res& rs, const char* ok, F&& apply)
   {
-    const Vec3 q(rq.psi3, rq.psi1, rq.psi2), qd(rq.psi3_dot, rq.psi1_dot, rq.psi2_dot);
     try
     {
-      validateInitialState(q, qd, rig_);
-      runner_->requestStateReset(q, qd);
-      if (rq.box_reset)
-        runner_->requestBoxReset();
+      apply();
       rs.success = true;
-      rs.message = "state reset requested";
+      rs.message = ok;
     }
     catch (const std::exception& e)
     {
@@ -247,10 +245,20 @@ private:
     return true;
   }
 
+  bool reset(skater_msgs::SimReset::Request& rq, skater_msgs::SimReset::Response& rs)
+  {
+    return answer(rs, "state reset requested", [&] {
+      const Vec3 q(rq.psi3, rq.psi1, rq.psi2), qd(rq.psi3_dot, rq.psi1_dot, rq.psi2_dot);
+      validateInitialState(q, qd, rig_);
+      runner_->requestStateReset(q, qd);
+      if (rq.box_reset)
+        runner_->requestBoxReset();
+    });
+  }
+
   bool setPhysics(skater_msgs::SimSetPhysics::Request& rq, skater_msgs::SimSetPhysics::Response& rs)
   {
-    try
-    {
+    return answer(rs, "physics options applied", [&] {
       if (rq.keys.size() != rq.values.size())
         throw std::invalid_argument("keys (" + std::to_string(rq.keys.size()) + ") and values (" +
                                     std::to_string(rq.values.size()) + ") differ in length");
@@ -265,21 +273,12 @@ private:
         setPhysicsOption(p, rq.keys[i], rq.values[i]);
       runner_->requestPhysics(p);  // validates; nothing changes on error
       publishPhysics(p);
-      rs.success = true;
-      rs.message = "physics options applied";
-    }
-    catch (const std::exception& e)
-    {
-      rs.success = false;
-      rs.message = e.what();
-    }
-    return true;
+    });
   }
 
   bool injectFault(skater_msgs::SimInjectFault::Request& rq, skater_msgs::SimInjectFault::Response& rs)
   {
-    try
-    {
+    return answer(rs, "faults set", [&] {
       runner_->requestFaults(toFaults(rq));
       if (rq.encoder_glitch != 0)
         runner_->requestEncoderGlitch(rq.encoder_glitch);
@@ -287,15 +286,7 @@ private:
         runner_->requestBoxReset();
       if (rq.estop_button)
         runner_->requestEstopButton();
-      rs.success = true;
-      rs.message = "faults set";
-    }
-    catch (const std::exception& e)
-    {
-      rs.success = false;
-      rs.message = e.what();
-    }
-    return true;
+    });
   }
 
   /// Every decimated ground-truth sample, in order (a bag holds them all); strangers' datagrams.
