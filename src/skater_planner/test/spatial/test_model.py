@@ -18,7 +18,7 @@ except ImportError:  # source tree without a catkin build
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
 from skater_planner.spatial.model import Body, ThreeBodyModel, model_from_dict
-from skater_planner.spatial.planar import _K
+from skater_planner.spatial.planar import planar_coefficients
 
 
 def random_model(rng):
@@ -139,7 +139,7 @@ class TestModel(unittest.TestCase):
         nA, nB = m.planar_axes()
         self.assertAlmostEqual(float(np.cross(nA, nB) @ m.b0), 1.0, places=12)
         for n in (nA, nB):
-            k = _K(m.planar_k(n))
+            k = planar_coefficients(m.planar_k(n))
             p = self.rng.uniform(-2, 2, size=(50, 2))
             u = self.rng.normal(size=(50, 2))
             w2 = m.omega2(so3.rot(n, p[:, 0]), so3.rot(n, p[:, 1]), u[:, :1] * n, u[:, 1:] * n)

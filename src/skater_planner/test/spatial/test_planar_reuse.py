@@ -16,7 +16,7 @@ try:
 except ImportError:  # source tree without a catkin build
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
-from skater_planner.spatial.planar import PlanarLoops, _K
+from skater_planner.spatial.planar import PlanarLoops, planar_coefficients
 
 
 class TestPlanarReuse(unittest.TestCase):
@@ -25,7 +25,7 @@ class TestPlanarReuse(unittest.TestCase):
         from skater_planner.systems import SkaterSystem
         m = appb.example_satellite_1()
         nA, _ = m.planar_axes()
-        k = _K(m.planar_k(nA))
+        k = planar_coefficients(m.planar_k(nA))
         lim = m.limits.max_angle
         cfg = PlannerConfig(lower=(-lim, -lim), upper=(lim, lim), margin=0.05).validate()
         planner = Planner(SkaterSystem(k, name="sat1_planar_A"), cfg)

@@ -9,8 +9,8 @@ psi(s) = c + rho (cos 2 pi s, +-sin 2 pi s) contributes the line integral of b .
 computed by the periodic trapezoid rule (spectrally accurate). N and rho are chosen so that N equal
 circles give exactly phi, all inside |psi_i| <= psi_max (joint limits).
 
-This is the minimal planar loop the 3-D planner needs; the branch `planner` (issue 3) had no
-steering function yet when this was written. b(psi) comes from its SkaterSystem (Prop. 2).
+This is the minimal planar loop the 3-D planner needs. b(psi) comes from the planar planner's
+SkaterSystem on skater_description.model.KCoefficients (Prop. 2): no second copy of the formulas.
 """
 
 from __future__ import annotations
@@ -21,41 +21,27 @@ from typing import Dict
 
 import numpy as np
 from scipy.optimize import brentq
+from skater_description.model import KCoefficients
 
+from ..systems import SkaterSystem
 from .so3 import SpatialError
 
 TWO_PI = 2.0 * math.pi
 
 
-class _K:
-    """Minimal k_ij holder with a(), b() of Prop. 2 (same formulas as skater_description)."""
-
-    def __init__(self, k: Dict[str, float]):
-        for key, v in k.items():
-            setattr(self, key, float(v))
-        self.source = "spatial:planar_restriction"
-
-    def a(self, p1, p2):
-        c1, c2, c12 = np.cos(p1), np.cos(p2), np.cos(np.subtract(p1, p2))
-        return (self.k11 + self.k12 * c1 + self.k13 * c12,
-                self.k12 * c1 + self.k22 + self.k23 * c2,
-                self.k13 * c12 + self.k23 * c2 + self.k33)
-
-    def b(self, p1, p2):
-        a1, a2, a3 = self.a(p1, p2)
-        v = 1.0 / (a1 + a2 + a3)
-        return -a1 * v, -a3 * v
+def planar_coefficients(k: Dict[str, float]) -> KCoefficients:
+    """The planar restriction's k_ij (ThreeBodyModel.planar_k) as skater_description's
+    KCoefficients, whose a(), b() and mass_matrix() are the one implementation of Prop. 2."""
+    keys = ("k11", "k12", "k13", "k22", "k23", "k33")
+    missing = [key for key in keys if key not in k]
+    if missing:
+        raise SpatialError(f"planar restriction k_ij lacks {missing}")
+    return KCoefficients(**{key: float(k[key]) for key in keys}, source="spatial:planar_restriction")
 
 
-def make_system(k: Dict[str, float]):
-    """A Prop. 2 system for these k_ij: the planner branch's SkaterSystem if importable."""
-    kk = _K(k)
-    try:
-        from skater_planner.systems import SkaterSystem
-
-        return SkaterSystem(kk, name="planar_restriction")
-    except ImportError:  # pragma: no cover - planner branch not merged
-        return kk
+def make_system(k: Dict[str, float]) -> SkaterSystem:
+    """The Prop. 2 system (skater_planner.systems.SkaterSystem) of these k_ij."""
+    return SkaterSystem(planar_coefficients(k), name="planar_restriction")
 
 
 @dataclass(frozen=True)
