@@ -18,20 +18,18 @@
        doc="friction-aware planning: a free-joint model YAML in skater_sim's key names (e.g. what identify_friction wrote from an earlier run, README 'Real hardware'); none = the frictionless geometric planner"/>
   <param name="use_sim_time" value="false"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
-  <node pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true">
-    <rosparam command="load" file="$(find skater_driver)/config/driver.yaml"/>
-    <param name="bus" value="$(arg bus)"/>
-    <param name="clock" value="realtime"/>
-    <param name="calibration_file" value="$(eval '' if calibration_file in ('', 'none') else calibration_file)"/>
-    <param name="script_topic" value="/planner/script"/>
-    <param name="run_on_receive" value="true"/>
-  </node>
+  <include file="$(find skater_driver)/launch/driver.launch">
+    <arg name="load_description" value="false"/>
+    <arg name="bus" value="$(arg bus)"/>
+    <arg name="clock" value="realtime"/>
+    <arg name="calibration_file" value="$(arg calibration_file)"/>
+  </include>
   <include file="$(find skater_planner)/launch/planner.launch">
     <arg name="load_description" value="false"/>
+    <arg name="max_velocity" value="$(arg max_velocity)"/>
+    <arg name="max_acceleration" value="$(arg max_acceleration)"/>
   </include>
   <param name="planner/method" value="$(arg method)"/>
-  <param name="planner/max_velocity" value="$(arg max_velocity)"/>
-  <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
   <group if="$(eval friction_file not in ('', 'none'))">
     <rosparam command="load" file="$(arg friction_file)" ns="planner/friction"/>
     <param name="planner/friction_source" value="~friction"/>

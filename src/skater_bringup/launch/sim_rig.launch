@@ -49,41 +49,34 @@
   <param name="use_sim_time" value="$(arg lockstep)"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
 
-  <group ns="sim">
-    <param name="mode" value="$(arg mode)"/>
-    <param name="clock" value="$(arg clock)"/>
-    <param name="transport" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(sim_port) + '?local=' + str(driver_port))"/>
-    <param name="seed" value="$(arg seed)"/>
-  </group>
+  <!-- the nodes' own launch files (one definition: the README's by-hand path starts the same ones) -->
   <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="rig" args="manager" output="screen" required="true"/>
-  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="sim" args="load skater_sim/Sim rig" output="screen" required="true"/>
-  <node unless="$(arg in_process)" pkg="skater_sim" type="sim" name="sim" output="screen" required="true"/>
-
-  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="skater_driver" args="load skater_driver/Driver rig" output="screen" required="true"/>
-  <node unless="$(arg in_process)" pkg="skater_driver" type="driver" name="skater_driver" output="screen" required="true"/>
-  <group ns="skater_driver">
-    <rosparam command="load" file="$(find skater_driver)/config/driver.yaml"/>
-    <param name="bus" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(driver_port) + '?local=' + str(sim_port))"/>
-    <param name="clock" value="$(arg clock)"/>
-    <param name="publish_clock" value="$(arg lockstep)"/>
-    <!-- a box answer may come late on a loaded machine: wait up to 2 s (wall) before a miss -->
-    <param name="lockstep_timeout" value="$(eval 30.0 if gated_clock else 2.0)"/>
-    <param name="lockstep_gated" value="$(arg gated_clock)"/>
-    <param name="calibration_file" value="$(eval '' if calibration_file in ('', 'none') else calibration_file)"/>
-    <param name="joint_states_rate" value="$(arg joint_states_rate)"/>
-    <param name="controller_state_rate" value="$(arg controller_state_rate)"/>
-    <param name="script_topic" value="/planner/script"/>
-    <param name="run_on_receive" value="true"/>
-  </group>
-
+  <include file="$(find skater_sim)/launch/sim.launch">
+    <arg name="load_description" value="false"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="clock" value="$(arg clock)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="transport" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(sim_port) + '?local=' + str(driver_port))"/>
+    <arg name="manager" value="$(eval 'rig' if in_process else 'none')"/>
+  </include>
+  <include file="$(find skater_driver)/launch/driver.launch">
+    <arg name="load_description" value="false"/>
+    <arg name="bus" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(driver_port) + '?local=' + str(sim_port))"/>
+    <arg name="clock" value="$(arg clock)"/>
+    <arg name="manager" value="$(eval 'rig' if in_process else 'none')"/>
+    <arg name="gated" value="$(arg gated_clock)"/>
+    <arg name="calibration_file" value="$(arg calibration_file)"/>
+    <arg name="joint_states_rate" value="$(arg joint_states_rate)"/>
+    <arg name="controller_state_rate" value="$(arg controller_state_rate)"/>
+  </include>
   <include file="$(find skater_planner)/launch/planner.launch">
     <arg name="load_description" value="false"/>
+    <arg name="max_velocity" value="$(arg max_velocity)"/>
+    <arg name="max_acceleration" value="$(arg max_acceleration)"/>
+    <arg name="friction_source" value="$(eval '/sim/effective_physics' if friction_aware else '')"/>
+    <arg name="wait_for_execution" value="$(eval not gated_clock)"/>
   </include>
   <param name="planner/method" value="$(arg method)"/>
-  <param name="planner/wait_for_execution" value="$(eval not gated_clock)"/>
-  <param name="planner/max_velocity" value="$(arg max_velocity)"/>
-  <param name="planner/max_acceleration" value="$(arg max_acceleration)"/>
-  <param name="planner/friction_source" value="$(eval '/sim/effective_physics' if friction_aware else '')"/>
 
   <include file="$(find skater_bringup)/launch/view.launch">
     <arg name="rviz" value="$(arg rviz)"/>

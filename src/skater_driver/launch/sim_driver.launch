@@ -13,5 +13,10 @@
     <arg name="clock" value="$(arg clock)"/>
     <arg name="bus" value="udp://127.0.0.1:20001?local=20000"/>
     <arg name="load_description" value="false"/>
+    <!-- lockstep here runs flat out on the wall clock's stamps (no /clock, no gated clock: the
+         monitor's moves run without anyone advancing time; skater_bringup's sim_rig.launch is
+         the gated, use_sim_time graph) -->
+    <arg name="gated" value="false"/>
+    <arg name="publish_clock" value="false"/>
   </include>
 </launch>
