@@ -20,10 +20,9 @@ from skater_planner.systems import SkaterSystem
 RIG = load_rig(default_urdf())
 K = inertia_coefficients(RIG, "pinned")
 SYSTEM = SkaterSystem(K, "pinned")
-# a rig-like model: the URDF's <dynamics> plus the other torques at the simulator's magnitudes
-# (skater_sim rig mode; the values the planner node gets come from the sim node itself)
-RIGLIKE = FreeJointParams(coulomb_torque=RIG.free_joint.friction, static_torque=1.25 * RIG.free_joint.friction,
-                          damping=RIG.free_joint.damping, tether_stiffness=1e-5, tilt_angle=5e-4, rotor_inertia=2.4e-6)
+# a rig-like model: skater_sim's rig mode (the URDF's <dynamics> plus skater_description's
+# config/rig_physics.yaml; the values the planner node gets come from the sim node itself)
+RIGLIKE = FreeJointParams.for_rig(RIG)
 
 
 def planner(v=5.0, a=60.0):

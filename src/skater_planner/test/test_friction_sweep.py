@@ -24,10 +24,9 @@ N, SEED = 200, 16
 MAX_UNREACHABLE_SHARE = 0.05  # a few off-balance end shapes may slide; more would hide failures
 RIG = load_rig(default_urdf())
 K = inertia_coefficients(RIG, "pinned")
-# skater_sim's rig mode: the URDF's <dynamics> plus the simulator's tether, tilt and rotor
-# (test_friction.py's RIGLIKE; the C++ cross-check below asserts the simulator prints these)
-RIGLIKE = FreeJointParams(coulomb_torque=RIG.free_joint.friction, static_torque=1.25 * RIG.free_joint.friction,
-                          damping=RIG.free_joint.damping, tether_stiffness=1e-5, tilt_angle=5e-4, rotor_inertia=2.4e-6)
+# skater_sim's rig mode: the URDF's <dynamics> plus config/rig_physics.yaml's tether, tilt and
+# rotor (the C++ cross-check below asserts the simulator prints these)
+RIGLIKE = FreeJointParams.for_rig(RIG)
 
 
 def make_planner():

@@ -20,6 +20,7 @@ Two situations (doc/model.md derives both):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Tuple
@@ -125,6 +126,15 @@ class KCoefficients:
         a1, a2, a3 = self.a(psi1, psi2)
         v = 1.0 / (a1 + a2 + a3)
         return -a1 * v, -a3 * v
+
+    def with_rotors(self, rotor_inertia: float) -> "KCoefficients":
+        """These k_ij with each motor's rotor (inertia J_r [kg m^2], >= 0) turning with its arm
+        (direct drive), where the URDF lumps the whole motor into the middle body:
+        k11 + J_r, k33 + J_r, k22 - 2 J_r (skater_sim doc/sim.md, "DC motors")."""
+        jr = float(rotor_inertia)
+        if not (math.isfinite(jr) and jr >= 0.0):
+            raise ModelError(f"rotor inertia {rotor_inertia!r} kg m^2 must be finite and >= 0")
+        return dataclasses.replace(self, k11=self.k11 + jr, k22=self.k22 - 2.0 * jr, k33=self.k33 + jr)
 
     def mass_matrix(self, psi1: float, psi2: float) -> np.ndarray:
         """3x3 mass matrix in (theta1, theta2, theta3): T = 1/2 theta_dot' M theta_dot."""

@@ -28,9 +28,8 @@ from __future__ import annotations
 
 import copy
 import ctypes
-import dataclasses
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field
 from typing import Dict, Mapping, Optional, Sequence
 
 import numpy as np
@@ -86,19 +85,13 @@ PARAM_KEYS = {
     "gravity": "gravity",
 }
 
-# (min, max) of each field, as skater_sim's PhysicsConfig::validate
-_RANGES = {
-    "coulomb_torque": (0.0, 1.0, "N m"),
-    "static_torque": (0.0, 1.0, "N m"),
-    "stick_velocity": (1e-12, 1.0, "rad/s"),
-    "damping": (0.0, 1.0, "N m s/rad"),
-    "tether_stiffness": (0.0, 1.0, "N m/rad"),
-    "tether_neutral": (-1e4, 1e4, "rad"),
-    "tilt_angle": (0.0, 0.2, "rad"),
-    "tilt_direction": (-2 * math.pi, 2 * math.pi, "rad"),
-    "rotor_inertia": (0.0, 1e-3, "kg m^2"),
-    "gravity": (0.0, 20.0, "m/s^2"),
-}
+
+def _ranges():
+    """The allowed range of each parameter: skater_description's config/rig_physics.yaml, the file
+    skater_sim's PhysicsConfig::validate checks against too (read once)."""
+    from skater_description import rig_physics
+
+    return rig_physics.load()
 
 
 @dataclass
@@ -107,27 +100,33 @@ class FreeJointParams:
 
     coulomb_torque: float = 0.0   #: kinetic Coulomb friction [N m]
     static_torque: float = 0.0    #: break-away torque [N m], >= coulomb_torque
-    stick_velocity: float = 1e-3  #: |psi3'| below this may stick [rad/s]
+    #: |psi3'| below this may stick [rad/s] (both skater_sim modes: config/rig_physics.yaml)
+    stick_velocity: float = field(default_factory=lambda: _ranges().rig["free_joint/stick_velocity"])
     damping: float = 0.0          #: viscous [N m s/rad]
     tether_stiffness: float = 0.0  #: [N m/rad] on the total winding
     tether_neutral: float = 0.0   #: winding of zero tether torque [rad]
     tilt_angle: float = 0.0       #: shaft tilt [rad]
     tilt_direction: float = 0.0   #: world azimuth of downhill [rad]
     rotor_inertia: float = 0.0    #: each motor's rotor, turning with its arm [kg m^2]
-    gravity: float = 9.81         #: [m/s^2]
+    gravity: float = field(default_factory=lambda: _ranges().rig["gravity"])  #: [m/s^2]
 
     def validate(self) -> "FreeJointParams":
         """@throw PlanError naming the key, the value and the allowed range."""
-        keys = {v: k for k, v in PARAM_KEYS.items()}
-        for f in fields(self):
-            v = getattr(self, f.name)
-            lo, hi, unit = _RANGES[f.name]
-            if not isinstance(v, (int, float)) or not math.isfinite(v) or not (lo <= v <= hi):
-                raise PlanError(f"friction parameter '{keys[f.name]}' = {v!r} must be in [{lo:g}, {hi:g}] {unit}")
-        if self.static_torque < self.coulomb_torque:
-            raise PlanError(f"friction parameter 'free_joint/static_torque' = {self.static_torque!r} must be at least "
-                            f"'free_joint/coulomb_torque' = {self.coulomb_torque!r} N m")
+        from skater_description.rig_physics import RigPhysicsError
+
+        phys, values = _ranges(), {k: getattr(self, f) for k, f in PARAM_KEYS.items()}
+        for key, value in values.items():
+            try:
+                phys.check(key, value, values)
+            except RigPhysicsError as e:
+                raise PlanError(f"friction parameter {e}") from None
         return self
+
+    @staticmethod
+    def for_rig(rig) -> "FreeJointParams":
+        """skater_sim's "rig" mode: Coulomb torque and damping from the URDF's free joint
+        (skater_description Rig), the rest from skater_description's config/rig_physics.yaml."""
+        return FreeJointParams.from_mapping(_ranges().rig_mode(rig.free_joint.friction, rig.free_joint.damping))
 
     @staticmethod
     def from_mapping(m: Mapping[str, float], strict: bool = True) -> "FreeJointParams":
@@ -187,9 +186,8 @@ class BodyModel:
         if not (1e-6 <= step <= 5e-3):
             raise PlanError(f"integration step = {step!r} s must be in [1e-6, 5e-3] s")
         self.step = float(step)
-        jr = params.rotor_inertia
         # direct drive: each rotor turns with its arm (as skater_sim's RigDynamics)
-        self.k = dataclasses.replace(k, k11=k.k11 + jr, k22=k.k22 - 2 * jr, k33=k.k33 + jr)
+        self.k = k.with_rotors(params.rotor_inertia)
         self.rig = rig
         #: run the compiled step loop when it is built (False: the Python loop; the same result)
         self.compiled = True
