@@ -38,7 +38,8 @@ import rospkg
 import yaml
 
 WS = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
-README = os.path.join(WS, "README.md")
+# another README (a changed copy) to show that the test fails on a broken block
+README = os.environ.get("SKATER_BY_HAND_README", os.path.join(WS, "README.md"))
 BEGIN, END = "<!-- by-hand:begin", "<!-- by-hand:end -->"
 
 # (role, how the line starts, runs in the background): the block's shape, in order
@@ -58,7 +59,8 @@ SHAPE = [
     ("replay", "roslaunch skater_bringup replay.launch ", False),
 ]
 # hang guards, not thresholds: a command that has not finished by then is reported as hung
-TIMEOUT = {"experiment": 2400.0, "plot": 600.0, "stop": 180.0, "replay": 300.0}
+# (idle: experiment 37 s, plot 17 s, stop 3 s, replay 7 s), within the registered TIMEOUT 900
+TIMEOUT = {"experiment": 480.0, "plot": 120.0, "stop": 90.0, "replay": 120.0}
 PLOTS = ("fig4_4_joints.png", "fig4_5_psi3.png", "tracking_error.png", "shape_path.png")
 # launch-file overrides of the shipped configs (driver.launch, planner.launch with the block's args)
 DRIVER_SET = {"bus", "clock", "calibration_file", "joint_states_rate", "controller_state_rate", "publish_clock",
@@ -295,7 +297,7 @@ class ReadmeByHand(unittest.TestCase):
                 self.check_live_graph(sh, master, role_line["replay"], log_path)
                 sh.snapshot()
                 before = set(sh.seen)
-            rc = sh.run(line, TIMEOUT.get(role, 300.0), poll=(self.replay_poll(sh, master) if role == "replay"
+            rc = sh.run(line, TIMEOUT.get(role, 120.0), poll=(self.replay_poll(sh, master) if role == "replay"
                                                               else None))
             print(f"by-hand: [{time.monotonic() - t0:7.1f} s] rc {rc}: {line}")
             if role == "replay":

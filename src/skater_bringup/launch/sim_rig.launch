@@ -10,6 +10,7 @@
        experiment runs as fast as the machine allows and is recorded in simulated time.
        clock:=realtime: everything on the wall clock (watch it live in rviz).
        The UDP ports are arguments so several rigs can run on one machine.
+       part:=rig / part:=operator split the graph over two hosts (README "Two machines").
        Arguments: roslaunch -\-ros-args skater_bringup sim_rig.launch -->
   <arg name="mode" default="rig" doc="simulated physics: rig (friction, stiction, tether; the real rig's) | memo-ideal (the memo's frictionless model), skater_sim doc/sim.md"/>
   <arg name="clock" default="lockstep"
@@ -45,40 +46,48 @@
   <arg name="gated" default="true"
        doc="lockstep only: the gated clock - simulated time stands still while nothing needs it (planning, the experiment deciding, the recorder subscribing), so a run is a function of its inputs (skater_driver doc/driver.md)"/>
   <arg name="gated_clock" value="$(eval gated and clock == 'lockstep')"/>
+  <arg name="part" default="all" doc="all: the whole graph on this host | rig: the host wired to the box, the sim and the driver (the rig manager) | operator: the planner, robot_state_publisher, the ghost, view_helpers and rviz (run the experiment there too); README 'Two machines'"/>
+  <arg name="rig_part" value="$(eval part in ('all', 'rig') if part in ('all', 'rig', 'operator') else arg('part:=' + part + ' is not one of all, rig, operator'))"/>
+  <arg name="operator_part" value="$(eval part in ('all', 'operator'))"/>
 
   <param name="use_sim_time" value="$(arg lockstep)"/>
   <param name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
 
   <!-- the nodes' own launch files (one definition: the README's by-hand path starts the same ones) -->
-  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="rig" args="manager" output="screen" required="true"/>
-  <include file="$(find skater_sim)/launch/sim.launch">
-    <arg name="load_description" value="false"/>
-    <arg name="mode" value="$(arg mode)"/>
-    <arg name="clock" value="$(arg clock)"/>
-    <arg name="seed" value="$(arg seed)"/>
-    <arg name="transport" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(sim_port) + '?local=' + str(driver_port))"/>
-    <arg name="manager" value="$(eval 'rig' if in_process else 'none')"/>
-  </include>
-  <include file="$(find skater_driver)/launch/driver.launch">
-    <arg name="load_description" value="false"/>
-    <arg name="bus" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(driver_port) + '?local=' + str(sim_port))"/>
-    <arg name="clock" value="$(arg clock)"/>
-    <arg name="manager" value="$(eval 'rig' if in_process else 'none')"/>
-    <arg name="gated" value="$(arg gated_clock)"/>
-    <arg name="calibration_file" value="$(arg calibration_file)"/>
-    <arg name="joint_states_rate" value="$(arg joint_states_rate)"/>
-    <arg name="controller_state_rate" value="$(arg controller_state_rate)"/>
-  </include>
-  <include file="$(find skater_planner)/launch/planner.launch">
-    <arg name="load_description" value="false"/>
-    <arg name="max_velocity" value="$(arg max_velocity)"/>
-    <arg name="max_acceleration" value="$(arg max_acceleration)"/>
-    <arg name="friction_source" value="$(eval '/sim/effective_physics' if friction_aware else '')"/>
-    <arg name="wait_for_execution" value="$(eval not gated_clock)"/>
-  </include>
-  <param name="planner/method" value="$(arg method)"/>
+  <group if="$(arg rig_part)">
+    <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="rig" args="manager" output="screen" required="true"/>
+    <include file="$(find skater_sim)/launch/sim.launch">
+      <arg name="load_description" value="false"/>
+      <arg name="mode" value="$(arg mode)"/>
+      <arg name="clock" value="$(arg clock)"/>
+      <arg name="seed" value="$(arg seed)"/>
+      <arg name="transport" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(sim_port) + '?local=' + str(driver_port))"/>
+      <arg name="manager" value="$(eval 'rig' if in_process else 'none')"/>
+    </include>
+    <include file="$(find skater_driver)/launch/driver.launch">
+      <arg name="load_description" value="false"/>
+      <arg name="bus" value="$(eval 'loopback://rig' if in_process else 'udp://127.0.0.1:' + str(driver_port) + '?local=' + str(sim_port))"/>
+      <arg name="clock" value="$(arg clock)"/>
+      <arg name="manager" value="$(eval 'rig' if in_process else 'none')"/>
+      <arg name="gated" value="$(arg gated_clock)"/>
+      <arg name="calibration_file" value="$(arg calibration_file)"/>
+      <arg name="joint_states_rate" value="$(arg joint_states_rate)"/>
+      <arg name="controller_state_rate" value="$(arg controller_state_rate)"/>
+    </include>
+  </group>
 
-  <include file="$(find skater_bringup)/launch/view.launch">
-    <arg name="rviz" value="$(arg rviz)"/>
-  </include>
+  <group if="$(arg operator_part)">
+    <include file="$(find skater_planner)/launch/planner.launch">
+      <arg name="load_description" value="false"/>
+      <arg name="max_velocity" value="$(arg max_velocity)"/>
+      <arg name="max_acceleration" value="$(arg max_acceleration)"/>
+      <arg name="friction_source" value="$(eval '/sim/effective_physics' if friction_aware else '')"/>
+      <arg name="wait_for_execution" value="$(eval not gated_clock)"/>
+    </include>
+    <param name="planner/method" value="$(arg method)"/>
+
+    <include file="$(find skater_bringup)/launch/view.launch">
+      <arg name="rviz" value="$(arg rviz)"/>
+    </include>
+  </group>
 </launch>
