@@ -132,14 +132,19 @@ class Balanced(unittest.TestCase):
         from skater_planner.models import default_urdf
         rig = load_rig(default_urdf())
         lo, hi = (0.898, 0.898), (5.32, 5.32)
-        p = experiment.balanced_shape(rig, (3.846, 2.372), lo, hi)
-        self.assertLess(np.linalg.norm(rig.mass_moment(*p)), 1e-9)
-        # brute force over the box: the nearest balanced grid point is no nearer
         g = np.linspace(lo[0], hi[0], 300)
         pts = [(a, b) for a in g for b in g if np.linalg.norm(rig.mass_moment(a, b)) < 2e-3]
         self.assertTrue(pts)
-        d = min(math.hypot(a - 3.846, b - 2.372) for a, b in pts)
-        self.assertLessEqual(math.hypot(p[0] - 3.846, p[1] - 2.372), d + 0.05)  # grid points within 2e-3 kg m: <= 0.045 rad off
+        # from the two families' loop centres (an SQP on both equations failed from the max_phase
+        # one: their Jacobian has rank 1 on the balanced set), the box centre (on the set), a corner
+        for near in ((3.846, 2.372), (3.93652124, 2.28289695), (3.109, 3.109), (1.0, 5.0)):
+            p = experiment.balanced_shape(rig, near, lo, hi)
+            self.assertLess(np.linalg.norm(rig.mass_moment(*p)), 1e-9)
+            self.assertTrue(all(lo[i] <= p[i] <= hi[i] for i in range(2)), p)
+            # brute force over the box: the nearest balanced grid point is no nearer
+            # (grid points within 2e-3 kg m: <= 0.045 rad off)
+            d = min(math.hypot(a - near[0], b - near[1]) for a, b in pts)
+            self.assertLessEqual(math.hypot(p[0] - near[0], p[1] - near[1]), d + 0.05, near)
         # the mass moment is an independent sum over the URDF bodies: at psi = 0 the arms point inward
         m0 = rig.mass_moment(0.0, 0.0)
         exp = sum(b.mass * (np.asarray(b.pivot) + np.asarray(b.com)) for b in (rig.arm1, rig.middle, rig.arm2))
@@ -185,20 +190,37 @@ class Loops(unittest.TestCase):
         for t in tb:  # each boundary is where the path passes through the loop's start shape
             p = np.array([np.interp(t, sd.t, sd.pos[:, j]) for j in range(2)])
             self.assertLess(np.linalg.norm(p - sd.pos[np.searchsorted(sd.t, tb[0])]), 0.05, t)
-        # "measured": the frictionless body driven by the script at 2500 Hz (its own integration,
-        # not the knots' prediction), plus a drift of 0.02 rad/s that only the measurement has
-        body = BodyModel(k, rig, FreeJointParams())
-        ts = np.arange(0.0, plan.script.duration, 4e-4)
+        # "measured": a rig that is not the planner's model (the free-floating k_ij, k13 != 0, where
+        # the plan is pinned) driven by the script, sampled at 2500 Hz, plus a drift of 0.02 rad/s
+        # that only the measurement has; the samples' bag times are not their script times
+        k_rig = inertia_coefficients(rig, "free")
+        body = BodyModel(k_rig, rig, FreeJointParams())
+        h = 4e-4
+        ts = np.arange(0.0, plan.script.duration, h)
         drift = 0.02
         psi = body.simulate(plan.script, 0.0).at(ts) + drift * ts
-        run = analysis.Run(sd, ts, ts, psi, plan.script.eval(ts)[0].T)
+        run = analysis.Run(sd, 100.0 + ts, ts, psi, plan.script.eval(ts)[0].T)
         rows = analysis.per_loop_phases(run)
         self.assertEqual(len(rows), plan.loop_count)
+        # the measured side reads psi3 between samples: linear interpolation misses by at most
+        # h^2/8 max|psi3''| at each of the loop's two ends
+        psi_dd = float(np.max(np.abs(np.diff(psi, 2)))) / h ** 2  # [rad/s^2]
+        tol = 2 * h ** 2 / 8 * psi_dd
+        rig_sys = SkaterSystem(k_rig, "free")
         for r, t0, t1 in zip(rows, tb[:-1], tb[1:]):
             # the knots' predicted psi3 reproduces the loop's phase (independent: line integral)
             self.assertAlmostEqual(r["predicted"], plan.phase_per_loop, delta=3e-3)  # boundaries at knot resolution
-            # the measured phase is the body's over the same loop: the prediction + the drift
-            self.assertAlmostEqual(r["measured"] - r["predicted"], drift * (t1 - t0), delta=1e-4)
+            self.assertEqual(r["frictionless"], plan.phase_per_loop)
+            # the measured phase is the rig's over the same loop, computed independently: the line
+            # integral of the rig's b . dpsi along the script (eq. 3.3, trapezoid rule on 20001
+            # points) plus the drift; it is far from the prediction, so a mix-up of the two shows
+            tt = np.linspace(t0, t1, 20001)
+            p, v, _ = plan.script.eval(tt)
+            b1, b2 = rig_sys.b(p[0], p[1])
+            f = b1 * v[0] + b2 * v[1]
+            want = float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(tt))) + drift * (t1 - t0)
+            self.assertAlmostEqual(r["measured"], want, delta=tol)
+            self.assertGreater(abs(r["measured"] - r["predicted"] - drift * (t1 - t0)), 100 * tol)
 
     def test_loop_boundaries_follow_loops_of_unequal_duration(self):
         # three turns of a circle through q at a non-uniform rate (theta = 3 turns x (1 - cos(pi s)) / 2,
