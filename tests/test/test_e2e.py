@@ -80,8 +80,8 @@ class E2E(unittest.TestCase):
                 final = st["final_true_error"]
                 print(f"step {st['delta']:+.4f}: open loop {o['true_error']:+.5f} rad (truth), final {final:+.5f} rad "
                       f"(truth), {st['final_error']:+.5f} rad (encoder) after {st['corrections']} corrections")
-                # (not st["converged"]: that is the runner's 3 mrad early stop; twice in ~20 runs a
-                # step ended at 1.5 counts = 4.7 mrad on the encoder, inside the issue's bound)
+                # (not st["converged"]: that is the runner's 3 mrad early stop; a step can end at
+                # 1.5 counts = 4.7 mrad on the encoder after its corrections, inside the issue's bound)
                 self.assertLessEqual(st["corrections"], 3)  # the issue's limit, whatever ~max_corrections says
                 self.assertLess(abs(st["final_error"]), 0.005, f"step {st['delta']}: final error (encoder) "
                                 f"{st['final_error']:+.5f} rad >= 5 mrad after {st['corrections']} corrections")
@@ -105,8 +105,8 @@ class E2E(unittest.TestCase):
         rows = [[float(x) for x in ln.split()] for ln in lines if ln.strip()]
         self.assertGreaterEqual(len(rows), 2)
         for script, truth, predicted, model, _, miss in rows:
-            # seen: -2.3 ... +2.5 mrad over 12 runs; -4.9 while the held arms let the body creep;
-            # -10.5 before MeasuredArms low-passed the pots
+            # the issue's 5 mrad (measured per seed: doc/results/README.md, "Friction model on the
+            # recorded runs")
             self.assertLess(abs(miss), 0.005, f"script {int(script)}: the friction model on the measured arms "
                             f"misses the truth by {miss:+.5f} rad")
         self.check_identification(bag, out)
@@ -131,11 +131,10 @@ class E2E(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stdout[-2000:])
         with open(fit) as f:
             got = yaml.safe_load(f)
-        # Measured over 12 recorded runs: 0.79-1.23 of the simulator's value (README "Accuracy").
-        # The spread is the experiment's: near the true torque psi3 hardly changes with it, and
-        # the encoder resolves 3.1 mrad. (0.45-1.28 while the held arms' dither let the body
-        # creep.) Asserted: the fit leaves the 2x prior for a band around the truth and explains
-        # the data better.
+        # The identified ratio per seed is on the results page (doc/results/README.md, "Friction
+        # model on the recorded runs"). The spread is the experiment's: near the true torque psi3
+        # hardly changes with it, and the encoder resolves 3.1 mrad. Asserted: the fit leaves the
+        # 2x prior for a band around the truth and explains the data better.
         ratio = got["free_joint/coulomb_torque"] / true["free_joint/coulomb_torque"]
         self.assertTrue(0.6 < ratio < 1.5, f"identified Coulomb torque {got['free_joint/coulomb_torque']:.4g} N m "
                         f"vs the simulator's {true['free_joint/coulomb_torque']:.4g} N m (ratio {ratio:.2f})")

@@ -525,7 +525,7 @@ class MeasuredArmsModel(unittest.TestCase):
     def test_pot_noise_does_not_bias_the_model_on_measured_arms(self):
         # a +90 deg script's path sampled at 2500 Hz with the simulated pots' noise (0.6 count
         # rms, then rounded to the 1.45 mrad count): Coulomb friction rectifies the velocity noise
-        # of a raw or moving-averaged gradient (-9 mrad here with 10 samples); the low-passed
+        # of a raw or moving-averaged gradient (10 samples here); the low-passed
         # estimate stays within 2 mrad of the model on the clean path, over five noise draws
         from skater_description.model import inertia_coefficients, load_rig
         from skater_planner.friction import BodyModel, FreeJointParams
@@ -540,7 +540,7 @@ class MeasuredArmsModel(unittest.TestCase):
         t = np.arange(0.0, plan.script.duration, 4e-4)
         q = plan.script.eval(t)[0].T
         clean = body.simulate(analysis.MeasuredArms(t, q), 0.2).final_psi3
-        self.assertAlmostEqual(clean, body.simulate(plan.script, 0.2).final_psi3, delta=1e-3)  # 0.4 mrad: the filter
+        self.assertAlmostEqual(clean, body.simulate(plan.script, 0.2).final_psi3, delta=1e-3)  # the filter's own effect
         import rospkg
         import yaml
         with open(os.path.join(rospkg.RosPack().get_path("skater_driver"), "config", "driver.yaml")) as f:
@@ -585,7 +585,7 @@ class MeasuredArmsModel(unittest.TestCase):
             return BodyModel(k, rig, FreeJointParams(coulomb_torque=8e-4 * scale, static_torque=1e-3 * scale,
                                                      damping=2e-5))
         fit = analysis.identify_friction(ex, make, measured)
-        # 3 % off (2.8 % seen): the measured-arms filter rounds the planned velocity corners, which
+        # 3 % off: the measured-arms filter rounds the planned velocity corners, which
         # moves these scripts by < 0.5 mrad, and psi3 is not very sensitive to the torque
         self.assertAlmostEqual(8e-4 * fit["scale"], 4e-4, delta=0.04 * 4e-4)
         self.assertLess(fit["rms"], 0.2 * fit["rms_prior"])

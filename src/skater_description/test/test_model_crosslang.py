@@ -11,8 +11,8 @@ Bounds: the arm limits and the free joint's dynamics are numbers as parsed: equa
 within REL = 16 eps (3.6e-15) of its natural scale: urdfdom turns each rpy into a quaternion and
 Eigen that into a matrix, Python builds the rpy matrix directly, so rotation entries differ by an
 ulp or two, and a body's izz and centre of mass pass through up to three rotations (inertial
-frame, fixed joint, arm joint) and the parallel-axis sum (observed: at most 6 eps over seeds 1-4
-and 14). Scales: |v| for masses, izz and vectors; k_ii for the diagonal k_ij and M_ii, and
+frame, fixed joint, arm joint) and the parallel-axis sum (the worst seen is on the results
+page, doc/results/README.md, which this test's print feeds). Scales: |v| for masses, izz and vectors; k_ii for the diagonal k_ij and M_ii, and
 sqrt(k_ii k_jj), which bounds |k_ij| by positive definiteness, for the off-diagonal; a_j the sum
 of |M_ij| over its column; b_j that error propagated through -a_j / (a1 + a2 + a3). Error
 messages must be identical strings, except the eigenvalues of an inertia tensor that a message

@@ -27,7 +27,7 @@ D = "/skater_driver/"
 ADC_MAX = 4095.0
 # [rad] stated: |q - target| while holding, measured by the driver, max over 1 s: the quiet hold's
 # 4 mrad band on the low-passed angle + the pots' noise (0.6 count rms + the 1.45 mrad count: about
-# 3.5 mrad at most over 2500 samples). 5.07 mrad was seen once (the law alone held to < 5 mrad).
+# 3.5 mrad at most over 2500 samples).
 HOLD_ERROR = 8e-3
 SCRIPT_RMS = 0.01      # [rad] stated: RMS tracking error of the test script (1 Hz loops, 0.5 rad)
 FAULT_ESTOP, FAULT_BOX, FAULT_POT, FAULT_MISSING = 1 << 8, 1 << 6, 1 << 2, 1 << 0

@@ -318,13 +318,13 @@ class MeasuredArms:
 
     The pots' noise (0.6 count rms + a 1.45 mrad count on the simulated box) differentiated at
     2500 Hz is a velocity noise of ~1 rad/s, and Coulomb friction rectifies it: the model's body
-    then turns several mrad less than on the clean path (a 10-sample moving average of the
-    gradient: -9 mrad on a +90 deg script; the unit test shows it).  So the samples are put on a
-    uniform grid and low-passed without phase lag (Butterworth, order 2, forward and backward,
-    at `cutoff` Hz) before the velocities are taken.  The scripts' own content is a few Hz; the
-    filter rounds their acceleration steps, which moved a clean +90 deg path's result by 0.4 mrad
-    at 30 Hz (1.1 at 10 Hz, 0.1 at 60 Hz), while the noise bias left was 0.4-0.6 mrad at 30 Hz
-    (2 at 10 Hz, 4 at 60 Hz): measured with the unit test's setup over 5 noise draws."""
+    then turns several mrad less than on the clean path (even with a 10-sample moving average of
+    the gradient; the unit test shows it).  So the samples are put on a uniform grid and
+    low-passed without phase lag (Butterworth, order 2, forward and backward, at `cutoff` Hz)
+    before the velocities are taken.  The scripts' own content is a few Hz; the filter rounds
+    their acceleration steps, which moves a clean path's result more the lower the cutoff, while
+    the noise bias left grows with it: bench/bench_measured_arms measures both per cutoff (figures
+    on the results page, doc/results/README.md, "MeasuredArms low-pass")."""
 
     def __init__(self, t: np.ndarray, q: np.ndarray, cutoff: float = 30.0) -> None:
         from scipy import signal
