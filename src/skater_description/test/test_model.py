@@ -113,7 +113,8 @@ class TestKAgainstIndependentKinetics(unittest.TestCase):
         k = model.inertia_coefficients(self.rig, mode)
         rng = np.random.default_rng(20261214)
         for _ in range(8):
-            psi1, psi2 = rng.uniform(0.848, 5.370, 2)
+            psi1, psi2 = (rng.uniform(lim.lower, lim.upper) for lim in
+                          (self.rig.limits[model.ARM1_JOINT], self.rig.limits[model.ARM2_JOINT]))
             psi3 = rng.uniform(-math.pi, math.pi)
             Mi = self.ind.mass_matrix_theta(psi1, psi2, psi3, free=(mode == "free"))
             Mk = k.mass_matrix(psi1, psi2)
