@@ -12,8 +12,8 @@ within REL = 16 eps (3.6e-15) of its natural scale: urdfdom turns each rpy into 
 Eigen that into a matrix, Python builds the rpy matrix directly, so rotation entries differ by an
 ulp or two, and a body's izz and centre of mass pass through up to three rotations (inertial
 frame, fixed joint, arm joint) and the parallel-axis sum (the worst seen is on the results
-page, doc/results/README.md, which this test's print feeds). Scales: |v| for masses, izz and vectors; k_ii for the diagonal k_ij and M_ii, and
-sqrt(k_ii k_jj), which bounds |k_ij| by positive definiteness, for the off-diagonal; a_j the sum
+page, doc/results/README.md, which this test's print feeds). Scales: |v| for masses, izz and
+vectors; k_ii for the diagonal k_ij and M_ii, and sqrt(k_ii k_jj), which bounds |k_ij| by positive definiteness, for the off-diagonal; a_j the sum
 of |M_ij| over its column; b_j that error propagated through -a_j / (a1 + a2 + a3). Error
 messages must be identical strings, except the eigenvalues of an inertia tensor that a message
 lists: two eigensolvers (LAPACK's, Eigen's) may differ in the last ulp, so those are compared to
@@ -144,10 +144,12 @@ class RandomRig:
         for j, name, xyz, yaw, lo, hi, vel, eff in self.arms:
             lo, hi = e("limit", j, (lo, hi))
             vel, eff = e("velocity", j, (vel, eff))
-            lim = e("limit_element", j, f'<limit lower="{f(lo)}" upper="{f(hi)}" effort="{f(eff)}" velocity="{f(vel)}"/>')
+            lim = e("limit_element", j,
+                    f'<limit lower="{f(lo)}" upper="{f(hi)}" effort="{f(eff)}" velocity="{f(vel)}"/>')
             out.append(f'<joint name="{e("name", j, j)}" type="{e("type", j, "revolute")}">'
                        f'<parent link="{e("parent", j, "middle_body")}"/><child link="{name}"/>'
-                       f'<origin xyz="{" ".join(f(v) for v in e("pivot", j, xyz))}" rpy="{rpy_text(e("rpy", j, (0.0, 0.0, yaw)))}"/>'
+                       f'<origin xyz="{" ".join(f(v) for v in e("pivot", j, xyz))}" '
+                       f'rpy="{rpy_text(e("rpy", j, (0.0, 0.0, yaw)))}"/>'
                        f'<axis xyz="{e("axis", j, "0 0 1")}"/>{lim}<dynamics damping="0" friction="0"/></joint>')
             link(name)
             if name + "_weight" in self.links:
