@@ -13,8 +13,9 @@ Eigen that into a matrix, Python builds the rpy matrix directly, so rotation ent
 ulp or two, and a body's izz and centre of mass pass through up to three rotations (inertial
 frame, fixed joint, arm joint) and the parallel-axis sum (the worst seen is on the results
 page, doc/results/README.md, which this test's print feeds). Scales: |v| for masses, izz and
-vectors; k_ii for the diagonal k_ij and M_ii, and sqrt(k_ii k_jj), which bounds |k_ij| by positive definiteness, for the off-diagonal; a_j the sum
-of |M_ij| over its column; b_j that error propagated through -a_j / (a1 + a2 + a3). Error
+vectors; k_ii for the diagonal k_ij and M_ii, and sqrt(k_ii k_jj), which bounds |k_ij| by
+positive definiteness, for the off-diagonal; a_j the sum of |M_ij| over its column; b_j that
+error propagated through -a_j / (a1 + a2 + a3). Error
 messages must be identical strings, except the eigenvalues of an inertia tensor that a message
 lists: two eigensolvers (LAPACK's, Eigen's) may differ in the last ulp, so those are compared to
 REL of the largest. Rules where the C++ twin still says something else are KNOWN_DIVERGENCES.
