@@ -17,6 +17,7 @@ NODES = [
     ("skater_bringup", "experiment", ["--steps", "--outdir"]),
     ("skater_bringup", "live_view", ["--rate"]),
     ("skater_bringup", "view_helpers", ["~script_topic", "~trail_radius"]),
+    ("skater_bringup", "replay_guard", ["--nodes", "--topics", "--live-nodes"]),
 ]
 
 
