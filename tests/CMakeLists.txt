@@ -28,9 +28,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_friction_model.py DEPENDENCIES sim_prescribed)
   # issue 15: every shipped launch file's arguments documented (roslaunch --ros-args, no master)
   catkin_add_nosetests(test/test_launch_args.py TIMEOUT 180)  # >= 5x its idle 30 s
-  # issue 15: the README's by-hand path run as written (its own master, ports, ROS_HOME; 86 s idle)
+  # issue 15: the README's by-hand path run as written (its own master, ports, ROS_HOME)
   catkin_add_nosetests(test/test_readme_by_hand.py TIMEOUT 900 DEPENDENCIES driver sim)
-  # issue 15: the README's two-machine split on 127.0.0.1 (rig) and 127.0.0.2 (operator; 21 s idle)
+  # issue 15: the README's two-machine split on 127.0.0.1 (rig) and 127.0.0.2 (operator)
   catkin_add_nosetests(test/test_two_hosts.py TIMEOUT 600 DEPENDENCIES driver sim)
   # issue 15: every node answers --help without a master
   catkin_add_nosetests(test/test_node_help.py DEPENDENCIES driver sim monitor)

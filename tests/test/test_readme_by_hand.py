@@ -58,8 +58,8 @@ SHAPE = [
     ("stop", "kill $(jobs -p)", False),
     ("replay", "roslaunch skater_bringup replay.launch ", False),
 ]
-# hang guards, not thresholds: a command that has not finished by then is reported as hung
-# (idle: experiment 37 s, plot 17 s, stop 3 s, replay 7 s), within the registered TIMEOUT 900
+# hang guards, not thresholds: a command that has not finished by then is reported as hung;
+# together within the TIMEOUT tests/CMakeLists.txt registers (900 s)
 TIMEOUT = {"experiment": 480.0, "plot": 120.0, "stop": 90.0, "replay": 120.0}
 PLOTS = ("fig4_4_joints.png", "fig4_5_psi3.png", "tracking_error.png", "shape_path.png")
 # launch-file overrides of the shipped configs (driver.launch, planner.launch with the block's args)
