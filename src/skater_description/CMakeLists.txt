@@ -18,7 +18,7 @@ catkin_package(
 
 # ROS-free C++ twin of skater_description.model (urdfdom + Eigen), used by skater_sim/driver.
 include_directories(include SYSTEM ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
-add_library(${PROJECT_NAME}_model src/planar_model.cpp)
+add_library(${PROJECT_NAME}_model src/planar_model.cpp src/rig_dynamics.cpp src/motor.cpp)
 target_link_libraries(${PROJECT_NAME}_model ${urdfdom_LIBRARIES})
 target_compile_features(${PROJECT_NAME}_model PUBLIC cxx_std_17)
 
@@ -50,6 +50,12 @@ if(CATKIN_ENABLE_TESTING)
       SKATER_DESCRIPTION_PYSRC="${CMAKE_CURRENT_SOURCE_DIR}/src"
       SKATER_PYDEPS="${SKATER_PYDEPS_DIR}"
       SKATER_PRINT_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/test/print_model.py")
+  endif()
+  catkin_add_gtest(test_rig_dynamics test/test_rig_dynamics.cpp)
+  if(TARGET test_rig_dynamics)
+    target_link_libraries(test_rig_dynamics ${PROJECT_NAME}_model)
+    target_compile_definitions(test_rig_dynamics PRIVATE
+      SKATER_URDF="${CMAKE_CURRENT_SOURCE_DIR}/urdf/skater.urdf")
   endif()
   catkin_add_nosetests(test/test_model.py)
   catkin_add_nosetests(test/test_memo_k.py)

@@ -20,16 +20,14 @@ catkin_package(
 include_directories(include SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core: control law, estimator, scripts, validator, calibration, faults, timing, the
-# per-cycle controller, the real-time loop and the minimal box emulation. It links only the
+# per-cycle controller and the real-time loop. It links only the
 # ROS-free skater_description_model and skater_can (no roscpp).
 add_library(${PROJECT_NAME}_core
-  src/box_emulator.cpp
   src/calibration.cpp
   src/config.cpp
   src/controller.cpp
   src/faults.cpp
   src/recorder.cpp
-  src/rig_model.cpp
   src/rt_loop.cpp
   src/script.cpp
   src/script_validator.cpp
@@ -68,8 +66,11 @@ add_dependencies(monitor ${catkin_EXPORTED_TARGETS})
 
 # Real-time benchmark (prints figures; scripts/benchmark_jitter runs it).
 get_filename_component(SKATER_URDF_PATH "${CMAKE_CURRENT_SOURCE_DIR}/../skater_description/urdf/skater.urdf" ABSOLUTE)
+# against the simulator's box (skater_sim::Box + BoxRunner, ROS-free libraries)
+find_package(skater_sim REQUIRED)
 add_executable(jitter_bench bench/jitter_bench.cpp)
-target_link_libraries(jitter_bench ${PROJECT_NAME}_core)
+target_include_directories(jitter_bench SYSTEM PRIVATE ${skater_sim_INCLUDE_DIRS})
+target_link_libraries(jitter_bench ${PROJECT_NAME}_core ${skater_sim_LIBRARIES})
 target_compile_definitions(jitter_bench PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
 
 install(TARGETS driver jitter_bench monitor
@@ -89,11 +90,13 @@ install(PROGRAMS scripts/benchmark_jitter
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  foreach(t sliding_mode rig_model velocity_estimator script script_validator calibration faults sensor_checks spsc_timing
+  # controller and rt_loop close the loop around the simulator's box (test/rig_fixture.h)
+  foreach(t sliding_mode velocity_estimator script script_validator calibration faults sensor_checks spsc_timing
       controller config rt_loop)
     catkin_add_gtest(test_${t} test/test_${t}.cpp test/test_main.cpp)
     if(TARGET test_${t})
-      target_link_libraries(test_${t} ${PROJECT_NAME}_core)
+      target_include_directories(test_${t} SYSTEM PRIVATE ${skater_sim_INCLUDE_DIRS})
+      target_link_libraries(test_${t} ${PROJECT_NAME}_core ${skater_sim_LIBRARIES})
       target_compile_definitions(test_${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
     endif()
   endforeach()
@@ -104,7 +107,6 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_monitor_commands ${PROJECT_NAME}_monitor_commands)
   endif()
   # the fault campaign: the core against the simulator's box (loopback bus and UDP), one fault each
-  find_package(skater_sim REQUIRED)
   catkin_add_gtest(test_fault_campaign test/test_fault_campaign.cpp test/test_main.cpp TIMEOUT 600)
   if(TARGET test_fault_campaign)
     target_include_directories(test_fault_campaign SYSTEM PRIVATE ${skater_sim_INCLUDE_DIRS})

@@ -21,8 +21,7 @@
   <depend>diagnostic_msgs</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
-  <exec_depend>skater_sim</exec_depend>
-  <test_depend>skater_sim</test_depend>
+  <depend>skater_sim</depend>
   <depend>yaml-cpp</depend>
   <depend>libedit-dev</depend>
   <export>

@@ -2,13 +2,15 @@
 // (SCHED_FIFO on/off x bounded background load on/off, plus "sleep early + spin"), first a bare
 // clock_nanosleep(TIMER_ABSTIME) loop at the same rate (the machine's own floor), then the
 // driver's RtLoop + Controller in real-time mode against a box over a transport (by default the
-// minimal box emulation over UDP loopback in this process; --bus to use an external box such as
-// the simulator). Prints wake-up latency p50/p99/p99.9/max, late cycles, compute time per cycle
+// simulator's box, skater_sim::Box + BoxRunner in real time with its own 2500 Hz clock, over UDP
+// loopback in this process, its thread SCHED_FIFO when the driver's is; --bus to use an external
+// box such as the sim node). Prints wake-up latency p50/p99/p99.9/max, late cycles, compute time per cycle
 // and the loop thread's CPU use. Timings here are noisy: compare ratios within one run.
-#include "skater_driver/box_emulator.h"
 #include "skater_driver/rt_loop.h"
 
 #include <skater_can/bus.h>
+#include <skater_sim/box.h>
+#include <skater_sim/box_runner.h>
 
 #include <pthread.h>
 #include <sched.h>
@@ -112,7 +114,7 @@ Result bareLoop(double seconds, double period, bool fifo, int prio, double spin_
 Result driverLoop(double seconds, double period, bool fifo, int prio, double spin_us, const std::string& bus_spec,
                   const std::string& name, int port_base)
 {
-  const RigModel model = RigModel::fromUrdfFile(SKATER_URDF);
+  const skater_description::Rig rig = skater_description::loadRig(SKATER_URDF);
   ControllerParams p;
   p.period = period;
   PotCalibration cal;
@@ -121,16 +123,23 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
     m.gain = 5.93 / 4095;
     m.offset = 0.2;
   }
-  Controller ctl(model, p, cal);
-  std::unique_ptr<BoxServer> box;
+  Controller ctl(rig, p, cal);
+  std::unique_ptr<skater_can::Bus> box_bus;
+  std::unique_ptr<skater_sim::Box> box;
+  std::unique_ptr<skater_sim::BoxRunner> runner;
   std::string spec = bus_spec;
   if (spec.empty())
   {
     const std::string a = std::to_string(port_base), b = std::to_string(port_base + 1);
     skater_can::BusOptions bo;
     bo.rx_ids = skater_can::boxRxIds();
-    box.reset(new BoxServer(model, BoxEmulatorParams(), skater_can::openBus("udp://127.0.0.1:" + b + "?local=" + a, bo)));
-    box->start(fifo ? prio - 1 : 0);  // the box is hardware on the rig: give its thread priority too
+    box_bus = skater_can::openBus("udp://127.0.0.1:" + b + "?local=" + a, bo);
+    skater_sim::BoxConfig bc = skater_sim::BoxConfig::defaults();
+    bc.lockstep = false;  // the box keeps its own 2500 Hz clock, as the hardware does
+    box.reset(new skater_sim::Box(rig, skater_sim::rigConfig(rig), bc));
+    runner.reset(new skater_sim::BoxRunner(*box, *box_bus));
+    runner->start(fifo);  // the box is hardware on the rig: give its thread priority too
+    if (!runner->warning().empty()) std::fprintf(stderr, "box: %s\n", runner->warning().c_str());
     spec = "udp://127.0.0.1:" + a + "?local=" + b;
   }
   skater_can::BusOptions dro;
@@ -164,7 +173,7 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
   }
   const double cpu = loop.threadCpuSeconds() - cpu0;
   loop.stop();
-  if (box) box->stop();
+  if (runner) runner->stop();
   Result res{};
   res.name = name;
   res.fifo = loop.rtGranted();

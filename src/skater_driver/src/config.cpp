@@ -101,9 +101,16 @@ bool MapParamSource::getString(const std::string& key, std::string& v) const
   return true;
 }
 
-DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
+DriverConfig DriverConfig::load(const ParamSource& src, const skater_description::Rig& rig)
 {
   Reader r(src);
+  std::array<skater_description::JointLimits, 2> limits;
+  for (int j = 0; j < 2; ++j)
+  {
+    const auto it = rig.limits.find(rig.joint_names[j]);
+    if (it == rig.limits.end()) throw ConfigError("robot description has no limits for joint '" + rig.joint_names[j] + "'");
+    limits[j] = it->second;
+  }
   DriverConfig c;
   c.bus = r.str("bus", c.bus);
   if (c.bus.empty()) throw ConfigError("parameter '" + r.resolve("bus") + "' is empty; give e.g. vcan0 or udp://127.0.0.1:20001?local=20000");
@@ -136,7 +143,7 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
     g.phi = r.real(pre + "phi", 4.0, 1e-4, 100.0, "rad/s");
     g.k_switch = r.real(pre + "k_switch", 40.0, 0.0, 1e5, "rad/s^2");
     g.k_pe = r.real(pre + "k_pe", 200.0, 0.0, 1e6, "1/s^2");
-    g.tau_max = r.real(pre + "tau_max", model.limits[j].effort, 1e-4, model.limits[j].effort, "N m (URDF effort)");
+    g.tau_max = r.real(pre + "tau_max", limits[j].effort, 1e-4, limits[j].effort, "N m (URDF effort)");
   }
   p.feed_forward = r.boolean("feed_forward", true);
   p.velocity_cutoff_hz = r.real("velocity_cutoff_hz", 40.0, 0.1, 0.45 * rate, "Hz");
@@ -146,6 +153,15 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   p.motor.resistance = r.real("motor/resistance", 2.0, 1e-3, 1e3, "ohm");
   p.motor.amp_gain = r.real("motor/amp_gain", 3.0, 1e-3, 1e3, "V/V");
   p.motor.supply_voltage = r.real("motor/supply_voltage", 24.0, 0.1, 1e3, "V");
+  p.motor.rotor_inertia = r.real("motor/rotor_inertia", p.motor.rotor_inertia, 0.0, 1e-3, "kg m^2");
+  try
+  {
+    p.motor.validate(r.resolve("motor") + "/");
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw ConfigError(e.what());
+  }
   p.encoder_counts_per_rev = r.integer("encoder_counts_per_rev", 2000, 4, 100000000);
   p.clear_fault_cycles = r.integer("clear_fault_cycles", 250, 1, 100000);
 
@@ -156,8 +172,8 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   s.limit_margin = r.real("safety/limit_margin", 0.02, 0.0, 0.5, "rad");
   for (int j = 0; j < 2; ++j)
   {
-    s.lower[j] = model.limits[j].lower;
-    s.upper[j] = model.limits[j].upper;
+    s.lower[j] = limits[j].lower;
+    s.upper[j] = limits[j].upper;
   }
   p.pot_range_slack = r.real("safety/pot_range_slack", 0.15, 0.0, 1.0, "rad");
   // trusting the box (doc/driver.md): the link's heartbeat and encoder rules, the pot checks
@@ -173,10 +189,10 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
   sc.rest_velocity = r.real("safety/rest_velocity", 0.05, 1e-4, 10.0, "rad/s");
 
   ScriptLimits& sl = c.script;
-  sl.joint = model.limits;
+  sl.joint = limits;
   sl.position_margin = r.real("script/position_margin", 0.05, s.limit_margin, 1.0, "rad (>= safety/limit_margin)");
-  sl.max_velocity = r.real("script/max_velocity", std::min(6.0, model.limits[0].velocity), 1e-3,
-                           std::min(model.limits[0].velocity, model.limits[1].velocity), "rad/s (URDF velocity)");
+  sl.max_velocity = r.real("script/max_velocity", std::min(6.0, limits[0].velocity), 1e-3,
+                           std::min(limits[0].velocity, limits[1].velocity), "rad/s (URDF velocity)");
   sl.max_acceleration = r.real("script/max_acceleration", 100.0, 1e-3, 1e5, "rad/s^2");
   sl.start_tolerance = r.real("script/start_tolerance", 0.05, 1e-4, 1.0, "rad");
   sl.max_duration = r.real("script/max_duration", 600.0, 0.01, 86400.0, "s");
@@ -205,7 +221,7 @@ DriverConfig DriverConfig::load(const ParamSource& src, const RigModel& model)
 
   CalibrationParams& cp = p.calibration;
   cp.speed = r.real("calibration/speed", 0.4, 0.01, 3.0, "rad/s");
-  cp.torque = r.real("calibration/torque", 0.12, 1e-3, model.limits[0].effort, "N m");
+  cp.torque = r.real("calibration/torque", 0.12, 1e-3, limits[0].effort, "N m");
   cp.stall_error = r.real("calibration/stall_error", 0.15, 0.01, 1.0, "rad");
   cp.stall_motion = r.real("calibration/stall_motion", 0.01, 1e-4, 0.5, "rad");
   cp.settle_cycles = r.integer("calibration/settle_cycles", 250, 1, 100000);

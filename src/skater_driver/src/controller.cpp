@@ -20,8 +20,8 @@ const char* modeName(Mode m)
   return "?";
 }
 
-Controller::Controller(const RigModel& model, const ControllerParams& p, const PotCalibration& cal)
-  : model_(model), dyn_(model), p_(p), safety_(p.safety), maps_(cal.arm), calibrated_(cal.fitted)
+Controller::Controller(const skater_description::Rig& rig, const ControllerParams& p, const PotCalibration& cal)
+  : dyn_(rig, skater_description::InertiaMode::kPinned, p.motor.rotor_inertia), p_(p), safety_(p.safety), maps_(cal.arm), calibrated_(cal.fitted)
   , checks_(p.sensor_checks)
 {
   for (auto& v : vel_) v = VelocityEstimator(p.velocity_cutoff_hz);
@@ -37,8 +37,8 @@ void Controller::applyMaps(const std::array<PotMap, 2>& maps)
   SafetyConfig c = safety_.config();
   for (int j = 0; j < 2; ++j)
   {
-    const double a = maps_[j].counts(model_.limits[j].lower - p_.pot_range_slack);
-    const double b = maps_[j].counts(model_.limits[j].upper + p_.pot_range_slack);
+    const double a = maps_[j].counts(dyn_.limit(j).lower - p_.pot_range_slack);
+    const double b = maps_[j].counts(dyn_.limit(j).upper + p_.pot_range_slack);
     c.pot_counts[j] = { { std::max(0.5, std::min(a, b)), std::min(double(skater_can::kAdcMax) - 0.5, std::max(a, b)) } };
   }
   safety_.configure(c);
@@ -175,8 +175,8 @@ void Controller::handle(const Request& r)
       if (!have_state_) { reject(Event::kNotCalibrated); break; }
       bool ok = r.duration > 0.0 && std::isfinite(r.duration);
       for (int j = 0; j < 2; ++j)
-        ok = ok && r.target[j] >= model_.limits[j].lower + p_.safety.limit_margin &&
-             r.target[j] <= model_.limits[j].upper - p_.safety.limit_margin;
+        ok = ok && r.target[j] >= dyn_.limit(j).lower + p_.safety.limit_margin &&
+             r.target[j] <= dyn_.limit(j).upper - p_.safety.limit_margin;
       if (!ok) { reject(Event::kBadTarget); break; }
       retireScript();
       const bool tracking = mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript;
@@ -307,7 +307,7 @@ void Controller::calibrationStep(double t, Reference& r, std::array<double, 2>& 
   else
   {
     // back to the middle of the travel (in the present calibration's angles), 3x the seek speed
-    const double mid = 0.5 * (model_.limits[a].lower + model_.limits[a].upper);
+    const double mid = 0.5 * (dyn_.limit(a).lower + dyn_.limit(a).upper);
     const double step = 3.0 * c.speed * p_.period;
     const double d = mid - cal_ref_;
     cal_ref_ += std::abs(d) <= step ? d : (d > 0 ? step : -step);
@@ -485,7 +485,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     Eigen::Vector2d qdd_r;
     for (int j = 0; j < 2; ++j) qdd_r(j) = r.qdd[j] + p_.gains[j].lambda * (r.qd[j] - qd_[j]);
     Eigen::Vector2d red;
-    const Vec3 q3(q_[0], q_[1], psi3_), qd3(qd_[0], qd_[1], psi3_dot_);
+    const Vec3 q3(psi3_, q_[0], q_[1]), qd3(psi3_dot_, qd_[0], qd_[1]);  // (psi3, psi1, psi2)
     Eigen::Vector2d tau_eq = dyn_.armTorques(q3, qd3, qdd_r, 0.0, &red);
     // what arm j needs to stay still while the other follows its reference (the body's and the
     // other arm's reaction): the stuck check counts only the torque beyond it
@@ -493,7 +493,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
     {
       Eigen::Vector2d a(r.qdd[0], r.qdd[1]);
       a(j) = 0.0;
-      still_tau_[j] = dyn_.armTorques(q3, Vec3(j == 0 ? 0.0 : qd_[0], j == 1 ? 0.0 : qd_[1], psi3_dot_), a, 0.0)(j);
+      still_tau_[j] = dyn_.armTorques(q3, Vec3(psi3_dot_, j == 0 ? 0.0 : qd_[0], j == 1 ? 0.0 : qd_[1]), a, 0.0)(j);
     }
     if (!p_.feed_forward) tau_eq.setZero();
     for (int j = 0; j < 2; ++j)
@@ -538,7 +538,7 @@ void Controller::step(const CycleInput& in, skater_can::CommandFrame& cmd, Cycle
   for (int j = 0; j < 2; ++j)
   {
     // the allowance shrinks back to the band as soon as the reference is inside it
-    const double lo = model_.limits[j].lower + p_.safety.limit_margin, hi = model_.limits[j].upper - p_.safety.limit_margin;
+    const double lo = dyn_.limit(j).lower + p_.safety.limit_margin, hi = dyn_.limit(j).upper - p_.safety.limit_margin;
     if (r.q[j] >= lo) allow_lo_[j] = 1e300;
     if (r.q[j] <= hi) allow_hi_[j] = -1e300;
   }

@@ -10,7 +10,7 @@ using namespace skater_driver;
 
 namespace
 {
-RigModel model() { return RigModel::fromUrdfFile(SKATER_URDF); }
+skater_description::Rig model() { return skater_description::loadRig(SKATER_URDF); }
 
 void expectError(const std::map<std::string, std::string>& kv, const std::vector<std::string>& words)
 {

@@ -43,7 +43,7 @@ TEST(Controller, IdleUntilCommandedThenMovesAndHolds)
   r.type = Request::kMove;
   r.target = { { 3.0, 2.4 } };
   r.duration = 1.0;
-  ASSERT_EQ(L.reply(L.request(r)), Event::kAccepted);
+  ASSERT_EQ(L.reply(L.request(r)), Event::kAccepted) << faultNames(L.ctl->faults());
   double max_e = 0;
   for (int i = 0; i < 2500; ++i)
   {
@@ -338,7 +338,7 @@ TEST(Controller, EstopZeroesMotorsInTheSameCycleAndLatches)
   L.run(0.1);
   EXPECT_EQ(L.reply(id), Event::kAccepted);
   EXPECT_EQ(L.ctl->faults(), 0u);
-  EXPECT_FALSE(L.box->estop_latched);
+  EXPECT_FALSE(L.box->estopLatched());
   EXPECT_TRUE(L.motorsOff());  // idle after a reset until commanded
 }
 
@@ -449,7 +449,7 @@ TEST(Controller, MeasuredAngleNearStopLatches)
   ClosedLoop L;
   L.params.safety.tracking_error_max = 10.0;
   L.startHolding();
-  L.box->q(1) = L.model.limits[1].lower + 0.005;  // inside limit + margin
+  L.box->q(1) = L.limit(1).lower + 0.005;  // inside limit + margin
   expectLatchZeroes(L, fault::kMeasuredLimit, 5);
 }
 
@@ -457,8 +457,10 @@ TEST(Controller, CalibrationRecoversPotGainAndOffset)
 {
   ClosedLoop L;
   // the box's pots differ from the nominal map by +0.05 rad offset and -1.5 % range
-  L.box_params.pot_zero = { { 0.25, 0.16 } };
-  L.box_params.pot_range = { { 5.93 * 0.985, 5.93 * 1.01 } };
+  L.box_config.pots[0].zero_angle = 0.25;
+  L.box_config.pots[1].zero_angle = 0.16;
+  L.box_config.pots[0].range = 5.93 * 0.985;
+  L.box_config.pots[1].range = 5.93 * 1.01;
   L.params.calibration.speed = 1.0;
   L.params.calibration.settle_cycles = 100;
   L.params.calibration.samples = 100;
@@ -483,7 +485,7 @@ TEST(Controller, CalibrationRecoversPotGainAndOffset)
   {
     std::vector<double> lo(d.counts[a][0].begin(), d.counts[a][0].begin() + d.n[a][0]);
     std::vector<double> hi(d.counts[a][1].begin(), d.counts[a][1].begin() + d.n[a][1]);
-    const PotMap m = fitPotentiometer(lo, L.model.limits[a].lower, hi, L.model.limits[a].upper);
+    const PotMap m = fitPotentiometer(lo, L.limit(a).lower, hi, L.limit(a).upper);
     EXPECT_NEAR(m.gain / L.box->trueGain(a), 1.0, 2e-3) << "arm " << a;
     EXPECT_NEAR(m.offset, L.box->trueOffset(a), 5e-3) << "arm " << a;
     EXPECT_LT(m.residual, 2e-3);
@@ -500,7 +502,7 @@ TEST(Controller, MovesAwayFromAStopTheArmRestsAt)
 {
   ClosedLoop L;
   L.build();
-  L.box->q(0) = L.model.limits[0].lower;  // resting on the lower stop (inside limit + margin)
+  L.box->q(0) = L.limit(0).lower;  // resting on the lower stop (inside limit + margin)
   L.run(0.05);
   Request r;
   r.type = Request::kMove;
@@ -513,7 +515,7 @@ TEST(Controller, MovesAwayFromAStopTheArmRestsAt)
   // a hold at the stop itself is also allowed (the reference stays where the arm is) ...
   ClosedLoop H;
   H.build();
-  H.box->q(1) = H.model.limits[1].upper;
+  H.box->q(1) = H.limit(1).upper;
   H.run(0.05);
   Request h;
   h.type = Request::kHold;

@@ -100,8 +100,7 @@ struct Rig
     box.reset(new skater_sim::Box(rig, skater_sim::rigConfig(rig), bc));
     runner.reset(new skater_sim::BoxRunner(*box, *box_bus, 10));
     runner->start(false);
-    const RigModel model = RigModel::fromUrdfFile(SKATER_URDF);
-    ControllerParams p;
+      ControllerParams p;
     p.clear_fault_cycles = 50;
     PotCalibration cal;
     for (auto& m : cal.arm)
@@ -109,7 +108,7 @@ struct Rig
       m.gain = 5.93 / 4095;  // nominal map (the box's pots have their default errors)
       m.offset = 0.2;
     }
-    ctl.reset(new Controller(model, p, cal));
+    ctl.reset(new Controller(rig, p, cal));
     LoopConfig lc;
     lc.lockstep = true;
     lc.sched_fifo = false;

@@ -1,15 +1,17 @@
-// The real-time loop thread against the box emulation over skater_can's in-process loopback
+// The real-time loop thread against the simulator's box (skater_sim::Box + BoxRunner, lockstep:
+// one answer per command) over skater_can's in-process loopback
 // bus: lockstep runs contiguous cycles paced by the answers; e-stop requested from another
 // thread reaches the very next command frame; a muted box latches missing frames; the
 // real-time mode paces itself by the clock (counts cycles, records timing) with or without
 // SCHED_FIFO (refusal is a flag + warning, not an error).
-#include "skater_driver/box_emulator.h"
 #include "skater_driver/recorder.h"
 #include "skater_driver/rt_loop.h"
 
 #include <gtest/gtest.h>
 #include <skater_can/bus.h>
 #include <skater_can/codec.h>
+#include <skater_sim/box.h>
+#include <skater_sim/box_runner.h>
 
 #include <thread>
 
@@ -19,10 +21,12 @@ namespace
 {
 struct LoopRig
 {
-  RigModel model = RigModel::fromUrdfFile(SKATER_URDF);
+  skater_description::Rig rig = skater_description::loadRig(SKATER_URDF);
   ControllerParams params;
   std::unique_ptr<Controller> ctl;
-  std::unique_ptr<BoxServer> box;
+  std::unique_ptr<skater_can::Bus> box_bus;
+  std::unique_ptr<skater_sim::Box> box;
+  std::unique_ptr<skater_sim::BoxRunner> runner;
   std::unique_ptr<RtLoop> loop;
 
   explicit LoopRig(bool lockstep, const std::string& name, bool gated = false)
@@ -34,12 +38,17 @@ struct LoopRig
       m.gain = 5.93 / 4095;
       m.offset = 0.2;
     }
-    ctl.reset(new Controller(model, params, c));
+    params.motor.rotor_inertia = 0.0;  // the box runs the memo-ideal physics
+    ctl.reset(new Controller(rig, params, c));
     skater_can::BusOptions drv;
     drv.rx_ids = skater_can::driverRxIds();
     skater_can::BusOptions bx;
     bx.rx_ids = skater_can::boxRxIds();
-    box.reset(new BoxServer(model, BoxEmulatorParams(), skater_can::openBus("loopback://" + name, bx)));
+    box_bus = skater_can::openBus("loopback://" + name, bx);
+    skater_sim::BoxConfig bc;  // noise-free pots on the nominal map
+    bc.lockstep = true;        // one cycle and one answer per command, whatever the driver's clock
+    box.reset(new skater_sim::Box(rig, skater_sim::memoIdealConfig(rig), bc));
+    runner.reset(new skater_sim::BoxRunner(*box, *box_bus));
     LoopConfig lc;
     lc.lockstep = lockstep;
     lc.sched_fifo = false;
@@ -47,12 +56,19 @@ struct LoopRig
     lc.lockstep_timeout = gated ? 5.0 : 0.02;
     lc.gated = gated;
     loop.reset(new RtLoop(*ctl, skater_can::openBus("loopback://" + name, drv), lc));
-    box->start();
+    runner->start();
   }
   ~LoopRig()
   {
     loop->stop();
-    box->stop();
+    runner->stop();
+  }
+  /// The box stops answering (every sensor frame lost; heartbeats still come).
+  void mute()
+  {
+    skater_sim::FaultSettings f;
+    f.drop_tx = 1.0;
+    runner->requestFaults(f);
   }
   bool waitReply(uint32_t id, Event& e, double timeout = 2.0)
   {
@@ -210,7 +226,7 @@ TEST(RtLoop, MutedBoxLatchesMissingFrames)
   LoopRig s(true, "rt_mute");
   s.loop->start();
   while (s.loop->cycles() < 100) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  s.box->mute = true;
+  s.mute();
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (!(s.ctl->faults() & fault::kMissingFrames) && std::chrono::steady_clock::now() < end)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

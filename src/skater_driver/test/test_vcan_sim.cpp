@@ -77,7 +77,6 @@ TEST(VcanSim, MoveHoldEstopOverSocketCan)
   skater_sim::BoxRunner runner(box, *box_bus);
   runner.start(false);
 
-  const RigModel model = RigModel::fromUrdfFile(SKATER_URDF);
   ControllerParams p;
   p.clear_fault_cycles = 50;
   PotCalibration cal;
@@ -86,7 +85,7 @@ TEST(VcanSim, MoveHoldEstopOverSocketCan)
     m.gain = 5.93 / 4095;  // nominal map (the box's pots have their default errors)
     m.offset = 0.2;
   }
-  Controller ctl(model, p, cal);
+  Controller ctl(rig, p, cal);
   LoopConfig lc;
   lc.lockstep = true;
   lc.sched_fifo = false;

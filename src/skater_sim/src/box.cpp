@@ -130,6 +130,10 @@ void Box::applyMotors()
 uint16_t Box::hardwareFaults(const std::array<uint16_t, 2>& pots) const
 {
   uint16_t hw = hw_pulse_;
+  if (faults_.overcurrent[0])
+    hw |= sc::fault::kOvercurrent1;
+  if (faults_.overcurrent[1])
+    hw |= sc::fault::kOvercurrent2;
   // wiring check: an open wiper reads below the wired range
   if (pots[0] < cfg_.pot_range_min || pots[0] > cfg_.pot_range_max)
     hw |= sc::fault::kPotRange1;

@@ -99,8 +99,6 @@ const std::map<std::string, Option>& physicsOptions()
     { "motor/rotor_inertia", SKATER_OPTION(motor.rotor_inertia) },
     { "motor/amp_gain", SKATER_OPTION(motor.amp_gain) },
     { "motor/supply_voltage", SKATER_OPTION(motor.supply_voltage) },
-    { "motor/dac_bits", SKATER_OPTION(motor.dac_bits) },
-    { "motor/dac_full_scale", SKATER_OPTION(motor.dac_full_scale) },
     { "substeps", SKATER_OPTION(substeps) },
     { "order", SKATER_OPTION(order) },
     { "gravity", SKATER_OPTION(gravity) },

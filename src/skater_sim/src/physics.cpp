@@ -2,6 +2,8 @@
 // equations; doc/sim.md the derivation and every assumed parameter).
 #include "skater_sim/physics.h"
 
+#include <skater_can/protocol.h>
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -33,14 +35,6 @@ bool finite(double v)
   return std::isfinite(v);
 }
 
-// theta = S q, q = (psi3, psi1, psi2), theta = (theta1, theta2, theta3)
-Mat3 selection()
-{
-  Mat3 s;
-  s << 1, 1, 0, 1, 0, 0, 1, 0, 1;
-  return s;
-}
-
 double sign(double x)
 {
   return (x > 0) - (x < 0);
@@ -69,21 +63,7 @@ void PhysicsConfig::validate() const
         stops.stiffness, "(0, 1e6] N m/rad");
   check(finite(stops.damping) && stops.damping >= 0 && stops.damping <= 1000, "stops/damping", stops.damping,
         "[0, 1000] N m s/rad");
-  check(finite(motor.torque_constant) && motor.torque_constant > 0 && motor.torque_constant <= 10,
-        "motor/torque_constant", motor.torque_constant, "(0, 10] N m/A");
-  check(finite(motor.back_emf) && motor.back_emf >= 0 && motor.back_emf <= 10, "motor/back_emf", motor.back_emf,
-        "[0, 10] V s/rad");
-  check(finite(motor.resistance) && motor.resistance > 0 && motor.resistance <= 1e3, "motor/resistance",
-        motor.resistance, "(0, 1000] ohm");
-  check(finite(motor.rotor_inertia) && motor.rotor_inertia >= 0 && motor.rotor_inertia <= 1e-3,
-        "motor/rotor_inertia", motor.rotor_inertia, "[0, 1e-3] kg m^2");
-  check(finite(motor.amp_gain) && motor.amp_gain > 0 && motor.amp_gain <= 100, "motor/amp_gain", motor.amp_gain,
-        "(0, 100] V/V");
-  check(finite(motor.supply_voltage) && motor.supply_voltage > 0 && motor.supply_voltage <= 200,
-        "motor/supply_voltage", motor.supply_voltage, "(0, 200] V");
-  check(motor.dac_bits >= 8 && motor.dac_bits <= 16, "motor/dac_bits", motor.dac_bits, "[8, 16]");
-  check(finite(motor.dac_full_scale) && motor.dac_full_scale > 0 && motor.dac_full_scale <= 100,
-        "motor/dac_full_scale", motor.dac_full_scale, "(0, 100] V");
+  motor.validate("motor/");
   check(substeps >= 4 && substeps <= 1000, "substeps", substeps, "[4, 1000] per cycle");
   check(order == 2 || order == 4, "order", order, "2 or 4");
   check(finite(cycle) && cycle > 0 && cycle <= 0.1, "cycle", cycle, "(0, 0.1] s");
@@ -124,91 +104,12 @@ PhysicsConfig configForMode(const std::string& mode, const sd::Rig& rig)
 
 // ----------------------------------------------------------------------------------------------
 
-RigDynamics::RigDynamics(const sd::Rig& rig, const PhysicsConfig& cfg) : rig_(rig), cfg_(cfg)
+Lagrangian::Lagrangian(const sd::Rig& rig, const PhysicsConfig& cfg)
+  : cfg_((cfg.validate(), cfg)), t_(rig, cfg.inertia, cfg.motor.rotor_inertia)
 {
-  cfg_.validate();
-  k_ = sd::inertiaCoefficients(rig, cfg.inertia);
-  // direct drive: each rotor spins with its arm (theta1, theta3), not with the middle body
-  const double jr = cfg.motor.rotor_inertia;
-  k_.k11 += jr;
-  k_.k33 += jr;
-  k_.k22 -= 2 * jr;
-  const Mat3 S = selection();
-  Mat3 k0 = Mat3::Zero(), e12 = Mat3::Zero(), e23 = Mat3::Zero(), e13 = Mat3::Zero();
-  k0.diagonal() << k_.k11, k_.k22, k_.k33;
-  e12(0, 1) = e12(1, 0) = k_.k12;
-  e23(1, 2) = e23(2, 1) = k_.k23;
-  e13(0, 2) = e13(2, 0) = k_.k13;
-  c0_ = S.transpose() * k0 * S;
-  c1_ = S.transpose() * e12 * S;
-  c2_ = S.transpose() * e23 * S;
-  c12_ = S.transpose() * e13 * S;
-  s_ << rig.arm1.mass * rig.arm1.com.x(),
-      rig.middle.mass * rig.middle.com.x() + rig.arm1.mass * rig.arm1.pivot.x() + rig.arm2.mass * rig.arm2.pivot.x(),
-      rig.arm2.mass * rig.arm2.com.x();
-  const std::string names[2] = { rig.joint_names[0], rig.joint_names[1] };
-  for (int i = 0; i < 2; ++i)
-  {
-    const auto it = rig.limits.find(names[i]);
-    if (it == rig.limits.end())
-      throw std::invalid_argument("rig has no limits for joint '" + names[i] + "'");
-    lower_[i] = it->second.lower;
-    upper_[i] = it->second.upper;
-  }
 }
 
-Mat3 RigDynamics::massMatrix(const Vec3& q) const
-{
-  return c0_ + c1_ * std::cos(q(1)) + c2_ * std::cos(q(2)) + c12_ * std::cos(q(1) - q(2));
-}
-
-void RigDynamics::massMatrixDerivatives(const Vec3& q, std::array<Mat3, 3>& dm) const
-{
-  const double s1 = std::sin(q(1)), s2 = std::sin(q(2)), s12 = std::sin(q(1) - q(2));
-  dm[0].setZero();
-  dm[1] = -c1_ * s1 - c12_ * s12;
-  dm[2] = -c2_ * s2 + c12_ * s12;
-}
-
-void RigDynamics::massMatrixSecondDerivatives(const Vec3& q, std::array<std::array<Mat3, 3>, 3>& ddm) const
-{
-  const double c1 = std::cos(q(1)), c2 = std::cos(q(2)), c12 = std::cos(q(1) - q(2));
-  for (int j = 0; j < 3; ++j)
-  {
-    ddm[0][j].setZero();
-    ddm[j][0].setZero();
-  }
-  ddm[1][1] = -c1_ * c1 - c12_ * c12;
-  ddm[1][2] = c12_ * c12;
-  ddm[2][1] = ddm[1][2];
-  ddm[2][2] = -c2_ * c2 - c12_ * c12;
-}
-
-void RigDynamics::massMatrixAll(const Vec3& q, Mat3& m, std::array<Mat3, 3>& dm,
-                                std::array<std::array<Mat3, 3>, 3>* ddm) const
-{
-  const double c1 = std::cos(q(1)), c2 = std::cos(q(2)), c12 = std::cos(q(1) - q(2));
-  const double s1 = std::sin(q(1)), s2 = std::sin(q(2)), s12 = std::sin(q(1) - q(2));
-  m = c0_ + c1_ * c1 + c2_ * c2 + c12_ * c12;
-  dm[0].setZero();
-  dm[1] = -c1_ * s1 - c12_ * s12;
-  dm[2] = -c2_ * s2 + c12_ * s12;
-  if (ddm)
-  {
-    auto& d = *ddm;
-    for (int j = 0; j < 3; ++j)
-    {
-      d[0][j].setZero();
-      d[j][0].setZero();
-    }
-    d[1][1] = -c1_ * c1 - c12_ * c12;
-    d[1][2] = c12_ * c12;
-    d[2][1] = d[1][2];
-    d[2][2] = -c2_ * c2 - c12_ * c12;
-  }
-}
-
-double RigDynamics::stopPotential(const Vec3& q) const
+double Lagrangian::stopPotential(const Vec3& q) const
 {
   if (!cfg_.stops.enabled)
     return 0.0;
@@ -216,13 +117,13 @@ double RigDynamics::stopPotential(const Vec3& q) const
   for (int i = 0; i < 2; ++i)
   {
     const double x = q(i + 1);
-    const double pen = x < lower_[i] ? lower_[i] - x : (x > upper_[i] ? x - upper_[i] : 0.0);
+    const double pen = x < lower(i) ? lower(i) - x : (x > upper(i) ? x - upper(i) : 0.0);
     v += 0.5 * cfg_.stops.stiffness * pen * pen;
   }
   return v;
 }
 
-double RigDynamics::potential(const Vec3& q) const
+double Lagrangian::potential(const Vec3& q) const
 {
   const auto& f = cfg_.free_joint;
   const double w = q(0) - f.tether_neutral;
@@ -233,12 +134,12 @@ double RigDynamics::potential(const Vec3& q) const
     const double th[3] = { q(0) + q(1), q(0), q(0) + q(2) };
     const double gs = cfg_.gravity * std::sin(f.tilt_angle);
     for (int i = 0; i < 3; ++i)
-      v -= gs * s_(i) * std::cos(th[i] - f.tilt_direction);
+      v -= gs * comWeights()(i) * std::cos(th[i] - f.tilt_direction);
   }
   return v + stopPotential(q);
 }
 
-void RigDynamics::potentialDerivatives(const Vec3& q, Vec3& grad, Mat3& hess) const
+void Lagrangian::potentialDerivatives(const Vec3& q, Vec3& grad, Mat3& hess) const
 {
   const auto& f = cfg_.free_joint;
   grad.setZero();
@@ -253,10 +154,10 @@ void RigDynamics::potentialDerivatives(const Vec3& q, Vec3& grad, Mat3& hess) co
     Mat3 ht = Mat3::Zero();
     for (int i = 0; i < 3; ++i)
     {
-      gt(i) = gs * s_(i) * std::sin(th[i] - f.tilt_direction);
-      ht(i, i) = gs * s_(i) * std::cos(th[i] - f.tilt_direction);
+      gt(i) = gs * comWeights()(i) * std::sin(th[i] - f.tilt_direction);
+      ht(i, i) = gs * comWeights()(i) * std::cos(th[i] - f.tilt_direction);
     }
-    const Mat3 S = selection();
+    const Mat3 S = sd::shapeSelection();
     grad += S.transpose() * gt;
     hess += S.transpose() * ht * S;
   }
@@ -265,31 +166,21 @@ void RigDynamics::potentialDerivatives(const Vec3& q, Vec3& grad, Mat3& hess) co
     for (int i = 0; i < 2; ++i)
     {
       const double x = q(i + 1);
-      if (x < lower_[i])
+      if (x < lower(i))
       {
-        grad(i + 1) += -cfg_.stops.stiffness * (lower_[i] - x);
+        grad(i + 1) += -cfg_.stops.stiffness * (lower(i) - x);
         hess(i + 1, i + 1) += cfg_.stops.stiffness;
       }
-      else if (x > upper_[i])
+      else if (x > upper(i))
       {
-        grad(i + 1) += cfg_.stops.stiffness * (x - upper_[i]);
+        grad(i + 1) += cfg_.stops.stiffness * (x - upper(i));
         hess(i + 1, i + 1) += cfg_.stops.stiffness;
       }
     }
   }
 }
 
-double RigDynamics::kinetic(const Vec3& q, const Vec3& qd) const
-{
-  return 0.5 * qd.dot(massMatrix(q) * qd);
-}
-
-Vec3 RigDynamics::velocity(const Vec3& q, const Vec3& p) const
-{
-  return massMatrix(q).ldlt().solve(p);
-}
-
-double RigDynamics::energy(const State& s) const
+double Lagrangian::energy(const State& s) const
 {
   const Vec3 qd = velocity(s.q, s.p);
   return 0.5 * qd.dot(s.p) + potential(s.q);
@@ -318,7 +209,7 @@ void Physics::setConfig(const PhysicsConfig& cfg)
   cfg.validate();
   const State keep = state_;
   const Vec3 qd = velocity();
-  dyn_ = RigDynamics(dyn_.rig(), cfg);
+  dyn_ = Lagrangian(dyn_.rig(), cfg);
   state_ = keep;
   state_.p = dyn_.massMatrix(state_.q) * qd;  // same velocities under the new inertia
   setDacCounts(0, dac_counts_[0]);
@@ -330,10 +221,9 @@ void Physics::setDacCounts(int i, int counts)
   if (i < 0 || i > 1)
     return;
   const auto& m = dyn_.config().motor;
-  const int half = 1 << (m.dac_bits - 1);
-  counts = std::max(-half, std::min(half - 1, counts));
+  counts = std::max<int>(skater_can::kSetpointMin, std::min<int>(skater_can::kSetpointMax, counts));
   dac_counts_[i] = counts;
-  const double v_dac = counts * (m.dac_full_scale / half);
+  const double v_dac = counts * skater_can::kDacVoltsPerCount;
   motor_voltage_[i] = std::max(-m.supply_voltage, std::min(m.supply_voltage, m.amp_gain * v_dac));
 }
 
@@ -415,10 +305,11 @@ void Physics::residual(double h, const Vec3& q0, const Vec3& p0, const Vec3& d, 
   // hundreds of turns of psi3 (q1 - q0 of two large angles would lose ~1e-10 of v per step)
   const Vec3 qb = q0 + 0.5 * d;
   const Vec3 v = d / h;
-  Mat3 M;
-  std::array<Mat3, 3> dm;
-  std::array<std::array<Mat3, 3>, 3> ddm;
-  dyn_.massMatrixAll(qb, M, dm, jac ? &ddm : nullptr);
+  sd::DynamicsData dd;
+  dyn_.kinetic().compute(qb, dd, jac != nullptr);
+  const Mat3& M = dd.m;
+  const std::array<Mat3, 3>& dm = dd.dm;
+  const std::array<std::array<Mat3, 3>, 3>& ddm = dd.ddm;
   Vec3 g, dmv[3];
   for (int j = 0; j < 3; ++j)
   {

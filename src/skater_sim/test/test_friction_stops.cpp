@@ -5,6 +5,8 @@
 
 #include "skater_sim/physics.h"
 
+#include <skater_can/protocol.h>
+
 #include <cmath>
 
 namespace sd = skater_description;
@@ -187,7 +189,7 @@ TEST(Motor, DacAmplifierSaturationAndBackEmf)
   PhysicsConfig cfg = skater_sim::rigConfig(rig());
   const auto& m = cfg.motor;
   Physics sim(rig(), cfg);
-  const double lsb = m.dac_full_scale / 2048.0;
+  const double lsb = skater_can::kDacVoltsPerCount;
   sim.setDacCounts(0, 1000);
   EXPECT_DOUBLE_EQ(sim.motorVoltage(0), m.amp_gain * 1000 * lsb);
   sim.setDacCounts(0, 2047);
@@ -211,17 +213,6 @@ TEST(Motor, DacAmplifierSaturationAndBackEmf)
   sim.setMotorsEnabled(false);
   sim.stepCycle();
   EXPECT_EQ(sim.motorTorque(0), 0.0);
-}
-
-TEST(Motor, RotorInertiaMovesFromBodyToArm)
-{
-  PhysicsConfig a = skater_sim::memoIdealConfig(rig()), b = a;
-  b.motor.rotor_inertia = 3e-6;
-  const skater_sim::RigDynamics da(rig(), a), db(rig(), b);
-  EXPECT_NEAR(db.k().k11 - da.k().k11, 3e-6, 1e-18);
-  EXPECT_NEAR(db.k().k22 - da.k().k22, -6e-6, 1e-18);
-  // total inertia about the pivot of the rigid rig (M00) unchanged: the rotors are still aboard
-  EXPECT_NEAR(db.massMatrix(Vec3(0, 2, 4))(0, 0), da.massMatrix(Vec3(0, 2, 4))(0, 0), 1e-15);
 }
 
 // Tether: with the arms held, psi3 is a torsional pendulum, omega = sqrt(k_t / Mq_00).

@@ -12,7 +12,7 @@ namespace sd = skater_description;
 using skater_sim::Mat3;
 using skater_sim::Physics;
 using skater_sim::PhysicsConfig;
-using skater_sim::RigDynamics;
+using skater_sim::Lagrangian;
 using skater_sim::Vec3;
 
 namespace
@@ -89,7 +89,7 @@ TEST(Physics, MassMatrixMatchesFiniteDifferencesOfKineticEnergy)
   {
     PhysicsConfig cfg = skater_sim::rigConfig(rig());
     cfg.inertia = free ? sd::InertiaMode::kFree : sd::InertiaMode::kPinned;
-    const RigDynamics dyn(rig(), cfg);
+    const Lagrangian dyn(rig(), cfg);
     for (const Vec3& q : { Vec3(0.0, 1.0, 2.0), Vec3(0.7, 3.0, 5.0), Vec3(-2.0, 4.4, 1.3) })
     {
       const Mat3 M = dyn.massMatrix(q);
@@ -106,20 +106,20 @@ TEST(Physics, MassMatrixMatchesFiniteDifferencesOfKineticEnergy)
       EXPECT_LT((M - Mfd).cwiseAbs().maxCoeff(), 1e-9 * M.cwiseAbs().maxCoeff())
           << (free ? "free" : "pinned") << " q = " << q.transpose() << "\nM =\n" << M << "\nFD =\n" << Mfd;
       // and the derivatives used by Newton against differences of M
-      std::array<Mat3, 3> dm;
-      dyn.massMatrixDerivatives(q, dm);
-      std::array<std::array<Mat3, 3>, 3> ddm;
-      dyn.massMatrixSecondDerivatives(q, ddm);
+      sd::DynamicsData dd;
+      dyn.kinetic().compute(q, dd, true);
+      const auto& dm = dd.dm;
+      const auto& ddm = dd.ddm;
       const double h = 1e-6;
       for (int j = 0; j < 3; ++j)
       {
         const Mat3 fd = (dyn.massMatrix(q + h * Vec3::Unit(j)) - dyn.massMatrix(q - h * Vec3::Unit(j))) / (2 * h);
         EXPECT_LT((fd - dm[j]).cwiseAbs().maxCoeff(), 1e-9);
-        std::array<Mat3, 3> dp, dmn;
-        dyn.massMatrixDerivatives(q + h * Vec3::Unit(j), dp);
-        dyn.massMatrixDerivatives(q - h * Vec3::Unit(j), dmn);
+        sd::DynamicsData dp, dmn;
+        dyn.kinetic().compute(q + h * Vec3::Unit(j), dp, false);
+        dyn.kinetic().compute(q - h * Vec3::Unit(j), dmn, false);
         for (int k = 0; k < 3; ++k)
-          EXPECT_LT(((dp[k] - dmn[k]) / (2 * h) - ddm[k][j]).cwiseAbs().maxCoeff(), 1e-9);
+          EXPECT_LT(((dp.dm[k] - dmn.dm[k]) / (2 * h) - ddm[k][j]).cwiseAbs().maxCoeff(), 1e-9);
       }
     }
   }
@@ -131,7 +131,7 @@ TEST(Physics, PotentialGradientMatchesFiniteDifferences)
   cfg.free_joint.tilt_angle = 0.05;
   cfg.free_joint.tilt_direction = 0.7;
   cfg.free_joint.tether_stiffness = 1e-3;
-  const RigDynamics dyn(rig(), cfg);
+  const Lagrangian dyn(rig(), cfg);
   for (const Vec3& q : { Vec3(0.3, 1.0, 2.0), Vec3(2.0, 0.5, 5.5), Vec3(-1.0, 5.6, 0.6) })
   {
     Vec3 g;

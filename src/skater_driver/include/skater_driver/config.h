@@ -60,9 +60,9 @@ struct DriverConfig
   std::string data_dir;                  ///< default directory for save data ("" = $ROS_HOME)
 
   /// Reads every key (defaults for unset keys), validates ranges and cross-constraints.
-  /// `model` supplies the URDF limits (velocity/effort caps).
+  /// `rig` supplies the URDF limits (velocity/effort caps).
   /// @throw ConfigError naming the key, the value and the allowed range.
-  static DriverConfig load(const ParamSource& src, const RigModel& model);
+  static DriverConfig load(const ParamSource& src, const skater_description::Rig& rig);
 };
 
 }  // namespace skater_driver

@@ -8,7 +8,6 @@
 
 #include "skater_driver/calibration.h"
 #include "skater_driver/faults.h"
-#include "skater_driver/rig_model.h"
 #include "skater_driver/script.h"
 #include "skater_driver/sensor_checks.h"
 #include "skater_driver/sliding_mode.h"
@@ -16,22 +15,22 @@
 
 #include <skater_can/codec.h>
 #include <skater_can/protocol.h>
+#include <skater_description/motor.h>
+#include <skater_description/rig_dynamics.h>
 
 #include <array>
 #include <cstdint>
 
 namespace skater_driver
 {
-/// DC motor + voltage amplifier + DAC, to turn a torque into DAC counts (doc/control.md):
-///   V = R tau / Kt + Ke w,  counts = V / (amp_gain * kDacVoltsPerCount)
-struct MotorParams
-{
-  double torque_constant = 0.0435;  ///< Kt [N m/A]
-  double back_emf = 0.0435;         ///< Ke [V s/rad]
-  double resistance = 2.0;          ///< [ohm]
-  double amp_gain = 3.0;            ///< [V/V]
-  double supply_voltage = 24.0;     ///< amplifier saturation [V]
-};
+/// The rig's kinetic energy in q = (psi3, psi1, psi2) and the arm torques (skater_description).
+using skater_description::JointLimits;
+using skater_description::Mat3;
+using skater_description::RigDynamics;
+using skater_description::Vec3;
+/// DC motor + voltage amplifier, to turn a torque into DAC counts (doc/control.md):
+///   V = R tau / Kt + Ke w,  counts = V / (amp_gain * kDacVoltsPerCount). One home: skater_description.
+using skater_description::MotorParams;
 
 /// Slow drive to the hard stops (calibrate service).
 struct CalibrationParams
@@ -199,8 +198,11 @@ struct CalibrationData
 class Controller
 {
 public:
-  /// @param model the rig from the URDF; @param cal the potentiometer maps to start with.
-  Controller(const RigModel& model, const ControllerParams& p, const PotCalibration& cal);
+  /// @param rig the rig from the URDF (skater_description::loadRig); its dynamics take the
+  /// rotor inertia of p.motor. @param cal the potentiometer maps to start with.
+  Controller(const skater_description::Rig& rig, const ControllerParams& p, const PotCalibration& cal);
+  /// The rig's dynamics the feed-forward uses (limits included).
+  const RigDynamics& dynamics() const { return dyn_; }
 
   /// Hand in a request (RT thread, before step()). Replies go to `events` via pushEvent.
   void handle(const Request& r);
@@ -242,7 +244,6 @@ private:
   void reference(double t, Reference& r);
   void calibrationStep(double t, Reference& r, std::array<double, 2>& tau_max);
 
-  RigModel model_;
   RigDynamics dyn_;
   ControllerParams p_;
   SafetyMonitor safety_;

@@ -4,7 +4,7 @@
 // sample and the limit.
 #pragma once
 
-#include "skater_driver/rig_model.h"
+#include <skater_description/planar_model.h>
 #include "skater_driver/script.h"
 
 #include <array>
@@ -15,7 +15,7 @@ namespace skater_driver
 /// What a script must satisfy.
 struct ScriptLimits
 {
-  std::array<JointLimit, 2> joint;  ///< URDF limits of arm1_joint, arm2_joint
+  std::array<skater_description::JointLimits, 2> joint;  ///< URDF limits of arm1_joint, arm2_joint
   double position_margin = 0.05;    ///< [rad] kept from each limit
   double max_velocity = 6.0;        ///< [rad/s] (also capped by the URDF velocity)
   double max_acceleration = 60.0;   ///< [rad/s^2]

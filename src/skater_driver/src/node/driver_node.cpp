@@ -193,12 +193,18 @@ public:
     std::string urdf;
     std::string urdf_file;
     if (pnh_.getParam("urdf_file", urdf_file) && !urdf_file.empty())
-      model_ = RigModel::fromUrdfFile(urdf_file);
+      rig_ = skater_description::loadRig(urdf_file);
     else if (nh_.getParam("robot_description", urdf))
-      model_ = RigModel::fromUrdfString(urdf);
+    {
+      // loadRig reads text that starts with '<' as XML, anything else as a path
+      const std::size_t first = urdf.find_first_not_of(" \t\r\n");
+      if (first == std::string::npos || urdf[first] != '<')
+        throw ConfigError("parameter '" + nh_.resolveName("robot_description") + "' is not URDF XML");
+      rig_ = skater_description::loadRig(urdf.substr(first));
+    }
     else
       throw ConfigError("no robot description: set 'robot_description' or '~urdf_file'");
-    cfg_ = DriverConfig::load(RosParamSource(pnh_), model_);
+    cfg_ = DriverConfig::load(RosParamSource(pnh_), rig_);
     pnh_.param<std::string>("script_topic", script_topic_, "/planner/script");
     pnh_.param("run_on_receive", run_on_receive_, true);
     start_stamp_ = ros::Time::now();
@@ -245,7 +251,7 @@ public:
                           pnh_.resolveName("clock") + "' = lockstep (an in-process box has no clock of its own)");
       in_process_hub_ = skater_can::LoopbackHub::named(cfg_.bus.substr(loopback.size()));
     }
-    controller_.reset(new Controller(model_, cfg_.controller, cal));
+    controller_.reset(new Controller(rig_, cfg_.controller, cal));
     const double rate = 1.0 / cfg_.loop.period;
     recorder_.reset(new Recorder(static_cast<std::size_t>(cfg_.record_seconds * rate) + 16,
                                  static_cast<std::size_t>(cfg_.record_seconds * rate * 3) + 48));
@@ -703,7 +709,8 @@ private:
       {
         std::vector<double> lo(d.counts[a][0].begin(), d.counts[a][0].begin() + d.n[a][0]);
         std::vector<double> hi(d.counts[a][1].begin(), d.counts[a][1].begin() + d.n[a][1]);
-        cal.arm[a] = fitPotentiometer(lo, model_.limits[a].lower, hi, model_.limits[a].upper);
+        const JointLimits& lim = controller_->dynamics().limit(a);
+        cal.arm[a] = fitPotentiometer(lo, lim.lower, hi, lim.upper);
       }
     }
     catch (const std::exception& ex)
@@ -1133,7 +1140,7 @@ private:
 
   ros::NodeHandle nh_, pnh_;
   diagnostic_updater::Updater updater_;
-  RigModel model_;
+  skater_description::Rig rig_;
   DriverConfig cfg_;
   std::string script_topic_, iface_name_;
   bool run_on_receive_ = true;

@@ -35,6 +35,8 @@ struct FaultSettings
   double corrupt_tx = 0.0;    ///< sensor answers with a flipped payload bit or a short DLC
   int delay_tx_cycles = 0;    ///< sensor answers held back this many cycles [0, 1000]
   std::array<PotFault, 2> pot{ { PotFault::kNone, PotFault::kNone } };
+  /// amplifier i reports its current limit (fault::kOvercurrent1/2) while set
+  std::array<bool, 2> overcurrent{ { false, false } };
 
   /// @throw std::invalid_argument naming the field.
   void validate() const;

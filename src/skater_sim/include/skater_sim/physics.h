@@ -24,7 +24,9 @@
 // holds while |lambda| <= h tau_static, else it slips with kinetic friction -tau_c sign(v).
 #pragma once
 
+#include <skater_description/motor.h>
 #include <skater_description/planar_model.h>
+#include <skater_description/rig_dynamics.h>
 
 #include <Eigen/Core>
 
@@ -34,8 +36,8 @@
 
 namespace skater_sim
 {
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
+using skater_description::Mat3;
+using skater_description::Vec3;
 
 /// Free joint (psi3) effects; all zero in memo-ideal mode.
 struct FreeJointParams
@@ -58,19 +60,8 @@ struct StopParams
   double damping = 10.0;   ///< [N m s/rad] (damping ratio ~0.2), only in contact, never pulls
 };
 
-/// DC servo motor + voltage amplifier + DAC (Pittman DC servo class, direct drive; the memo gives
-/// none of these numbers: they are assumptions, doc/sim.md).
-struct MotorParams
-{
-  double torque_constant = 0.0435;  ///< K_t [N m/A]
-  double back_emf = 0.0435;         ///< K_e [V s/rad] (= K_t in SI)
-  double resistance = 2.0;          ///< winding resistance [ohm]
-  double rotor_inertia = 2.4e-6;    ///< rotor turns with the arm [kg m^2]
-  double amp_gain = 3.0;            ///< amplifier voltage gain [V/V]
-  double supply_voltage = 24.0;     ///< amplifier saturation [V]
-  int dac_bits = 12;                ///< signed DAC resolution [bits]
-  double dac_full_scale = 10.0;     ///< DAC output at full scale [V]
-};
+/// The motors' constants have one home: skater_description/motor.h (the DAC is the protocol's).
+using skater_description::MotorParams;
 
 /// Everything the physics needs besides the rig; validate() names the bad key.
 struct PhysicsConfig
@@ -120,37 +111,42 @@ struct StepStats
 /// Prescribed arm motion (test mode): fills psi1(t), psi2(t) [rad].
 using ArmTrajectory = std::function<void(double t, double& psi1, double& psi2)>;
 
-/// The rig's mass matrix, potential and their derivatives (constants only; no state).
-class RigDynamics
+/// The rig's Lagrangian L = T - V: the kinetic energy is skater_description::RigDynamics (the
+/// workspace's one mass matrix, rotor inertia included), the potential V = tether + tilt + hard
+/// stops is the simulator's (constants only; no state).
+class Lagrangian
 {
 public:
   /// @throw std::invalid_argument if the config is invalid (validate()).
-  RigDynamics(const skater_description::Rig& rig, const PhysicsConfig& cfg);
+  Lagrangian(const skater_description::Rig& rig, const PhysicsConfig& cfg);
 
-  /// Mq(q) in (psi3, psi1, psi2) [kg m^2].
-  Mat3 massMatrix(const Vec3& q) const;
-  /// dMq/dq_j for j = 0..2.
-  void massMatrixDerivatives(const Vec3& q, std::array<Mat3, 3>& dm) const;
-  /// d^2 Mq / dq_j dq_k (symmetric in j, k).
-  void massMatrixSecondDerivatives(const Vec3& q, std::array<std::array<Mat3, 3>, 3>& ddm) const;
-  /// Mq, dMq and (if ddm) d2Mq in one evaluation of the trigonometry.
-  void massMatrixAll(const Vec3& q, Mat3& m, std::array<Mat3, 3>& dm, std::array<std::array<Mat3, 3>, 3>* ddm) const;
+  /// The kinetic part (mass matrix and its derivatives in q = (psi3, psi1, psi2)).
+  const skater_description::RigDynamics& kinetic() const
+  {
+    return t_;
+  }
+  /// Mq(q) [kg m^2].
+  Mat3 massMatrix(const Vec3& q) const
+  {
+    return t_.massMatrix(q);
+  }
   /// Potential energy [J]: tether + tilt + hard-stop springs.
   double potential(const Vec3& q) const;
   /// Gradient and Hessian of the potential.
   void potentialDerivatives(const Vec3& q, Vec3& grad, Mat3& hess) const;
   /// Hard-stop spring part of the potential [J].
   double stopPotential(const Vec3& q) const;
-  /// Kinetic energy 1/2 q'^T Mq q' [J].
-  double kinetic(const Vec3& q, const Vec3& qd) const;
   /// Velocity from momentum: q' = Mq^-1 p.
-  Vec3 velocity(const Vec3& q, const Vec3& p) const;
+  Vec3 velocity(const Vec3& q, const Vec3& p) const
+  {
+    return t_.velocity(q, p);
+  }
   /// Total energy T + V at a node [J].
   double energy(const State& s) const;
 
   const skater_description::KCoefficients& k() const
   {
-    return k_;
+    return t_.k();
   }
   const PhysicsConfig& config() const
   {
@@ -158,30 +154,26 @@ public:
   }
   const skater_description::Rig& rig() const
   {
-    return rig_;
+    return t_.rig();
   }
   /// Arm i (0 = arm1, 1 = arm2) lower/upper stop [rad].
   double lower(int i) const
   {
-    return lower_[i];
+    return t_.limit(i).lower;
   }
   double upper(int i) const
   {
-    return upper_[i];
+    return t_.limit(i).upper;
   }
   /// sum_i m_i x_i (world, pinned about the pivot) as (s1, s2, s3) weights on e(theta_i) [kg m].
   const Vec3& comWeights() const
   {
-    return s_;
+    return t_.comWeights();
   }
 
 private:
-  skater_description::Rig rig_;
   PhysicsConfig cfg_;
-  skater_description::KCoefficients k_;
-  Mat3 c0_, c1_, c2_, c12_;  // Mq = c0 + c1 cos psi1 + c2 cos psi2 + c12 cos(psi1 - psi2)
-  Vec3 s_;                   // com weights for theta1, theta2, theta3
-  double lower_[2], upper_[2];
+  skater_description::RigDynamics t_;
 };
 
 /// The rig in time: motors, friction, stops, integrator. Preallocated, no allocation in step().
@@ -249,7 +241,7 @@ public:
   {
     return stats_;
   }
-  const RigDynamics& dynamics() const
+  const Lagrangian& dynamics() const
   {
     return dyn_;
   }
@@ -264,7 +256,7 @@ private:
   void forces(const Vec3& q0, const Vec3& q1, double h, double friction_dir, Vec3& f, Mat3& df_dv) const;
   void stepMidpoint(double h);
 
-  RigDynamics dyn_;
+  Lagrangian dyn_;
   State state_;
   bool motors_enabled_ = false;
   int dac_counts_[2] = { 0, 0 };
