@@ -13,7 +13,8 @@ if(CATKIN_ENABLE_TESTING)
     COMMENT "${PROJECT_NAME}: writing the replay fixture bag")
   add_custom_target(${PROJECT_NAME}_replay_bag ALL DEPENDS ${REPLAY_BAG})
 
-  add_rostest(test/model_topic.test)
+  # what skater_msgs adds (enum mirrors, the raw cycle offset, k_ij names and modes, plan methods)
+  catkin_add_nosetests(test/test_msg_conventions.py)
   add_rostest(test/replay_tf.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
   add_rostest(test/replay_rviz.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
   # issue 7, end to end (skater_bringup): lockstep experiments against the simulator, /joint_states
@@ -27,6 +28,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_friction_model.py DEPENDENCIES sim_prescribed)
   # issue 15: every shipped launch file's arguments documented (roslaunch --ros-args, no master)
   catkin_add_nosetests(test/test_launch_args.py TIMEOUT 180)  # >= 5x its idle 30 s
+  # issue 15: the README's by-hand path run as written (its own master, ports, ROS_HOME; 86 s idle)
+  catkin_add_nosetests(test/test_readme_by_hand.py TIMEOUT 900 DEPENDENCIES driver sim)
+  # issue 15: the README's two-machine split on 127.0.0.1 (rig) and 127.0.0.2 (operator; 21 s idle)
+  catkin_add_nosetests(test/test_two_hosts.py TIMEOUT 600 DEPENDENCIES driver sim)
   # issue 15: every node answers --help without a master
   catkin_add_nosetests(test/test_node_help.py DEPENDENCIES driver sim monitor)
   add_rostest(test/replay_rviz_bringup.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
