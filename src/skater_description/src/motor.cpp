@@ -29,7 +29,6 @@ void MotorParams::validate(const std::string& prefix) const
   check(in(torque_constant, 0, 10, true), prefix + "torque_constant", torque_constant, "(0, 10] N m/A");
   check(in(back_emf, 0, 10, false), prefix + "back_emf", back_emf, "[0, 10] V s/rad");
   check(in(resistance, 0, 1e3, true), prefix + "resistance", resistance, "(0, 1000] ohm");
-  check(in(rotor_inertia, 0, 1e-3, false), prefix + "rotor_inertia", rotor_inertia, "[0, 1e-3] kg m^2");
   check(in(amp_gain, 0, 100, true), prefix + "amp_gain", amp_gain, "(0, 100] V/V");
   check(in(supply_voltage, 0, 200, true), prefix + "supply_voltage", supply_voltage, "(0, 200] V");
 }

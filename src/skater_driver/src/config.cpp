@@ -119,7 +119,7 @@ DriverConfig DriverConfig::load(const ParamSource& src, const skater_description
     throw ConfigError("parameter '" + r.resolve("clock") + "' = '" + clock + "' must be 'realtime' or 'lockstep'");
   LoopConfig& l = c.loop;
   l.lockstep = clock == "lockstep";
-  const double rate = r.real("rate", 2500.0, 100.0, 10000.0, "Hz");
+  const double rate = r.real("rate", skater_can::kCommandRate, 100.0, 10000.0, "Hz");
   l.period = 1.0 / rate;
   // lockstep runs flat out, paced by the box: SCHED_FIFO there would starve the machine
   l.sched_fifo = r.boolean("sched_fifo", !l.lockstep);

@@ -39,26 +39,37 @@ double sign(double x)
 {
   return (x > 0) - (x < 0);
 }
+
+// a value against its range in skater_description/config/rig_physics.yaml (the one home of the
+// free-joint, rotor and gravity ranges); lower: a further lower bound named by the range's at_least
+void checkRange(const char* key, double v, double lower = -HUGE_VAL)
+{
+  const sd::rig_physics::Range* r = sd::rig_physics::range(key);
+  if (!r)
+    throw std::logic_error(std::string("rig_physics.yaml has no range for '") + key + "'");
+  const auto text = [](double x) {
+    return std::abs(std::abs(x) - 2 * M_PI) < 1e-12 ? std::string(x < 0 ? "-2 pi" : "2 pi") : num(x);
+  };
+  const bool ok = finite(v) && (r->min_open ? v > r->min : v >= r->min) && (r->max_open ? v < r->max : v <= r->max) &&
+                  v >= lower;
+  const std::string lo = *r->at_least ? std::string(r->at_least) : text(r->min);
+  const std::string unit = std::string(r->unit) == "1" ? "" : std::string(" ") + r->unit;
+  check(ok, key, v, (r->min_open ? "(" : "[") + lo + ", " + text(r->max) + (r->max_open ? ")" : "]") + unit);
+}
 }  // namespace
 
 void PhysicsConfig::validate() const
 {
   const auto& f = free_joint;
-  check(finite(f.coulomb_torque) && f.coulomb_torque >= 0 && f.coulomb_torque <= 1, "free_joint/coulomb_torque",
-        f.coulomb_torque, "[0, 1] N m");
-  check(finite(f.static_torque) && f.static_torque >= f.coulomb_torque && f.static_torque <= 1,
-        "free_joint/static_torque", f.static_torque, "[free_joint/coulomb_torque, 1] N m");
-  check(finite(f.stick_velocity) && f.stick_velocity > 0 && f.stick_velocity <= 1, "free_joint/stick_velocity",
-        f.stick_velocity, "(0, 1] rad/s");
-  check(finite(f.damping) && f.damping >= 0 && f.damping <= 1, "free_joint/damping", f.damping, "[0, 1] N m s/rad");
-  check(finite(f.tether_stiffness) && f.tether_stiffness >= 0 && f.tether_stiffness <= 1,
-        "free_joint/tether_stiffness", f.tether_stiffness, "[0, 1] N m/rad");
-  check(finite(f.tether_neutral) && std::abs(f.tether_neutral) <= 1e4, "free_joint/tether_neutral",
-        f.tether_neutral, "[-1e4, 1e4] rad");
-  check(finite(f.tilt_angle) && f.tilt_angle >= 0 && f.tilt_angle <= 0.2, "free_joint/tilt_angle", f.tilt_angle,
-        "[0, 0.2] rad");
-  check(finite(f.tilt_direction) && std::abs(f.tilt_direction) <= 2 * M_PI, "free_joint/tilt_direction",
-        f.tilt_direction, "[-2 pi, 2 pi] rad");
+  checkRange("free_joint/coulomb_torque", f.coulomb_torque);
+  checkRange("free_joint/static_torque", f.static_torque, f.coulomb_torque);
+  checkRange("free_joint/stick_velocity", f.stick_velocity);
+  checkRange("free_joint/damping", f.damping);
+  checkRange("free_joint/tether_stiffness", f.tether_stiffness);
+  checkRange("free_joint/tether_neutral", f.tether_neutral);
+  checkRange("free_joint/tilt_angle", f.tilt_angle);
+  checkRange("free_joint/tilt_direction", f.tilt_direction);
+  checkRange("motor/rotor_inertia", motor.rotor_inertia);
   check(finite(stops.stiffness) && stops.stiffness > 0 && stops.stiffness <= 1e6, "stops/stiffness",
         stops.stiffness, "(0, 1e6] N m/rad");
   check(finite(stops.damping) && stops.damping >= 0 && stops.damping <= 1000, "stops/damping", stops.damping,
@@ -67,7 +78,7 @@ void PhysicsConfig::validate() const
   check(substeps >= 4 && substeps <= 1000, "substeps", substeps, "[4, 1000] per cycle");
   check(order == 2 || order == 4, "order", order, "2 or 4");
   check(finite(cycle) && cycle > 0 && cycle <= 0.1, "cycle", cycle, "(0, 0.1] s");
-  check(finite(gravity) && gravity >= 0 && gravity <= 20, "gravity", gravity, "[0, 20] m/s^2");
+  checkRange("gravity", gravity);
   check(finite(newton_tol) && newton_tol > 0 && newton_tol <= 1e-6, "newton_tol", newton_tol, "(0, 1e-6]");
   check(newton_max_iter >= 2 && newton_max_iter <= 100, "newton_max_iter", newton_max_iter, "[2, 100]");
 }
@@ -83,13 +94,17 @@ PhysicsConfig rigConfig(const sd::Rig& rig)
 {
   PhysicsConfig c;
   c.free_joint.coulomb_torque = rig.free_joint.friction;  // URDF <dynamics friction>
-  c.free_joint.static_torque = 1.25 * rig.free_joint.friction;  // assumption: break-away 25 % above
   c.free_joint.damping = rig.free_joint.damping;           // URDF <dynamics damping>
-  c.free_joint.stick_velocity = 1e-3;
-  c.free_joint.tether_stiffness = 1e-5;  // ribbon cable: 0.6 mN m after ten turns (memo 4.2)
-  c.free_joint.tether_neutral = 0.0;
-  c.free_joint.tilt_angle = 5e-4;  // residual after levelling the platform (memo 4): 0.03 deg
-  c.free_joint.tilt_direction = 0.0;
+  // the rest: skater_description/config/rig_physics.yaml (assumptions; doc/sim.md gives each source)
+  namespace rp = sd::rig_physics;
+  c.free_joint.static_torque = rp::rigValue("free_joint/static_ratio") * rig.free_joint.friction;
+  c.free_joint.stick_velocity = rp::rigValue("free_joint/stick_velocity");
+  c.free_joint.tether_stiffness = rp::rigValue("free_joint/tether_stiffness");
+  c.free_joint.tether_neutral = rp::rigValue("free_joint/tether_neutral");
+  c.free_joint.tilt_angle = rp::rigValue("free_joint/tilt_angle");
+  c.free_joint.tilt_direction = rp::rigValue("free_joint/tilt_direction");
+  c.motor.rotor_inertia = rp::rigValue("motor/rotor_inertia");
+  c.gravity = rp::rigValue("gravity");
   return c;
 }
 

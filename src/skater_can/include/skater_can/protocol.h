@@ -26,6 +26,8 @@ constexpr uint8_t kHeartbeatDlc = 8;
 
 // Cycle times (DBC GenMsgCycleTime is in ms; the command period is 0.4 ms).
 constexpr uint32_t kCommandPeriodUs = 400;     ///< 2500 Hz
+constexpr double kCommandPeriod = kCommandPeriodUs / 1e6;  ///< [s] (= 4e-4 exactly rounded), the one home of the cycle time
+constexpr double kCommandRate = 1e6 / kCommandPeriodUs;     ///< [Hz]
 constexpr uint32_t kHeartbeatPeriodMs = 100;   ///< 10 Hz
 constexpr uint32_t kEmergencyInhibitMs = 10;   ///< at most one Emergency per 10 ms
 

@@ -6,6 +6,8 @@
 //   V = clamp(amp_gain * V_dac, +-supply_voltage),  tau = torque_constant (V - back_emf omega) / resistance
 #pragma once
 
+#include "skater_description/rig_physics_table.h"
+
 #include <string>
 
 namespace skater_description
@@ -15,7 +17,7 @@ struct MotorParams
   double torque_constant = 0.0435;  ///< K_t [N m/A]
   double back_emf = 0.0435;         ///< K_e [V s/rad] (= K_t in SI)
   double resistance = 2.0;          ///< winding resistance [ohm]
-  double rotor_inertia = 2.4e-6;    ///< rotor turns with the arm [kg m^2]
+  double rotor_inertia = rig_physics::rigValue("motor/rotor_inertia");  ///< turns with the arm [kg m^2] (rig_physics.yaml)
   double amp_gain = 3.0;            ///< amplifier voltage gain [V/V]
   double supply_voltage = 24.0;     ///< amplifier saturation [V]
 

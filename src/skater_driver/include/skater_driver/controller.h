@@ -69,7 +69,7 @@ struct ControllerParams
   bool feed_forward = true;  ///< model-based equivalent control on
   double velocity_cutoff_hz = 40.0;
   double free_velocity_cutoff_hz = 30.0;
-  double period = 4e-4;  ///< nominal cycle [s]
+  double period = skater_can::kCommandPeriod;  ///< nominal cycle [s]
   MotorParams motor;
   CalibrationParams calibration;
   SafetyConfig safety;
@@ -152,7 +152,7 @@ struct Event
 struct CycleInput
 {
   double time = 0.0;   ///< loop time [s] (monotonic or lockstep cycle count x period)
-  double dt = 4e-4;    ///< time since the previous cycle [s]
+  double dt = skater_can::kCommandPeriod;  ///< time since the previous cycle [s]
   bool have_sensor = false;  ///< a fresh Sensor (the answer to the last command) arrived
   skater_can::SensorFrame sensor;
   bool stale_sensor = false; ///< only an answer to an earlier command arrived (not used)

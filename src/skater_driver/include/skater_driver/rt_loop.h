@@ -25,7 +25,7 @@ namespace skater_driver
 struct LoopConfig
 {
   bool lockstep = false;           ///< paced by the box's answer instead of the clock
-  double period = 4e-4;            ///< [s]
+  double period = skater_can::kCommandPeriod;  ///< [s]
   bool sched_fifo = true;          ///< request SCHED_FIFO
   int priority = 80;               ///< SCHED_FIFO priority
   int cpu = -1;                    ///< pin to this CPU (-1: no affinity)

@@ -4,6 +4,7 @@
 // sample and the limit.
 #pragma once
 
+#include <skater_can/protocol.h>
 #include <skater_description/planar_model.h>
 #include "skater_driver/script.h"
 
@@ -20,7 +21,7 @@ struct ScriptLimits
   double max_velocity = 6.0;        ///< [rad/s] (also capped by the URDF velocity)
   double max_acceleration = 60.0;   ///< [rad/s^2]
   double start_tolerance = 0.05;    ///< [rad] |script(0) - current| allowed
-  double sample_period = 4e-4;      ///< [s] interpolated samples checked at this spacing
+  double sample_period = skater_can::kCommandPeriod;  ///< [s] interpolated samples checked at this spacing
   double max_duration = 600.0;      ///< [s]
 };
 

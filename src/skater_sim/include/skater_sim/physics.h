@@ -24,6 +24,7 @@
 // holds while |lambda| <= h tau_static, else it slips with kinetic friction -tau_c sign(v).
 #pragma once
 
+#include <skater_can/protocol.h>
 #include <skater_description/motor.h>
 #include <skater_description/planar_model.h>
 #include <skater_description/rig_dynamics.h>
@@ -73,8 +74,8 @@ struct PhysicsConfig
   bool motors_enabled_default = false;
   int substeps = 4;       ///< substeps per cycle (>= 4)
   int order = 2;          ///< 2: midpoint rule, 4: triple-jump composition of it
-  double cycle = 400e-6;  ///< control cycle [s] (memo 4.1: 2500 Hz)
-  double gravity = 9.81;  ///< [m/s^2]
+  double cycle = skater_can::kCommandPeriod;  ///< control cycle [s] (memo 4.1: 2500 Hz; the protocol's)
+  double gravity = skater_description::rig_physics::rigValue("gravity");  ///< [m/s^2] (rig_physics.yaml)
   double newton_tol = 1e-12;  ///< Newton stops when |dq| <= tol |q1 - q0|
   int newton_max_iter = 30;
 

@@ -146,7 +146,7 @@ public:
     }
     box_ = std::make_unique<Box>(rig_, cfg_.physics, cfg_.box);
     box_->physics().reset(cfg_.initial_q);
-    const uint64_t every = std::max<uint64_t>(1, uint64_t(std::llround(2500.0 / cfg_.ground_truth_rate)));
+    const uint64_t every = std::max<uint64_t>(1, uint64_t(std::llround(skater_can::kCommandRate / cfg_.ground_truth_rate)));
     skater_can::BusOptions bo;
     bo.rx_ids = skater_can::boxRxIds();
     try
