@@ -8,7 +8,6 @@
 
 #include "skater_driver/calibration.h"
 #include "skater_driver/faults.h"
-#include "skater_driver/rig_model.h"
 #include "skater_driver/script.h"
 #include "skater_driver/sensor_checks.h"
 #include "skater_driver/sliding_mode.h"
@@ -16,22 +15,22 @@
 
 #include <skater_can/codec.h>
 #include <skater_can/protocol.h>
+#include <skater_description/motor.h>
+#include <skater_description/rig_dynamics.h>
 
 #include <array>
 #include <cstdint>
 
 namespace skater_driver
 {
-/// DC motor + voltage amplifier + DAC, to turn a torque into DAC counts (doc/control.md):
-///   V = R tau / Kt + Ke w,  counts = V / (amp_gain * kDacVoltsPerCount)
-struct MotorParams
-{
-  double torque_constant = 0.0435;  ///< Kt [N m/A]
-  double back_emf = 0.0435;         ///< Ke [V s/rad]
-  double resistance = 2.0;          ///< [ohm]
-  double amp_gain = 3.0;            ///< [V/V]
-  double supply_voltage = 24.0;     ///< amplifier saturation [V]
-};
+/// The rig's kinetic energy in q = (psi3, psi1, psi2) and the arm torques (skater_description).
+using skater_description::JointLimits;
+using skater_description::Mat3;
+using skater_description::RigDynamics;
+using skater_description::Vec3;
+/// DC motor + voltage amplifier, to turn a torque into DAC counts (doc/control.md):
+///   V = R tau / Kt + Ke w,  counts = V / (amp_gain * kDacVoltsPerCount). One home: skater_description.
+using skater_description::MotorParams;
 
 /// Slow drive to the hard stops (calibrate service).
 struct CalibrationParams
@@ -70,7 +69,7 @@ struct ControllerParams
   bool feed_forward = true;  ///< model-based equivalent control on
   double velocity_cutoff_hz = 40.0;
   double free_velocity_cutoff_hz = 30.0;
-  double period = 4e-4;  ///< nominal cycle [s]
+  double period = skater_can::kCommandPeriod;  ///< nominal cycle [s]
   MotorParams motor;
   CalibrationParams calibration;
   SafetyConfig safety;
@@ -153,7 +152,7 @@ struct Event
 struct CycleInput
 {
   double time = 0.0;   ///< loop time [s] (monotonic or lockstep cycle count x period)
-  double dt = 4e-4;    ///< time since the previous cycle [s]
+  double dt = skater_can::kCommandPeriod;  ///< time since the previous cycle [s]
   bool have_sensor = false;  ///< a fresh Sensor (the answer to the last command) arrived
   skater_can::SensorFrame sensor;
   bool stale_sensor = false; ///< only an answer to an earlier command arrived (not used)
@@ -199,8 +198,11 @@ struct CalibrationData
 class Controller
 {
 public:
-  /// @param model the rig from the URDF; @param cal the potentiometer maps to start with.
-  Controller(const RigModel& model, const ControllerParams& p, const PotCalibration& cal);
+  /// @param rig the rig from the URDF (skater_description::loadRig); its dynamics take the
+  /// rotor inertia of p.motor. @param cal the potentiometer maps to start with.
+  Controller(const skater_description::Rig& rig, const ControllerParams& p, const PotCalibration& cal);
+  /// The rig's dynamics the feed-forward uses (limits included).
+  const RigDynamics& dynamics() const { return dyn_; }
 
   /// Hand in a request (RT thread, before step()). Replies go to `events` via pushEvent.
   void handle(const Request& r);
@@ -242,7 +244,6 @@ private:
   void reference(double t, Reference& r);
   void calibrationStep(double t, Reference& r, std::array<double, 2>& tau_max);
 
-  RigModel model_;
   RigDynamics dyn_;
   ControllerParams p_;
   SafetyMonitor safety_;

@@ -4,7 +4,8 @@
 // sample and the limit.
 #pragma once
 
-#include "skater_driver/rig_model.h"
+#include <skater_can/protocol.h>
+#include <skater_description/planar_model.h>
 #include "skater_driver/script.h"
 
 #include <array>
@@ -15,12 +16,12 @@ namespace skater_driver
 /// What a script must satisfy.
 struct ScriptLimits
 {
-  std::array<JointLimit, 2> joint;  ///< URDF limits of arm1_joint, arm2_joint
+  std::array<skater_description::JointLimits, 2> joint;  ///< URDF limits of arm1_joint, arm2_joint
   double position_margin = 0.05;    ///< [rad] kept from each limit
   double max_velocity = 6.0;        ///< [rad/s] (also capped by the URDF velocity)
   double max_acceleration = 60.0;   ///< [rad/s^2]
   double start_tolerance = 0.05;    ///< [rad] |script(0) - current| allowed
-  double sample_period = 4e-4;      ///< [s] interpolated samples checked at this spacing
+  double sample_period = skater_can::kCommandPeriod;  ///< [s] interpolated samples checked at this spacing
   double max_duration = 600.0;      ///< [s]
 };
 
