@@ -31,7 +31,7 @@ from .reconstruction import line_integral, loop_integral
 from .script import Script, Segment, time_segment
 from .systems import System, wrap_angle
 
-METHODS = ("sinusoid", "max_phase", "min_effort")
+METHODS = ("sinusoid", "max_phase", "min_effort", "time_optimal")  # time_optimal: time_optimal.py
 
 
 class PlanError(ValueError):
@@ -45,6 +45,7 @@ class PlannerConfig:
     lower: Tuple[float, float]  #: hard joint limits (arm1, arm2), from the URDF
     upper: Tuple[float, float]
     velocity_limit: Tuple[float, float] = (math.inf, math.inf)  #: URDF <limit velocity>
+    effort_limit: Tuple[float, float] = (math.inf, math.inf)  #: URDF <limit effort> [N m] (time_optimal)
     margin: float = 0.05  #: every script sample keeps this far from the hard limits
     max_velocity: float = 2.0
     max_acceleration: float = 8.0
@@ -89,7 +90,7 @@ class PlannerConfig:
         """Limits from skater_description.model.Rig (the URDF), the rest from overrides."""
         a1, a2 = rig.limits[rig.joint_names[0]], rig.limits[rig.joint_names[1]]
         cfg = PlannerConfig(lower=(a1.lower, a2.lower), upper=(a1.upper, a2.upper),
-                            velocity_limit=(a1.velocity, a2.velocity))
+                            velocity_limit=(a1.velocity, a2.velocity), effort_limit=(a1.effort, a2.effort))
         for k, v in overrides.items():
             if not hasattr(cfg, k):
                 raise PlanError(f"unknown planner parameter '{k}'")
@@ -218,6 +219,8 @@ class Planner:
             fam.centre, fam.kind, fam.shape = shape.c, "shape", shape
         elif method == "min_effort":
             fam = _MinEffortFamily(self)
+        elif method == "time_optimal":
+            raise PlanError("method 'time_optimal' plans whole reorientations (reorient), not loops of a given phase")
         else:
             raise PlanError(f"method '{method}' unknown; use one of {METHODS}")
         if fam.max_phase < 1e-6:
@@ -369,6 +372,10 @@ class Planner:
         method = method or self.config.method
         if method not in METHODS:
             raise PlanError(f"method '{method}' unknown; use one of {METHODS}")
+        if method == "time_optimal":  # loops, their count and the time law together (time_optimal.py)
+            from .time_optimal import plan_reorient as time_optimal_reorient
+
+            return time_optimal_reorient(self, start, target_psi3, target_shape, relative, shorter_way, loop_count)
         p0, psi30 = self._check_start(start)
         if not math.isfinite(target_psi3):
             raise PlanError(f"target psi3 = {target_psi3} is not finite")
