@@ -60,7 +60,10 @@ class FrictionModelVsSimulator(unittest.TestCase):
 
     def compare(self, mode, options, cases, tol_final, tol_path):
         for start, delta in cases:
-            plan = self.planner.plan_reorient(start, delta, relative=True)
+            # the memo's circles, as before the planner's default became max_phase (issue 16): the
+            # paths these bounds were set on (the max-phase loops' corners add stick-slip
+            # transitions, whose timing each integrator resolves at its own step: doc/planner.md)
+            plan = self.planner.plan_reorient(start, delta, relative=True, method="sinusoid")
             physics, cpp, n = run_cpp(plan.script, mode, 5.0, *options)
             self.assertEqual(physics["inertia"], "pinned")
             params = FreeJointParams.from_mapping({k: v for k, v in physics.items() if k != "inertia"}, strict=False)

@@ -8,7 +8,7 @@
        Arguments: roslaunch -\-ros-args skater_bringup real_rig.launch -->
   <arg name="bus" default="can0" doc="CAN interface of the interface box (SocketCAN name, e.g. can0)"/>
   <arg name="rviz" default="false" doc="true: open rviz with skater_bringup's config (needs a display)"/>
-  <arg name="method" default="sinusoid" doc="planner method: sinusoid | max_phase | min_effort"/>
+  <arg name="method" default="max_phase" doc="planner method: max_phase (the most phase per loop) | sinusoid (the memo's circles) | min_effort"/>
   <arg name="max_velocity" default="2.0"
        doc="planner speed limit [rad/s] (the driver accepts scripts up to 6 rad/s)"/>
   <arg name="max_acceleration" default="8.0"

@@ -19,7 +19,7 @@
   <arg name="sim_port" default="20110" doc="UDP port of the simulator's end of the CAN link (change both ports to run several rigs)"/>
   <arg name="driver_port" default="20111" doc="UDP port of the driver's end of the CAN link"/>
   <arg name="rviz" default="false" doc="true: open rviz with skater_bringup's config (needs a display)"/>
-  <arg name="method" default="sinusoid" doc="planner method: sinusoid | max_phase | min_effort"/>
+  <arg name="method" default="max_phase" doc="planner method: max_phase (the most phase per loop) | sinusoid (the memo's circles) | min_effort"/>
   <!-- Rig physics: faster than the planner's defaults (2, 8): the free joint's Coulomb friction is a
        fixed torque, the arms' reaction torques grow with the acceleration, so fast loops come
        closer to the frictionless prediction (README, "Accuracy"). Memo-ideal: the defaults (slower

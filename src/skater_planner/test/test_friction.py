@@ -237,12 +237,16 @@ class FrictionAware(unittest.TestCase):
             goal = start[2] + delta
             self.assertAlmostEqual(plan.target_psi3, goal, places=12)
             self.assertLess(abs(plan.predicted_final_psi3 - goal), 5e-5)
-            # an independent simulation of the returned script agrees with its prediction
+            # an independent simulation of the returned script (half the step) agrees with its
+            # prediction to the model's own step error, which grows with the script's stick-slip
+            # transitions (doc/planner.md: ~1e-3 rad between the steps 2e-4 and 2.5e-5 s over 56 s)
             again = BodyModel(K, RIG, RIGLIKE, step=1e-4).simulate(plan.script, start[2])
-            self.assertLess(abs(again.final_psi3 - goal), 1e-4)
-            # the frictionless plan would miss by more than the tolerance
-            self.assertGreater(abs(BodyModel(K, RIG, RIGLIKE).simulate(
-                base.plan_reorient(start, delta, relative=True).script, start[2]).final_psi3 - goal), 1e-3)
+            self.assertLess(abs(again.final_psi3 - goal), 1e-4 + 1e-3 * plan.script.duration / 56.0)
+            # the frictionless plan of the same family misses by ten times the tolerance or more:
+            # the solve had something to do (the max-phase loops' 4 mrad correction: 0.6 mrad)
+            geo = base.plan_reorient(start, delta, relative=True, method=plan.method)
+            self.assertGreater(abs(BodyModel(K, RIG, RIGLIKE).simulate(geo.script, start[2]).final_psi3 - goal),
+                               10 * fa.tolerance)
             self.assertIn("+friction", plan.model)
             pts = plan.script.eval(np.linspace(0, plan.script.duration, 2000))[0]
             box = base.box
@@ -252,29 +256,60 @@ class FrictionAware(unittest.TestCase):
             k = plan.knots(SYSTEM)
             self.assertAlmostEqual(k["psi3"][0], start[2], places=12)
 
-    def test_loop_count_chosen_with_friction(self):
-        # issue 16: at the shipped speeds (config/planner.yaml: 2 rad/s, 8 rad/s^2) from (3.472,
-        # 1.314) by -2.0 rad friction eats so much of each loop that the base plan's 4 loops (and
-        # the old secant's, which kept them) miss by 0.42 rad or more at every offset
-        base = planner(2.0, 8.0)
+    def check_loop_count(self, base, method, start, delta):
+        """The friction-aware plan of `method` needs more loops than the geometric one, and the
+        fewest of the family's largest phase that reach: one fewer cannot, at any offset."""
         fa = FrictionAwarePlanner(base, BodyModel(K, RIG, RIGLIKE), tolerance=5e-5)
-        start, delta = [3.472, 1.314, 0.0], -2.0
-        geo = base.plan_reorient(start, delta, relative=True)
-        plan = fa.plan_reorient(start, delta, relative=True)
-        self.assertLessEqual(abs(plan.predicted_final_psi3 - (start[2] + delta)), fa.tolerance)
+        goal = start[2] + delta
+        geo = base.plan_reorient(start, delta, relative=True, method=method)
+        plan = fa.plan_reorient(start, delta, relative=True, method=method)
+        self.assertEqual(plan.method, method)
+        self.assertLessEqual(abs(plan.predicted_final_psi3 - goal), fa.tolerance)
         self.assertGreater(plan.loop_count, geo.loop_count)
-        # the fewest loops of the family's largest phase that reach: one fewer cannot, at any offset
-        fam = base.family(base.config.method)
-        short = base.plan_reorient(start, start[2] + delta - (plan.loop_count - 1) * fam.max_phase * (1 - 1e-4)
+        fam = base.family(method)
+        sign = math.copysign(1.0, delta)
+        short = base.plan_reorient(start, goal + sign * (plan.loop_count - 1) * fam.max_phase * (1 - 1e-4)
                                    - geo.loop_count * geo.phase_per_loop, shorter_way=False,
-                                   loop_count=plan.loop_count - 1)
+                                   loop_count=plan.loop_count - 1, method=method)
         got = BodyModel(K, RIG, RIGLIKE).simulate(short.script, start[2]).final_psi3
-        self.assertGreater(got - (start[2] + delta), fa.tolerance, "one loop fewer at the largest phase still reaches")
+        self.assertGreater(sign * (goal - got), fa.tolerance, "one loop fewer at the largest phase still reaches")
         # the reported prediction is the model's own run of the returned script (not a coarse one);
         # (at 56 s and many stick-slip transitions the model itself moves by ~1e-3 rad between the
         # steps 2e-4 and 2.5e-5 s: doc/planner.md)
         again = BodyModel(K, RIG, RIGLIKE).simulate(plan.script, start[2])
         self.assertEqual(again.final_psi3, plan.predicted_final_psi3)
+        return plan, geo
+
+    def test_loop_count_chosen_with_friction(self):
+        # issue 16: at the shipped speeds (config/planner.yaml: 2 rad/s, 8 rad/s^2) from (3.472,
+        # 1.314) by -2.0 rad friction eats so much of each circle that the base plan's 4 loops (and
+        # the old secant's, which kept them) miss by 0.42 rad or more at every offset
+        self.check_loop_count(planner(2.0, 8.0), "sinusoid", [3.472, 1.314, 0.0], -2.0)
+        # the max-phase loops at the rig's speeds from the balanced shape by -3.14 rad: the base
+        # plan's 5 loops of the largest phase give -2.44 rad under the model
+        self.check_loop_count(planner(), "max_phase", [3.1, 3.1, 0.0], -3.14)
+
+    def test_default_family_falls_back_to_circles_under_friction(self):
+        """+3.14 rad from the balanced shape at 5 rad/s, 60 rad/s^2: no count of max-phase loops
+        gets there under the model (their phase saturates near +3.13 rad at seven loops), seven
+        circles do. Asked for max_phase: refused ('short'); by default: the circles."""
+        from skater_planner.friction import Unreachable
+
+        base = planner()
+        self.assertEqual(base.config.method, "max_phase")
+        fa = FrictionAwarePlanner(base, BodyModel(K, RIG, RIGLIKE))
+        start, delta = [3.1, 3.1, 0.0], 3.14
+        with self.assertRaises(Unreachable) as cm:
+            fa.plan_reorient(start, delta, relative=True, method="max_phase")
+        self.assertEqual(cm.exception.reason, "short")
+        plan = fa.plan_reorient(start, delta, relative=True)
+        self.assertEqual(plan.method, "sinusoid")
+        self.assertLessEqual(abs(plan.predicted_final_psi3 - delta), fa.tolerance)
+        again = BodyModel(K, RIG, RIGLIKE, step=1e-4).simulate(plan.script, start[2])
+        self.assertLess(abs(again.final_psi3 - delta), 1e-4)
+        fa.fallbacks = {}
+        with self.assertRaises(Unreachable):
+            fa.plan_reorient(start, delta, relative=True)
 
     def test_unreachable_when_the_body_cannot_rest_at_the_target(self):
         # a 10x tilt: the arms held off balance at (1.5, 4.5) give up to ~4.6e-3 N m, far above

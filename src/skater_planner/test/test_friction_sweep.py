@@ -139,12 +139,17 @@ class FrictionSweep(unittest.TestCase):
                 self.assertAlmostEqual(physics[key], getattr(RIGLIKE, field), delta=1e-12, msg=key)
             cpp_final = psi30 + rows[-1, 1]
             model = float(plan.prediction.at(rows[-1, 0]))
+            # the model at half the planner's step (2e-4 s): the step tests/test_friction_model.py
+            # compares the two implementations at (they agree to 2e-5 rad at the end of rig-physics
+            # scripts); the difference between the two steps is the planner's own step error, which
+            # grows with the script's stick-slip transitions (doc/planner.md)
+            fine = float(BodyModel(K, RIG, RIGLIKE, step=1e-4).simulate(plan.script, psi30).at(rows[-1, 0]))
+            step_error = abs(fine - model)
             print(f"C++ check ({shape[0]:.3f}, {shape[1]:.3f}) psi3 {psi30:+.3f} -> {plan.target_psi3:+.4f} "
-                  f"({plan.loop_count} loops): model {model - plan.target_psi3:+.2e}, C++ {cpp_final - plan.target_psi3:+.2e} rad")
-            # tests/test_friction_model.py: the two implementations agree to 2e-5 rad at the end of
-            # rig-physics scripts; the planner's step (2e-4 s) adds up to 2e-5 (test_friction.py)
-            self.assertLess(abs(cpp_final - model), 4e-5)
-            self.assertLess(abs(cpp_final - plan.target_psi3), self.fa.tolerance + 4e-5)
+                  f"({plan.loop_count} loops, {plan.method}): model {model - plan.target_psi3:+.2e} (at half its step "
+                  f"{fine - plan.target_psi3:+.2e}), C++ {cpp_final - plan.target_psi3:+.2e} rad")
+            self.assertLess(abs(cpp_final - fine), 2e-5)
+            self.assertLess(abs(cpp_final - plan.target_psi3), self.fa.tolerance + step_error + 2e-5)
             compared += 1
         self.assertGreaterEqual(compared, 3)
 

@@ -51,6 +51,53 @@ class TestPlanner(unittest.TestCase):
             self.assertLess(np.max(np.abs(plan.script.end - (4.5, 1.2))), 1e-12)
             self.assertGreaterEqual(plan.loop_count, 1)
 
+    def test_max_phase_loops_run_warped_quicker_on_the_same_path(self):
+        """The max-phase loops' time is redistributed along the path (curves.Warped,
+        script.loop_speed_warp): within the limits, C2 across the turns, the same phase (the
+        independent integrator) and points on the same loop, in less time than the uniform
+        parameterisation."""
+        from skater_planner.curves import Warped
+        from skater_planner.script import time_segment
+
+        fast, _ = make_planner("pinned", max_velocity=5.0, max_acceleration=60.0)
+        for p in (self.p, fast):
+            cfg = p.config
+            for delta in (1.5707963, -0.7853982, 0.3):
+                plan = p.plan_reorient((3.109, 3.109, 0.0), delta, method="max_phase")
+                self.check_script(plan, cfg.max_velocity, cfg.max_acceleration)
+                self.assertLess(abs(integrate_script(p.system, plan.script) - delta), 1e-8)
+                seg = [s for s in plan.script.segments if s.kind == "loop"][0]
+                self.assertIsInstance(seg.curve, Warped)
+                loop, n = seg.curve.loop, seg.curve.turns
+                self.assertEqual(n, plan.loop_count)
+                uniform = time_segment(loop, cfg.max_velocity, cfg.max_acceleration, "loop")
+                self.assertLess(seg.duration, uniform.duration, (delta, cfg.max_velocity))
+                # every turn starts at the loop's start; the parameter only moves forward
+                s = np.linspace(0.0, 1.0, 20001)
+                u = seg.curve._u(s)[0]
+                self.assertTrue(np.all(np.diff(u) > 0))
+                seams = seg.curve.d0(np.arange(n + 1) / n)
+                self.assertLess(np.max(np.abs(seams - loop.start[:, None])), 1e-12)
+                # on the loop: each warped point is the loop's point at the warped parameter
+                # (the closest of 20001 samples of the uniform loop is within their spacing)
+                q = loop.d0(s)
+                w = seg.curve.d0(s[::400])
+                gap = np.min(np.linalg.norm(w[:, :, None] - q[:, None, :], axis=0), axis=1)
+                self.assertLess(np.max(gap), 2 * loop.length() * n / s.size)
+
+    def test_accelerate_scan_is_the_passes_round_the_loop(self):
+        """script._accelerate (a min-plus scan) against the plain passes it replaces."""
+        from skater_planner.script import _accelerate
+
+        rng = np.random.default_rng(3)
+        for m in (1, 2, 7, 50):
+            v2, c = rng.uniform(0.0, 10.0, m), rng.uniform(0.0, 0.5, m)
+            ref = v2.copy()
+            for _ in range(3):  # three laps: nothing changes in the third
+                for j in range(1, m + 1):
+                    ref[j % m] = min(ref[j % m], ref[j - 1] + c[j - 1])
+            np.testing.assert_allclose(_accelerate(v2, c), ref, rtol=0, atol=1e-12)
+
     def test_min_effort_method(self):
         plan = self.p.plan_reorient((3.0, 3.0, 0.0), 0.4, method="min_effort")
         self.check_script(plan, self.p.config.max_velocity, self.p.config.max_acceleration)

@@ -199,26 +199,64 @@ def knot_limit_distance(positions: Sequence[Sequence[float]], lower: Sequence[fl
     return best
 
 
-def balanced_shape(rig, near, lower, upper):
+def balanced_shape(rig, near, lower, upper, grid: int = 21):
     """The shape nearest `near` (inside [lower, upper]) whose centre of mass is on the pivot:
     there a tilted shaft exerts no torque for any heading, so the body stays where the script
-    left it.  For this rig (equal arms, pivots symmetric) it is the diagonal psi1 = psi2.
+    left it.  For this rig (equal arms, pivots symmetric) it is the diagonal psi1 = psi2, a curve
+    on which the two equations X(psi) = sum m_i x_i = 0 have a Jacobian of rank 1 (an SQP with
+    both as constraints fails there); for a rig without that symmetry, isolated points.  So:
+    Gauss-Newton with least-norm steps (pseudo-inverse) onto X = 0 from `near` and the box
+    centre (and a grid x grid grid if neither gets there); the nearest of the points reached;
+    then steps along the set (the Jacobian's null space) towards `near`, each projected back.
+    NumPy only.
     @throw ValueError when no such shape exists inside the box."""
     import numpy as np
-    from scipy import optimize
     near = np.asarray(near, dtype=float)
+    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     ml = max(1e-9, sum(b.mass * (np.linalg.norm(b.pivot) + np.linalg.norm(b.com)) for b in (rig.arm1, rig.middle, rig.arm2)))
-    best = None
-    for start in (near, 0.5 * (np.asarray(lower) + np.asarray(upper))):
-        r = optimize.minimize(lambda p: float(np.sum((p - near) ** 2)), start, method="SLSQP",
-                              constraints=[{"type": "eq", "fun": lambda p: rig.mass_moment(p[0], p[1]) / ml}],
-                              bounds=list(zip(lower, upper)), options={"ftol": 1e-14, "maxiter": 200})
-        if r.success and np.linalg.norm(rig.mass_moment(*r.x)) / ml < 1e-8:
-            if best is None or np.sum((r.x - near) ** 2) < np.sum((best - near) ** 2):
-                best = r.x
-    if best is None:
-        raise ValueError(f"no shape with the centre of mass on the pivot inside [{lower}, {upper}] rad")
-    return [float(best[0]), float(best[1])]
+
+    def X(P):  # (2, M) -> (2, M), dimensionless
+        return np.asarray(rig.mass_moment(P[0], P[1]), dtype=float).reshape(2, -1) / ml
+
+    def jac(P):  # (M, 2, 2): d X_i / d psi_j by central differences
+        h = 1e-6
+        cols = [(X(P + h * e[:, None]) - X(P - h * e[:, None])) / (2 * h) for e in np.eye(2)]
+        return np.stack(cols, axis=-1).transpose(1, 0, 2)
+
+    def project(P):
+        P = np.clip(P, lo[:, None], hi[:, None])
+        for _ in range(60):
+            F = X(P)
+            if np.max(np.abs(F)) < 1e-14:
+                break
+            step = np.einsum("mij,jm->im", np.linalg.pinv(jac(P), rcond=1e-8), F)
+            P = np.clip(P - step, lo[:, None], hi[:, None])
+        return P
+
+    P = project(np.hstack([near[:, None], 0.5 * (lo + hi)[:, None]]))
+    ok = np.linalg.norm(X(P), axis=0) < 1e-10
+    if not np.any(ok):  # the grid only when neither reaches the set
+        G1, G2 = np.meshgrid(*(np.linspace(lo[i], hi[i], grid) for i in range(2)))
+        P = project(np.vstack([G1.ravel(), G2.ravel()]))
+        ok = np.linalg.norm(X(P), axis=0) < 1e-10
+    if not np.any(ok):
+        raise ValueError(f"no shape with the centre of mass on the pivot inside [{list(lower)}, {list(upper)}] rad")
+    d = np.sum((P - near[:, None]) ** 2, axis=0)
+    d[~ok] = np.inf
+    p = P[:, int(np.argmin(d))]
+    for _ in range(100):  # along the set towards `near` (nothing to do at an isolated point)
+        _, S, Vt = np.linalg.svd(jac(p[:, None])[0])
+        null = Vt[S < 1e-6 * max(S[0], 1e-300)]
+        if not len(null):
+            break
+        q = project((p - null.T @ (null @ (p - near)))[:, None])[:, 0]
+        if np.linalg.norm(X(q[:, None])) >= 1e-10 or np.sum((q - near) ** 2) >= np.sum((p - near) ** 2):
+            break
+        done = np.linalg.norm(q - p) < 1e-13
+        p = q
+        if done:
+            break
+    return [float(p[0]), float(p[1])]
 
 
 def recorder_not_ready(recorder: str, topics: Sequence[str], subscribers: Mapping[str, Sequence[str]],

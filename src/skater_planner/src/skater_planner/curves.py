@@ -211,6 +211,81 @@ class FourierLoop(Curve):
         return not bool(np.any(hit & ~adj))
 
 
+class Warp:
+    """A monotone map W of the real line with W(x + 1) = W(x) + 1 and W(0) = 0:
+    W(x) = x + sum_k (a_k sin(2 pi k x) + b_k (1 - cos(2 pi k x))) / (2 pi k), so W'(x) = 1 +
+    sum_k a_k cos(2 pi k x) + b_k sin(2 pi k x) (periodic, mean 1; positive: checked by the
+    builder, script.loop_speed_warp).  Composed with one turn of a loop it changes only where
+    along the loop the time goes, not the path."""
+
+    def __init__(self, a, b) -> None:
+        self.a = np.asarray(a, dtype=float).reshape(-1)
+        self.b = np.asarray(b, dtype=float).reshape(-1)
+        self.w = 2.0 * math.pi * np.arange(1, self.a.size + 1, dtype=float)
+
+    def eval(self, x):
+        """(W(x), W'(x), W''(x)) at x (array).  With z = exp(2 pi i x) and c_k = a_k - i b_k,
+        a_k cos + b_k sin = Re(c_k z^k): the powers z^k by a running product (no trigonometric
+        function per harmonic; the samples of a friction simulation are 10^5 per script)."""
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        c = self.a - 1j * self.b
+        Z = np.cumprod(np.broadcast_to(np.exp(2j * math.pi * x)[:, None], (x.size, c.size)), axis=1)
+        W = x + float(np.sum(self.b / self.w)) + (Z @ (c / (1j * self.w))).real
+        return W, 1.0 + (Z @ c).real, (Z @ (1j * self.w * c)).real
+
+
+class Warped(Curve):
+    """A closed loop run with its time redistributed along it: psi(s) = loop(W(n s) / n) for a
+    loop of n turns and a Warp W of one turn (every turn warped alike, so the seams between
+    turns stay C2).  The same path as `loop`, hence the same geometric phase (eq. 3.3); only
+    its parameterisation, which the timing law turns into speed, changes."""
+
+    closed = True
+
+    def __init__(self, loop: "FourierLoop", warp: Warp) -> None:
+        self.loop, self.warp = loop, warp
+        self.turns = loop.turns
+
+    def _u(self, s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        n = float(self.turns)
+        W, W1, W2 = self.warp.eval(n * s)
+        return W / n, W1, n * W2  # u(s) and its first two derivatives
+
+    def d0(self, s):
+        return self.loop.d0(self._u(s)[0])
+
+    def d1(self, s):
+        u, u1, _ = self._u(s)
+        return self.loop.d1(u) * u1
+
+    def d2(self, s):
+        u, u1, u2 = self._u(s)
+        d1, d2 = self.loop.d12(u)
+        return d2 * (u1 * u1) + d1 * u2
+
+    def d01(self, s):
+        u, u1, _ = self._u(s)
+        p, d1 = self.loop.d01(u)
+        return p, d1 * u1
+
+    def d12(self, s):
+        u, u1, u2 = self._u(s)
+        d1, d2 = self.loop.d12(u)
+        return d1 * u1, d2 * (u1 * u1) + d1 * u2
+
+    def panels(self) -> int:
+        return self.loop.panels() + 2 * self.turns * self.warp.a.size
+
+    @property
+    def start(self) -> np.ndarray:
+        return self.loop.start
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.loop.end
+
+
 class Composite(Curve):
     """Pieces joined end to start, each given an equal share of s."""
 

@@ -435,6 +435,10 @@ class Unreachable(PlanError):
         self.reason, self.torque = reason, torque
 
 
+class NotConverged(PlanError):
+    """The friction-aware solve found no plan within its tolerance for any loop count or route."""
+
+
 class _Tries:
     """The plans and body simulations of one friction-aware request, each computed once.  The
     search asks for some more than once (the plan without offset in the loop count and in the
@@ -482,6 +486,8 @@ class FrictionAwarePlanner:
         self.stretches = (1.0, 1.13, 1.29)  #: loop time stretches tried when the map jumps over the goal
         self._grid = None
         self.trace: Optional[list] = None  #: set to a list to record (loops, offset, miss) of every try
+        #: families tried, in order, when the default family's loops do not reach (plan_reorient)
+        self.fallbacks: Dict[str, Sequence[str]] = {"max_phase": ("sinusoid",)}
 
     @property
     def system(self):
@@ -511,7 +517,34 @@ class FrictionAwarePlanner:
     def plan_reorient(self, start: Sequence[float], target_psi3: float, target_shape=None, method: Optional[str] = None,
                       relative: bool = False) -> Plan:
         """As Planner.plan_reorient, but the friction model's final psi3 (after the body comes to
-        rest) is the target within `tolerance`.  The loop count is chosen with friction in the
+        rest) is the target within `tolerance` (_plan_family).  Without `method` (the planner's
+        default family) the families of `fallbacks` are tried in turn when the default's loops do
+        not reach the target under the model (Unreachable 'short' or 'slide', or NotConverged):
+        the max-phase loops swing the body furthest, and under Coulomb friction their phase
+        saturates after a few loops (from the balanced shape at 5 rad/s, 60 rad/s^2 no count of
+        them gives +3.14 rad; seven circles do).  The plan's `method` says which family it used.
+        @throw the default family's error when no family reaches the target; 'hold' (the body
+        cannot rest there) at once, as no loop can change it."""
+        if method is not None:
+            return self._plan_family(start, target_psi3, target_shape, method, relative)
+        first = self.config.method
+        try:
+            return self._plan_family(start, target_psi3, target_shape, first, relative)
+        except (Unreachable, NotConverged) as e:
+            if isinstance(e, Unreachable) and e.reason == "hold":
+                raise
+            error = e
+        for other in self.fallbacks.get(first, ()):
+            try:
+                return self._plan_family(start, target_psi3, target_shape, other, relative)
+            except (Unreachable, NotConverged):
+                continue
+        raise error
+
+    def _plan_family(self, start: Sequence[float], target_psi3: float, target_shape, method: str,
+                     relative: bool) -> Plan:
+        """plan_reorient with the loops of `method`: the friction model's final psi3 (after the
+        body comes to rest) is the target within `tolerance`.  The loop count is chosen with friction in the
         model: the fewest loops whose largest phase carries the body past the goal (_count_for),
         then up to `extra_loops` more; per count the loops' extra phase is solved by a safeguarded
         secant (bisection inside a sign change, so a jump of the stick-slip map cannot stall it;
@@ -589,8 +622,8 @@ class FrictionAwarePlanner:
                               f"tether torque there, {ext:.4g} N m, exceeds the Coulomb torque {par.coulomb_torque:.4g} N m, "
                               f"so the body slides on past it unless it stops there moving uphill (choose a more balanced "
                               f"target shape)", "slide", ext)
-        raise PlanError(f"friction-aware planning did not converge: simulated final psi3 misses the target by {miss:.3g} rad "
-                        f"(tolerance {self.tolerance:g} rad) with {counts} loops after {iters} iterations")
+        raise NotConverged(f"friction-aware planning did not converge: simulated final psi3 misses the target by {miss:.3g} rad "
+                           f"(tolerance {self.tolerance:g} rad) with {counts} loops after {iters} iterations")
 
     def tilt_amplitude(self, shape) -> float:
         """Largest tilt torque over psi3 with the arms held at `shape`: g sin(alpha) |X| [N m]."""

@@ -6,10 +6,13 @@ From any start (psi1, psi2, psi3) to any target psi3 (and shape):
   3. run n equal loops of phase Delta / n, Delta = the missing psi3 the shorter way round;
   4. come back along the same straight line (steps 2 and 4 enclose no area: they cancel).
 The loop family is chosen by `method`:
+  max_phase  -- option (a), the default: the Fourier loop shape of most phase inside the limits
+                (99.9 % of the bound iint xi over one sign of xi), scaled; its turns are run with
+                their time redistributed along the path (curves.Warped: quick on the straight
+                stretches, slow in the corners);
   sinusoid   -- circles, the memo's u1 = k sin t, u2 = k cos t, of the radius k read from the
                 phase-vs-amplitude table (Fig. 3.2), centred where a circle inside the limits
                 gets the most phase (found from xi, not the memo's inconsistent centre);
-  max_phase  -- option (a): the Fourier loop shape of most phase inside the limits, scaled;
   min_effort -- option (b): least-effort loops, free base point, limits (min_effort.py; Prop. 4).
 Direction: the loop runs counter-clockwise when sign(Delta) = sign(xi) inside it (systems.py).
 Every segment starts and ends at rest (script.py), so the script is C2; every point of every
@@ -25,10 +28,10 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 from scipy import optimize
 
-from .curves import Curve, FourierLoop, Line
+from .curves import Curve, FourierLoop, Line, Warped
 from .loops import Box, best_circle, max_phase_loop
 from .reconstruction import line_integral, loop_integral
-from .script import Script, Segment, time_segment
+from .script import Script, Segment, loop_speed_warp, time_segment
 from .systems import System, wrap_angle
 
 METHODS = ("sinusoid", "max_phase", "min_effort", "time_optimal")  # time_optimal: time_optimal.py
@@ -51,7 +54,7 @@ class PlannerConfig:
     max_acceleration: float = 8.0
     knot_tolerance: float = 1e-5  #: linear interpolation between knots reproduces the path to this
     max_knot_spacing: float = 0.01  #: [s]
-    method: str = "sinusoid"
+    method: str = "max_phase"  #: the loop family (METHODS); max_phase: the most phase per loop (issue 16)
     max_loops: int = 200
     max_knots: int = 100000  #: a script needing more knots (duration / knot spacing) is refused
 
@@ -217,6 +220,7 @@ class Planner:
             shape = max_phase_loop(self.system, self.box)
             fam = _Family(self.system, lambda x: shape.scaled(x), 1.0)
             fam.centre, fam.kind, fam.shape = shape.c, "shape", shape
+            fam.warp = True  # its corners would set the speed of the whole loop: _loop_segment
         elif method == "min_effort":
             fam = _MinEffortFamily(self)
         elif method == "time_optimal":
@@ -261,6 +265,24 @@ class Planner:
                 seg.phase = curve.turns * line_integral(self.system, curve.with_turns(1))
             else:
                 seg.phase = line_integral(self.system, curve)
+        return seg
+
+    def _loop_segment(self, loop: FourierLoop, n: int) -> Optional[Segment]:
+        """n turns of `loop` as one segment, their time redistributed along the path
+        (curves.Warped with script.loop_speed_warp: fast on the straight stretches, slow in the
+        bends) when that is quicker than the uniform parameterisation, else uniform.  The path,
+        hence the phase (n times one turn's line integral), is the same either way."""
+        c = self.config
+        plain = time_segment(loop.with_turns(n), c.max_velocity, c.max_acceleration, "loop")
+        if plain is None:
+            return None
+        warp = loop_speed_warp(loop, c.max_velocity, c.max_acceleration)
+        seg = plain
+        if warp is not None:
+            warped = time_segment(Warped(loop.with_turns(n), warp), c.max_velocity, c.max_acceleration, "loop")
+            if warped is not None and warped.duration < plain.duration:
+                seg = warped
+        seg.phase = n * line_integral(self.system, loop.with_turns(1))
         return seg
 
     def _plan(self, script: Script, method: str, **kw) -> Plan:
@@ -340,6 +362,8 @@ class Planner:
         if repeat_as_segments:
             one = self._seg(loop, "loop")
             segs += [one] * n
+        elif getattr(fam, "warp", False):
+            segs.append(self._loop_segment(loop, n))
         else:
             segs.append(self._seg(loop.with_turns(n), "loop"))
         back = self._seg(Line(q, at), "return")

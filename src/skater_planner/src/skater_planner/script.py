@@ -18,7 +18,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from .curves import Curve
+from .curves import Curve, Warp
 from .reconstruction import _GL_W, _GL_X
 from .systems import System
 
@@ -119,6 +119,62 @@ def time_segment(curve: Curve, vmax: float, amax: float, kind: str = "move", pha
     v, a = seg.velocity_acceleration(tt)
     f = max(1.0, float(np.max(np.abs(v))) / vmax, math.sqrt(float(np.max(np.abs(a))) / amax))
     return seg.stretched(f * (1.0 + 1e-9)) if f > 1.0 else seg
+
+
+def _accelerate(v2: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """The periodic profile v2 [rad^2/s^2] lowered so that v2[j + 1] <= v2[j] + c[j] (indices
+    mod len): v2'[i] = min over l of v2[l] + the c's from l to i, a min-plus prefix scan over two
+    laps (the second lap has seen a whole turn before each point)."""
+    m = v2.size
+    inc = np.concatenate([[0.0], np.tile(c, 2)[:-1]])  # inc[j] = c[(j - 1) mod m]
+    C = np.cumsum(inc)
+    return np.minimum(v2, (C + np.minimum.accumulate(np.tile(v2, 2) - C))[m:])
+
+
+def loop_speed_warp(loop: Curve, vmax: float, amax: float, harmonics: int = 32, normal_share: float = 0.5,
+                    m: int = 4096) -> Optional[Warp]:
+    """A Warp of one turn of `loop` (a closed curve, s in [0, 1]) under which the uniform time law
+    runs the loop near the speed its path allows everywhere, instead of at the speed its tightest
+    bend allows (a loop with corners, such as the max-phase shape, otherwise crawls around all of
+    it at its corners' speed).  The speed allowed at each point of the path, with velocity t v and
+    acceleration k v^2 + t a_t (t the unit tangent, k the curvature vector):
+        v <= vmax / max_i |t_i|,   v^2 max_i |k_i| <= normal_share amax,
+    and along the path |a_t| max_i |t_i| <= (1 - normal_share) amax (a forward and a backward
+    pass, twice round the loop).  W' is the time that profile spends per turn fraction, as a
+    Fourier series of `harmonics` terms tapered until W' stays above a fifth of its mean.
+    time_segment still checks the sampled limits of the warped curve and stretches it exactly.
+    None if the loop has no length.  [rad/s, rad/s^2]"""
+    s = np.arange(m) / m
+    d1, d2 = loop.d12(s)
+    speed = np.linalg.norm(d1, axis=0)
+    if not np.all(speed > 1e-12 * max(1.0, float(np.max(speed)))):
+        return None
+    t = d1 / speed
+    k = (d2 - t * np.sum(d2 * t, axis=0)) / speed ** 2  # curvature vector [1/rad]
+    tmax = np.max(np.abs(t), axis=0)
+    v = np.minimum(vmax / tmax, np.sqrt(normal_share * amax / np.maximum(np.max(np.abs(k), axis=0), 1e-300)))
+    ds = speed / m  # arc length between samples
+    at = (1.0 - normal_share) * amax / tmax
+    c = 2.0 * at * ds  # v^2 gained at most from sample j to j + 1
+    v2 = _accelerate(v * v, c)
+    v2 = _accelerate(v2[::-1], np.roll(c[::-1], -1))[::-1]  # and lost at most: the same backwards
+    g = speed / np.sqrt(v2)  # time per unit s at the allowed speed
+    x = np.concatenate([[0.0], np.cumsum(0.5 * (g + np.roll(g, -1)))])  # time fraction at s = j / m
+    x /= x[-1]
+    xs = np.arange(m) / m
+    sx = np.interp(xs, x, np.arange(m + 1) / m)  # s(x): the loop's parameter at time fraction x
+    wp = 1.0 / np.interp(sx, np.arange(m + 1) / m, np.append(g, g[0]) / (x[-1] if x[-1] else 1.0))
+    wp /= np.mean(wp)  # W'(x), mean 1
+    F = np.fft.rfft(wp) / m
+    K = min(harmonics, m // 2 - 1)
+    kk = np.arange(1, K + 1)
+    for width in (1.0, 0.7, 0.5, 0.35, 0.25, 0.0):
+        taper = np.exp(-(kk / (width * K)) ** 2) if width > 0 else np.zeros(K)
+        a, b = 2.0 * F[1:K + 1].real * taper, -2.0 * F[1:K + 1].imag * taper
+        warp = Warp(a, b)
+        if np.min(warp.eval(xs)[1]) >= 0.2:
+            return warp
+    return None
 
 
 @dataclass

@@ -14,7 +14,7 @@ from typing import List, Sequence
 import numpy as np
 from scipy import integrate
 
-from .curves import FourierLoop, Line
+from .curves import FourierLoop, Line, Warped
 from .script import Script, _h, _ih
 from .systems import System
 
@@ -57,7 +57,8 @@ def integrate_many(system: System, scripts: Sequence[Script], rtol: float = 1e-1
     for j, sc in enumerate(scripts):
         for seg in sc.segments:
             rec = (j, seg)
-            (lines if isinstance(seg.curve, Line) else loops if isinstance(seg.curve, FourierLoop) else others).append(rec)
+            (lines if isinstance(seg.curve, Line) else loops if isinstance(seg.curve, (FourierLoop, Warped))
+             else others).append(rec)
     out = np.array([sc.start_psi3 for sc in scripts], dtype=float)
 
     def run(recs, rhs_builder):
@@ -80,20 +81,34 @@ def integrate_many(system: System, scripts: Sequence[Script], rtol: float = 1e-1
         return f
 
     def loop_rhs(segs):
-        N = max(s.curve.A.shape[0] for s in segs)
+        # a Warped loop runs its FourierLoop at u = W(turns s) / turns: u' = W'(turns s)
+        base = [s.curve.loop if isinstance(s.curve, Warped) else s.curve for s in segs]
+        N = max(b.A.shape[0] for b in base)
         K = len(segs)
-        c = np.array([s.curve.c for s in segs])
+        c = np.array([b.c for b in base])
         A = np.zeros((K, N, 2))
         B = np.zeros((K, N, 2))
+        for i, b in enumerate(base):
+            A[i, : b.A.shape[0]] = b.A
+            B[i, : b.B.shape[0]] = b.B
+        turns = np.array([float(b.turns) for b in base])
+        w = 2 * np.pi * turns
+        M = max([s.curve.warp.a.size for s in segs if isinstance(s.curve, Warped)], default=0)
+        wa, wb = np.zeros((K, M)), np.zeros((K, M))
         for i, s in enumerate(segs):
-            A[i, : s.curve.A.shape[0]] = s.curve.A
-            B[i, : s.curve.B.shape[0]] = s.curve.B
-        w = np.array([2 * np.pi * s.curve.turns for s in segs])
+            if isinstance(s.curve, Warped):
+                wa[i, : s.curve.warp.a.size], wb[i, : s.curve.warp.b.size] = s.curve.warp.a, s.curve.warp.b
+        wk = 2 * np.pi * np.arange(1, M + 1)
         Ta = np.array([s.ramp / s.duration for s in segs])
         n = np.arange(1, N + 1)
 
         def f(tau, y):
             s, sd = _sigma(tau, Ta)
+            if M:
+                x = turns * s
+                cs, sn = np.cos(x[:, None] * wk), np.sin(x[:, None] * wk)
+                s = (x + np.sum(wa / wk * sn + wb / wk * (1.0 - cs), axis=1)) / turns
+                sd = sd * (1.0 + np.sum(wa * cs + wb * sn, axis=1))
             ph = (w * s)[:, None] * n[None, :]
             cs, sn = np.cos(ph)[:, :, None], np.sin(ph)[:, :, None]
             p = c + np.sum(A * cs + B * sn, axis=1)
