@@ -17,7 +17,7 @@ target_link_libraries(${PROJECT_NAME}_body m)
 install(TARGETS ${PROJECT_NAME}_body
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-catkin_install_python(PROGRAMS scripts/scripter nodes/planner bench/bench_planner bench/bench_friction
+catkin_install_python(PROGRAMS scripts/scripter nodes/planner bench/bench_planner bench/bench_friction bench/bench_cli
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config doc launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -48,6 +48,27 @@ def run_traced(*args, cwd=None):
                           env=_env(), timeout=300)
 
 
+IMPORT_MARK = "HEAVY-IMPORTED:"
+HEAVY = ("numpy", "scipy", "urdf_parser_py", "casadi", "matplotlib")
+# the scripter as it is, naming at exit the heavy modules it had imported by then (issue 16 part 5:
+# a bad file's contents are refused before NumPy, SciPy and the URDF parser, an impossible phase
+# before SciPy: what took a refusal to 1-2 s was their import)
+_IMPORTS = f"""
+import atexit, runpy, sys
+atexit.register(lambda: print("{IMPORT_MARK}" + ",".join(m for m in {HEAVY!r} if m in sys.modules), file=sys.stderr))
+sys.argv = [{SCRIPTER!r}] + sys.argv[1:]
+runpy.run_path({SCRIPTER!r}, run_name="__main__")
+"""
+
+
+def heavy_imports(*args, cwd=None):
+    """(exit status, stderr, the heavy modules imported when the scripter exited)."""
+    r = subprocess.run([sys.executable, "-c", _IMPORTS, *args], capture_output=True, text=True, cwd=cwd, env=_env(),
+                       timeout=300)
+    line = [ln for ln in r.stderr.splitlines() if ln.startswith(IMPORT_MARK)][-1]
+    return r.returncode, r.stderr, set(filter(None, line[len(IMPORT_MARK):].split(",")))
+
+
 class TestCli(unittest.TestCase):
     def test_help(self):
         r = run("--help")
@@ -139,16 +160,32 @@ class TestCli(unittest.TestCase):
             badurdf = os.path.join(d, "bad.urdf")
             with open(badurdf, "w") as f:
                 f.write("<robot")
+            notrobot = os.path.join(d, "notrobot.urdf")
+            with open(notrobot, "w") as f:
+                f.write("<sdf/>")
+            nojoint = os.path.join(d, "nojoint.urdf")
+            with open(nojoint, "w") as f:
+                f.write('<robot name="x"><link name="a"/></robot>')
+            infinite = os.path.join(d, "inf.yaml")
+            with open(infinite, "w") as f:
+                f.write("k: {k11: .inf, k12: 0, k13: 0, k22: 1, k23: 0, k33: 1}\n")
+            notpd = os.path.join(d, "notpd.yaml")
+            with open(notpd, "w") as f:
+                f.write("k: {k11: 1.0, k12: 0.0, k13: 0.0, k22: -1.0, k23: 0.0, k33: 1.0}\n")
             cases = [
                 (["--urdf", missing], [missing, "does not exist"]),
                 (["--urdf", d], [d, "is a directory"]),
-                (["--urdf", badurdf], ["URDF"]),
+                (["--urdf", badurdf], [badurdf, "not well-formed XML", "line 1, column 0"]),
+                (["--urdf", notrobot], [notrobot, "<sdf>", "not <robot>"]),
+                (["--urdf", nojoint], [nojoint, "free_joint"]),
                 (["--k-override", missing], [missing, "does not exist"]),
                 (["--k-override", d], [d, "is a directory"]),
                 (["--k-override", notyaml], [notyaml, "not valid YAML"]),
                 (["--k-override", notmap], [notmap, "expected a mapping"]),
                 (["--k-override", nonnum], [nonnum, "k11 = 'abc' is not a number"]),
                 (["--k-override", short], [short, "lacks"]),
+                (["--k-override", infinite], [infinite, "k11 = inf", "not finite"]),
+                (["--k-override", notpd], [notpd, "not positive definite"]),
                 (["--out", os.path.join(d, "nodir", "s.yaml")], [os.path.join(d, "nodir"), "does not exist"]),
                 (["--out", os.path.join(d, "s.txt")], ["s.txt", ".yaml"]),
                 (["--out", d + "/"], ["is a directory"]),
@@ -160,7 +197,17 @@ class TestCli(unittest.TestCase):
                                 [os.path.join(d, "a"), "does not exist"], d)
             self._refused_early(["figures", "--outdir", notyaml], [notyaml, "not a directory"], d)
             self.assertEqual(sorted(os.listdir(d)), sorted(["bad.yaml", "list.yaml", "nonnum.yaml", "short.yaml",
-                                                            "bad.urdf"]))
+                                                            "bad.urdf", "notrobot.urdf", "nojoint.urdf", "inf.yaml",
+                                                            "notpd.yaml"]))
+            # a file's contents are refused before the heavy imports (what made a refusal take 1-2 s)
+            for extra, words in ((["--k-override", nonnum], ["k11 = 'abc'"]), (["--k-override", short], ["lacks"]),
+                                 (["--k-override", infinite], ["not finite"]), (["--urdf", badurdf], ["well-formed"]),
+                                 (["--urdf", notrobot], ["<robot>"])):
+                code, err, heavy = heavy_imports("reorient", "--by", "0.5", *extra, cwd=d)
+                self.assertEqual(code, 2, err)
+                for w in words:
+                    self.assertIn(w, err)
+                self.assertEqual(heavy, set(), (extra, err))
 
     def test_bad_values_refused_before_tables(self):
         """Impossible phases and scripts too long to write are refused from cheap bounds before
@@ -170,6 +217,13 @@ class TestCli(unittest.TestCase):
                 self._refused_early(["reorient", "--by", "1e9", "--method", method], ["1e+09", "max_loops = 200"], d)
                 self._refused_early(["loops", "--count", "2", "--phase", "5", "--method", method],
                                     ["phase per loop 5 rad exceeds"], d)
+            # the phase bound needs the model (NumPy), not SciPy's optimisers or the loop tables
+            for args in (["reorient", "--by", "1e9"], ["loops", "--count", "2", "--phase", "5"],
+                         ["move", "--shape", "0.5", "3"]):
+                code, err, heavy = heavy_imports(*args, cwd=d)
+                self.assertEqual(code, 2, err)
+                self.assertNotIn("scipy", heavy, (args, err))
+                self.assertNotIn("matplotlib", heavy, (args, err))
             self._refused_early(["reorient", "--by", "0.5", "--max-acceleration", "1e-9"],
                                 ["max_acceleration = 1e-09", "max_knots"], d)
             self._refused_early(["reorient", "--by", "0.5", "--max-velocity", "1e-6"], ["max_velocity = 1e-06", "max_knots"], d)

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from typing import Optional, Sequence, Tuple
 
 import numpy as np
-from scipy import integrate, optimize
 
 from .curves import Curve, FourierLoop
 from .reconstruction import line_integral
@@ -50,6 +49,8 @@ def best_circle(system: System, box: Box, grid: int = 13) -> Tuple[np.ndarray, f
     Grid search over centres with the largest inscribed radius (the phase of a circle whose
     interior keeps one sign of xi grows with r), then a local polish over (c1, c2, r).
     """
+    from scipy import optimize  # here, not at import: the planner's input checks run without SciPy
+
     lo, hi = np.asarray(box.lower), np.asarray(box.upper)
     best = (None, 0.0, 0.0)
     for c1 in np.linspace(lo[0], hi[0], grid)[1:-1]:
@@ -109,6 +110,8 @@ def max_phase_loop(system: System, box: Box, harmonics: int = 5, samples: int = 
     centre is inside the box, it does not cross itself (a loop winding twice would count an area
     twice: SLSQP finds those from some starts) and, shrunk about its centre to fit the box
     (bisection, bounded), it beats the last accepted loop.  Run time is bounded for every box."""
+    from scipy import optimize
+
     if start is None:
         c, r, _ = best_circle(system, box)
         start = FourierLoop.circle(c, r)
@@ -216,6 +219,8 @@ def prop4_loop(system: System, base, phase: float, guess: Optional[Tuple[float, 
     Returns (OdeLoop, effort int |u|^2 dt over the 1 s loop [rad^2/s], lambda).
     @throw RuntimeError if the shooting does not converge.
     """
+    from scipy import integrate, optimize
+
     base = np.asarray(base, dtype=float)
     if guess is None:
         if direction is None:  # towards growing |xi|: the extremal bulges that way
@@ -257,6 +262,8 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
     """Independent check of Prop. 4: minimise the effort of psi(t) = base + sum c_n sin(n pi t),
     t in [0, 1] (every such path is a loop through base), subject to phase(psi) = phase, by
     SLSQP over the 2 N coefficients.  Returns (effort [rad^2/s], coefficients (N, 2))."""
+    from scipy import optimize
+
     base = np.asarray(base, dtype=float)
     N = harmonics
     n = np.arange(1, N + 1, dtype=float)

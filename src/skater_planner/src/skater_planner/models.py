@@ -10,6 +10,7 @@ from typing import Optional, Tuple
 
 from skater_description import model as _model
 
+from . import inputs
 from .planner import Planner, PlannerConfig
 from .systems import SkaterSystem
 
@@ -29,40 +30,22 @@ def default_urdf() -> str:
 
 def check_input_file(path: str, what: str) -> str:
     """path if it names a readable regular file. @throw ModelError naming `what` and the path."""
-    if not isinstance(path, str) or not path:
-        raise _model.ModelError(f"{what} {path!r}: give a file name")
-    if not os.path.exists(path):
-        raise _model.ModelError(f"{what} '{path}' does not exist")
-    if os.path.isdir(path):
-        raise _model.ModelError(f"{what} '{path}' is a directory, not a file")
-    if not os.access(path, os.R_OK):
-        raise _model.ModelError(f"{what} '{path}' is not readable")
-    return path
+    try:
+        return inputs.check_input_file(path, what)
+    except inputs.InputError as e:
+        raise _model.ModelError(str(e)) from None
 
 
 def load_k_override(path: str):
     """k_ij from a YAML file {k: {k11: ..., ..., k33: ...}} (or the six keys at the top level),
     e.g. skater_description/config/memo_rig_k.yaml.
     @throw ModelError naming the file and what is wrong with it (missing, not YAML, not a
-    mapping, a missing or non-numeric k_ij, mass matrix not positive definite)."""
-    import yaml
-
-    check_input_file(path, "k_ij override")
+    mapping, a missing or non-numeric k_ij: inputs.read_k_override; mass matrix not positive
+    definite)."""
     try:
-        with open(path, "r", encoding="utf-8") as f:
-            data = yaml.safe_load(f)
-    except (OSError, UnicodeDecodeError) as e:
-        raise _model.ModelError(f"k_ij override '{path}': cannot read it ({e})") from None
-    except yaml.YAMLError as e:
-        raise _model.ModelError(f"k_ij override '{path}' is not valid YAML ({e})") from None
-    if isinstance(data, dict) and "k" in data:
-        data = data["k"]
-    if not isinstance(data, dict):
-        raise _model.ModelError(f"k_ij override '{path}': expected a mapping with k11 k12 k13 k22 k23 k33 "
-                                f"(or k: {{...}}), got {type(data).__name__} {str(data)[:60]!r}")
-    for key, v in data.items():
-        if key in ("k11", "k12", "k13", "k22", "k23", "k33") and (isinstance(v, bool) or not isinstance(v, (int, float))):
-            raise _model.ModelError(f"k_ij override '{path}': {key} = {v!r} is not a number")
+        data = inputs.read_k_override(path)
+    except inputs.InputError as e:
+        raise _model.ModelError(str(e)) from None
     try:
         return _model.k_from_mapping(data, source=f"override:{path}")
     except _model.ModelError as e:
@@ -79,11 +62,16 @@ def load_system(mode: str = "pinned", urdf: Optional[str] = None, override: Opti
     elif isinstance(urdf, str) and urdf.lstrip().startswith("<"):  # the XML text itself
         path = urdf
     else:
-        path = check_input_file(urdf, "URDF")
+        try:
+            path = inputs.check_urdf_xml(urdf)  # well-formed, <robot>: before the URDF parser
+        except inputs.InputError as e:
+            raise _model.ModelError(str(e)) from None
     try:
         rig = _model.load_rig(path)
     except (OSError, UnicodeDecodeError) as e:
         raise _model.ModelError(f"URDF '{urdf}': cannot read it ({e})") from None
+    except _model.ModelError as e:
+        raise _model.ModelError(f"URDF '{urdf}': {e}" if isinstance(urdf, str) and path == urdf else str(e)) from None
     k = load_k_override(override) if override is not None else _model.inertia_coefficients(rig, mode)
     name = f"override:{override}" if override else mode
     return rig, SkaterSystem(k, name)

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
-from scipy import optimize
 
 from .curves import Curve, FourierLoop, Line, Warped
 from .loops import Box, best_circle, max_phase_loop
@@ -174,6 +173,8 @@ class _Family:
 
     def param_for(self, phase_mag: float) -> float:
         """Parameter whose loop has |phase| = phase_mag (exact to ~1e-15 by Brent)."""
+        from scipy import optimize  # here, not at import: the input checks run without SciPy
+
         j = int(np.searchsorted(self.mags, phase_mag))
         j = min(max(j, 1), len(self.mags) - 1)
         f = lambda x: self.sign * line_integral(self.system, self.make(x)) - phase_mag
