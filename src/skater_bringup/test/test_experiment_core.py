@@ -504,8 +504,10 @@ class MeasuredArmsModel(unittest.TestCase):
         k = inertia_coefficients(rig, "pinned")
         sysm = SkaterSystem(k, "pinned")
         body = BodyModel(k, rig, FreeJointParams(coulomb_torque=4e-4, static_torque=5e-4, damping=2e-5))
+        # the circles' script (the bound was set on it; the max-phase loops' corners are rounded
+        # more by MeasuredArms' low-pass: README, Known limits)
         plan = Planner(sysm, PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)).plan_reorient(
-            [3.1, 3.1, 0.2], 0.3, relative=True)
+            [3.1, 3.1, 0.2], 0.3, relative=True, method="sinusoid")
         truth = body.simulate(plan.script, 0.2)
         t = np.arange(0.0, plan.script.duration, 4e-4)
         q = plan.script.eval(t)[0].T
@@ -519,6 +521,18 @@ class MeasuredArmsModel(unittest.TestCase):
         self.assertAlmostEqual(rows[0]["truth"], truth.final_psi3 - 0.2, places=12)
         self.assertLess(abs(rows[0]["model_measured_arms"] - rows[0]["truth"]), 2e-4)
         self.assertGreater(abs(rows[0]["truth"] - 0.3), 1e-3, "friction should move it off the geometric 0.3")
+        # "predicted" is the script's final prediction (a friction-aware one is after the body's
+        # coast, past the last knot's psi3), read from the message
+        from skater_planner.friction import FrictionAwarePlanner
+        from skater_planner.ros_msgs import plan_to_msg
+        fa = FrictionAwarePlanner(Planner(sysm, PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)),
+                                  body).plan_reorient([3.1, 3.1, 0.2], 0.3, relative=True)
+        sd2 = analysis._script(plan_to_msg(fa, sysm))
+        self.assertEqual(sd2.predicted_final, fa.predicted_final_psi3)
+        self.assertGreater(abs(sd2.predicted_final - sd2.psi3[-1]), 1e-4, "the body coasts after the script")
+        ex.runs[0].script = sd2
+        self.assertAlmostEqual(analysis.model_on_measured_arms(ex, body)[0]["predicted"], fa.predicted_final_psi3 - 0.2,
+                               places=12)
         with self.assertRaises(ValueError):
             analysis.MeasuredArms([0.0, 0.0, 1.0], np.zeros((3, 2)))
 
@@ -536,7 +550,7 @@ class MeasuredArmsModel(unittest.TestCase):
         k = inertia_coefficients(rig, "pinned")
         body = BodyModel(k, rig, FreeJointParams(coulomb_torque=4e-4, static_torque=5e-4, damping=2e-5))
         plan = Planner(SkaterSystem(k, "pinned"), PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)
-                       ).plan_reorient([3.1, 3.1, 0.2], math.pi / 2, relative=True)
+                       ).plan_reorient([3.1, 3.1, 0.2], math.pi / 2, relative=True, method="sinusoid")  # as above
         t = np.arange(0.0, plan.script.duration, 4e-4)
         q = plan.script.eval(t)[0].T
         clean = body.simulate(analysis.MeasuredArms(t, q), 0.2).final_psi3

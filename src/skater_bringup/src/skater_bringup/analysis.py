@@ -39,6 +39,9 @@ class ScriptData:
     method: str
     target: float
     stamp: int = 0           #: header stamp of the /planner/script message [ns] (0: unknown)
+    #: the script's predicted final psi3 [rad] (friction-aware: after the body has come to rest,
+    #: which can be tens of mrad past psi3 at the last knot); nan: unknown, psi3[-1] stands in
+    predicted_final: float = math.nan
 
 
 @dataclass
@@ -156,7 +159,7 @@ def _script(msg) -> ScriptData:
     return ScriptData(np.array([p.time_from_start.to_sec() for p in pts]),
                       np.array([p.positions[:2] for p in pts]), np.array([p.velocities[:2] for p in pts]),
                       np.array(msg.predicted_psi3), int(msg.loop_count), float(msg.phase_per_loop), msg.method,
-                      float(msg.target_psi3), int(msg.header.stamp.to_nsec()))
+                      float(msg.target_psi3), int(msg.header.stamp.to_nsec()), float(msg.predicted_final_psi3))
 
 
 def _raw_cycle(data: bytes) -> int:
@@ -377,8 +380,9 @@ def model_on_measured_arms(ex: Experiment, body) -> List[Dict[str, float]]:
         t_end = r.t[0] + pr.duration + (pr.settle_time if math.isfinite(pr.settle_time) else 0.0) + 0.2
         if i + 1 < len(ex.runs):
             t_end = min(t_end, ex.runs[i + 1].t[0])
+        final = r.script.predicted_final if math.isfinite(r.script.predicted_final) else r.script.psi3[-1]
         rows.append({"script": r.number or i + 1, "truth": float(np.interp(t_end, t_tr, tp)) - psi0,
-                     "predicted": float(r.script.psi3[-1] - r.script.psi3[0]),
+                     "predicted": float(final - r.script.psi3[0]),
                      "model_measured_arms": pr.final_psi3 - psi0})
     return rows
 
