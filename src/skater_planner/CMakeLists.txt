@@ -21,6 +21,8 @@ catkin_install_python(PROGRAMS scripts/scripter nodes/planner bench/bench_planne
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config doc launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS bench/bench_time_optimal  # issue 16 part 4
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -35,6 +37,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_friction.py)
   catkin_add_nosetests(test/test_min_effort.py TIMEOUT 240)
   catkin_add_nosetests(test/test_friction_sweep.py TIMEOUT 600)
+  # issue 16 part 4: IPOPT solves (+90 deg, three loop counts; the sim test +90 and +180 deg)
+  catkin_add_nosetests(test/test_time_optimal.py TIMEOUT 900)
+  catkin_add_nosetests(test/test_time_optimal_sim.py TIMEOUT 1800)
   add_rostest(test/planner_node.test)
   add_rostest(test/planner_friction.test)
 endif()
