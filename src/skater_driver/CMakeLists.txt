@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs skater_can
-  skater_description skater_msgs)
+  skater_description skater_msgs skater_params)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
@@ -14,7 +14,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp sensor_msgs skater_can skater_description
-    skater_msgs
+    skater_msgs skater_params
   DEPENDS EIGEN3 YAML_CPP)
 
 include_directories(include SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -34,7 +34,7 @@ add_library(${PROJECT_NAME}_core
   src/sensor_checks.cpp
   src/sliding_mode.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${skater_description_LIBRARIES} ${skater_can_LIBRARIES} yaml-cpp
+target_link_libraries(${PROJECT_NAME}_core ${skater_description_LIBRARIES} ${skater_can_LIBRARIES} ${skater_params_LIBRARIES} yaml-cpp
   Threads::Threads)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
@@ -97,7 +97,8 @@ if(CATKIN_ENABLE_TESTING)
     if(TARGET test_${t})
       target_include_directories(test_${t} SYSTEM PRIVATE ${skater_sim_INCLUDE_DIRS})
       target_link_libraries(test_${t} ${PROJECT_NAME}_core ${skater_sim_LIBRARIES})
-      target_compile_definitions(test_${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}")
+      target_compile_definitions(test_${t} PRIVATE SKATER_URDF="${SKATER_URDF_PATH}"
+        SKATER_DRIVER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/config/driver.yaml")
     endif()
   endforeach()
   # the monitor CLI's parsing, suggestions, progress/summary and save explanations (no master)

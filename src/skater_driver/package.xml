@@ -9,6 +9,7 @@
   <depend>eigen</depend>
   <depend>skater_description</depend>
   <depend>skater_can</depend>
+  <depend>skater_params</depend>
   <depend>skater_msgs</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>

@@ -1,13 +1,13 @@
 cmake_minimum_required(VERSION 3.10)
 project(skater_sim)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs nodelet pluginlib roscpp roslib skater_can skater_description skater_msgs tf2_ros)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs nodelet pluginlib roscpp roslib skater_can skater_description skater_msgs skater_params tf2_ros)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_physics ${PROJECT_NAME}_box
-  CATKIN_DEPENDS geometry_msgs nodelet pluginlib roscpp roslib skater_can skater_description skater_msgs tf2_ros
+  CATKIN_DEPENDS geometry_msgs nodelet pluginlib roscpp roslib skater_can skater_description skater_msgs skater_params tf2_ros
   DEPENDS EIGEN3)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -23,7 +23,7 @@ add_dependencies(${PROJECT_NAME}_physics ${catkin_EXPORTED_TARGETS})
 # ROS-free interface box on the skater_can protocol: box core, its bus loop thread, the node's
 # parameter loader.
 add_library(${PROJECT_NAME}_box src/box.cpp src/box_runner.cpp src/node_config.cpp)
-target_link_libraries(${PROJECT_NAME}_box ${PROJECT_NAME}_physics ${skater_can_LIBRARIES} pthread)
+target_link_libraries(${PROJECT_NAME}_box ${PROJECT_NAME}_physics ${skater_can_LIBRARIES} ${skater_params_LIBRARIES} pthread)
 add_dependencies(${PROJECT_NAME}_box ${catkin_EXPORTED_TARGETS})
 
 # The ROS shell (src/node/sim_node.h), once, for the node (rosrun skater_sim sim) and the

@@ -13,6 +13,7 @@
   <depend>eigen</depend>
   <depend>skater_description</depend>
   <depend>skater_can</depend>
+  <depend>skater_params</depend>
   <depend>skater_msgs</depend>
   <depend>roscpp</depend>
   <depend>roslib</depend>

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 
 using namespace skater_driver;
@@ -12,13 +14,18 @@ namespace
 {
 skater_description::Rig model() { return skater_description::loadRig(SKATER_URDF); }
 
+/// DriverConfig from text values, as a user types them (skater_params::parseStrings).
+DriverConfig load(const std::map<std::string, std::string>& kv)
+{
+  const skater_params::ParamMap m = skater_params::parseStrings(kv);
+  return DriverConfig::load(skater_params::ParamReader(m), model());
+}
+
 void expectError(const std::map<std::string, std::string>& kv, const std::vector<std::string>& words)
 {
-  MapParamSource p;
-  p.values = kv;
   try
   {
-    DriverConfig::load(p, model());
+    load(kv);
     FAIL() << "accepted";
   }
   catch (const ConfigError& e)
@@ -30,8 +37,7 @@ void expectError(const std::map<std::string, std::string>& kv, const std::vector
 
 TEST(Config, DefaultsAreValidAndUseTheUrdf)
 {
-  MapParamSource p;
-  const DriverConfig c = DriverConfig::load(p, model());
+  const DriverConfig c = load({});
   EXPECT_NEAR(c.loop.period, 4e-4, 1e-15);
   EXPECT_FALSE(c.loop.lockstep);
   EXPECT_DOUBLE_EQ(c.controller.gains[0].tau_max, 0.6);  // URDF effort
@@ -42,9 +48,7 @@ TEST(Config, DefaultsAreValidAndUseTheUrdf)
 
 TEST(Config, ValuesAreRead)
 {
-  MapParamSource p;
-  p.values = { { "clock", "lockstep" }, { "rate", "1000" }, { "gains/lambda", "25" }, { "bus", "vcan0" } };
-  const DriverConfig c = DriverConfig::load(p, model());
+  const DriverConfig c = load({ { "clock", "lockstep" }, { "rate", "1000" }, { "gains/lambda", "25" }, { "bus", "vcan0" } });
   EXPECT_TRUE(c.loop.lockstep);
   EXPECT_NEAR(c.loop.period, 1e-3, 1e-15);
   EXPECT_DOUBLE_EQ(c.controller.gains[1].lambda, 25.0);
@@ -90,13 +94,13 @@ TEST(Config, QuietHoldGainsAcceptedExactlyWhenTheLoopIsStable)
         m(0, 3) = -k * w * w;
         const double re = Eigen::EigenSolver<Eigen::Matrix4d>(m).eigenvalues().real().maxCoeff();
         if (std::abs(re) < 1e-6 * w) continue;  // marginal: either answer is fair
-        MapParamSource p;
-        p.values = { { "hold/filter_hz", std::to_string(fh) }, { "hold/stiffness", std::to_string(k) },
-                     { "hold/damping", std::to_string(c) } };
+        const std::map<std::string, std::string> kv = { { "hold/filter_hz", std::to_string(fh) },
+                                                         { "hold/stiffness", std::to_string(k) },
+                                                         { "hold/damping", std::to_string(c) } };
         bool accepted = true;
         try
         {
-          DriverConfig::load(p, model());
+          load(kv);
         }
         catch (const ConfigError&)
         {
@@ -108,4 +112,55 @@ TEST(Config, QuietHoldGainsAcceptedExactlyWhenTheLoopIsStable)
       }
   EXPECT_GT(n_stable, 10);
   EXPECT_GT(n_unstable, 10);
+}
+
+namespace
+{
+/// YAML scalars under `prefix`, nested maps joined with '/'.
+void flattenYaml(const std::string& prefix, const YAML::Node& n, std::map<std::string, std::string>& out)
+{
+  if (n.IsMap())
+    for (const auto& kv : n)
+      flattenYaml(prefix.empty() ? kv.first.as<std::string>() : prefix + "/" + kv.first.as<std::string>(), kv.second,
+                  out);
+  else
+    out[prefix] = n.as<std::string>();
+}
+}  // namespace
+
+TEST(DriverConfig, ShippedYamlIsTheDefaults)
+{
+  // config/driver.yaml documents the defaults: every key in it must be a driver parameter whose
+  // value is what the code uses when the key is unset (the defaults' one home is the config
+  // structs; the YAML is checked against them, not copied into them)
+  std::map<std::string, std::string> text;
+  flattenYaml("", YAML::LoadFile(SKATER_DRIVER_YAML), text);
+  ASSERT_GT(text.size(), 50u) << "parsed too little of " << SKATER_DRIVER_YAML;
+  const skater_params::ParamMap shipped = skater_params::parseStrings(text), none;
+  const skater_params::ParamReader defaults(none);
+  DriverConfig::load(defaults, model());
+  for (const auto& kv : shipped)
+  {
+    const auto it = defaults.used().find(kv.first);
+    ASSERT_NE(it, defaults.used().end()) << "driver.yaml key '" << kv.first << "' is not a driver parameter";
+    const skater_params::ParamValue& d = it->second;
+    const skater_params::ParamValue& y = kv.second;
+    using T = skater_params::ParamValue::Type;
+    if (d.type == T::kDouble || d.type == T::kInt)
+    {
+      const double dv = d.type == T::kDouble ? d.d : double(d.i);
+      ASSERT_TRUE(y.type == T::kDouble || y.type == T::kInt) << kv.first << " in driver.yaml is not a number";
+      const double yv = y.type == T::kDouble ? y.d : double(y.i);
+      EXPECT_NEAR(yv, dv, 1e-15 * std::abs(dv)) << "driver.yaml " << kv.first << " differs from the default";
+    }
+    else if (d.type == T::kBool)
+    {
+      ASSERT_EQ(y.type, T::kBool) << kv.first;
+      EXPECT_EQ(y.b, d.b) << "driver.yaml " << kv.first << " differs from the default";
+    }
+    else
+    {
+      EXPECT_EQ(y.s, d.s) << "driver.yaml " << kv.first << " differs from the default";
+    }
+  }
 }

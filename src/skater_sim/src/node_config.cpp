@@ -24,39 +24,24 @@ std::string str(double v)
   throw std::invalid_argument("parameter '~" + key + "': " + what);
 }
 
+// typed access through the workspace's one reader; its messages name '~key'
+const skater_params::ParamMap kNoParams;
+const skater_params::ParamReader kReader{ kNoParams, "~" };
 double asDouble(const std::string& key, const ParamValue& v)
 {
-  if (v.type == ParamValue::Type::kDouble)
-    return v.d;
-  if (v.type == ParamValue::Type::kInt)
-    return double(v.i);
-  if (v.type == ParamValue::Type::kBool)
-    return v.b ? 1.0 : 0.0;
-  fail(key, "expected a number, got the string '" + v.s + "'");
+  return kReader.asDouble(key, v);
 }
-
 std::string asString(const std::string& key, const ParamValue& v)
 {
-  if (v.type != ParamValue::Type::kString)
-    fail(key, "expected a string");
-  return v.s;
+  return kReader.asString(key, v);
 }
-
 bool asBool(const std::string& key, const ParamValue& v)
 {
-  if (v.type == ParamValue::Type::kBool)
-    return v.b;
-  if (v.type == ParamValue::Type::kInt && (v.i == 0 || v.i == 1))
-    return v.i == 1;
-  fail(key, "expected true or false");
+  return kReader.asBool(key, v);
 }
-
 long asInt(const std::string& key, const ParamValue& v)
 {
-  const double d = asDouble(key, v);
-  if (!std::isfinite(d) || d != std::floor(d))
-    fail(key, "expected an integer, got " + str(d));
-  return long(d);
+  return kReader.asInt(key, v);
 }
 
 /// One physics option: read and write it as a double; integral for int and bool fields.
@@ -115,35 +100,6 @@ bool integral(const std::string& key)
 }
 
 }  // namespace
-
-ParamValue ParamValue::ofDouble(double v)
-{
-  ParamValue p;
-  p.type = Type::kDouble;
-  p.d = v;
-  return p;
-}
-ParamValue ParamValue::ofInt(long v)
-{
-  ParamValue p;
-  p.type = Type::kInt;
-  p.i = v;
-  return p;
-}
-ParamValue ParamValue::ofBool(bool v)
-{
-  ParamValue p;
-  p.type = Type::kBool;
-  p.b = v;
-  return p;
-}
-ParamValue ParamValue::ofString(const std::string& v)
-{
-  ParamValue p;
-  p.type = Type::kString;
-  p.s = v;
-  return p;
-}
 
 std::vector<std::string> physicsOptionNames()
 {

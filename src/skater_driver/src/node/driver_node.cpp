@@ -16,6 +16,7 @@
 #include <sensor_msgs/JointState.h>
 #include <skater_can/candump_log.h>
 #include <skater_can/loopback_bus.h>
+#include <skater_params/ros_params.h>
 #include <skater_msgs/ControllerState.h>
 #include <skater_msgs/DriverAdvance.h>
 #include <skater_msgs/DriverCalibrate.h>
@@ -48,50 +49,6 @@ namespace skater_driver
 {
 namespace
 {
-/// ros::NodeHandle (private) as a ParamSource.
-class RosParamSource : public ParamSource
-{
-public:
-  explicit RosParamSource(const ros::NodeHandle& nh) : nh_(nh) {}
-  bool getDouble(const std::string& key, double& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble) v = static_cast<double>(x);
-    else if (x.getType() == XmlRpc::XmlRpcValue::TypeInt) v = static_cast<int>(x);
-    else throw ConfigError("parameter '" + resolve(key) + "' must be a number");
-    return true;
-  }
-  bool getInt(const std::string& key, int& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeInt) throw ConfigError("parameter '" + resolve(key) + "' must be an integer");
-    v = static_cast<int>(x);
-    return true;
-  }
-  bool getBool(const std::string& key, bool& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeBoolean) throw ConfigError("parameter '" + resolve(key) + "' must be true or false");
-    v = static_cast<bool>(x);
-    return true;
-  }
-  bool getString(const std::string& key, std::string& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeString) throw ConfigError("parameter '" + resolve(key) + "' must be a string");
-    v = static_cast<std::string>(x);
-    return true;
-  }
-  std::string resolve(const std::string& key) const override { return nh_.resolveName(key); }
-
-private:
-  ros::NodeHandle nh_;
-};
-
 std::string timingSummary(const TimingStats& t)
 {
   const auto w = t.wake_latency.snapshot();
@@ -204,9 +161,10 @@ public:
     }
     else
       throw ConfigError("no robot description: set 'robot_description' or '~urdf_file'");
-    cfg_ = DriverConfig::load(RosParamSource(pnh_), rig_);
-    pnh_.param<std::string>("script_topic", script_topic_, "/planner/script");
-    pnh_.param("run_on_receive", run_on_receive_, true);
+    const skater_params::ParamMap params = skater_params::readNamespace(pnh_);
+    cfg_ = DriverConfig::load(skater_params::ParamReader(params, pnh_.getNamespace() + "/"), rig_);
+    script_topic_ = cfg_.script_topic;
+    run_on_receive_ = cfg_.run_on_receive;
     start_stamp_ = ros::Time::now();
     pnh_.param<std::string>("interface_name", iface_name_, "");
     if (iface_name_.empty())

@@ -1,10 +1,12 @@
 // The sim node's parameters, read once into a validated struct (ROS-free: the node flattens its
-// private namespace into a ParamMap). Every key is checked: an unknown key, a wrong type or a
+// private namespace into a skater_params::ParamMap, read here with skater_params::ParamReader). Every key is checked: an unknown key, a wrong type or a
 // value out of range fails at start-up with a message naming the key, value and allowed range.
 #pragma once
 
 #include "skater_sim/box.h"
 #include "skater_sim/physics.h"
+
+#include <skater_params/params.h>
 
 #include <map>
 #include <string>
@@ -12,28 +14,9 @@
 
 namespace skater_sim
 {
-/// A parameter value as read from the parameter server.
-struct ParamValue
-{
-  enum class Type
-  {
-    kBool,
-    kInt,
-    kDouble,
-    kString
-  } type = Type::kDouble;
-  bool b = false;
-  long i = 0;
-  double d = 0.0;
-  std::string s;
-
-  static ParamValue ofDouble(double v);
-  static ParamValue ofInt(long v);
-  static ParamValue ofBool(bool v);
-  static ParamValue ofString(const std::string& v);
-};
-/// Flattened parameters, keys relative to the node's namespace ("physics/motor/resistance").
-using ParamMap = std::map<std::string, ParamValue>;
+/// Parameters are read through the workspace's one reader (skater_params).
+using skater_params::ParamMap;
+using skater_params::ParamValue;
 
 /// Everything the sim node needs.
 struct NodeConfig

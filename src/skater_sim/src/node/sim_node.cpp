@@ -12,6 +12,7 @@
 #include <ros/package.h>
 #include <skater_can/loopback_bus.h>
 #include <skater_msgs/SimGroundTruth.h>
+#include <skater_params/ros_params.h>
 #include <skater_msgs/SimInjectFault.h>
 #include <skater_msgs/SimReset.h>
 #include <skater_msgs/SimSetPhysics.h>
@@ -27,31 +28,6 @@ namespace
 {
 using skater_sim::ParamMap;
 using skater_sim::ParamValue;
-
-void flatten(const std::string& prefix, XmlRpc::XmlRpcValue& v, ParamMap& out)
-{
-  switch (v.getType())
-  {
-    case XmlRpc::XmlRpcValue::TypeStruct:
-      for (auto it = v.begin(); it != v.end(); ++it)
-        flatten(prefix.empty() ? it->first : prefix + "/" + it->first, it->second, out);
-      break;
-    case XmlRpc::XmlRpcValue::TypeBoolean:
-      out[prefix] = ParamValue::ofBool(bool(v));
-      break;
-    case XmlRpc::XmlRpcValue::TypeInt:
-      out[prefix] = ParamValue::ofInt(int(v));
-      break;
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      out[prefix] = ParamValue::ofDouble(double(v));
-      break;
-    case XmlRpc::XmlRpcValue::TypeString:
-      out[prefix] = ParamValue::ofString(std::string(v));
-      break;
-    default:
-      throw std::invalid_argument("parameter '~" + prefix + "' has an unsupported type (lists are not used)");
-  }
-}
 
 skater_sim::FaultSettings toFaults(const skater_msgs::SimInjectFault::Request& r)
 {
@@ -125,13 +101,7 @@ public:
     {
       throw std::runtime_error(urdf_key + " rejected by the skater model: " + e.what());
     }
-    {
-      XmlRpc::XmlRpcValue all;
-      ParamMap params;
-      if (pnh_.getParam("", all))
-        flatten("", all, params);
-      cfg_ = loadNodeConfig(params, rig_);
-    }
+    cfg_ = loadNodeConfig(skater_params::readNamespace(pnh_), rig_);
     const std::string loopback = "loopback://";
     const bool in_process = cfg_.transport.rfind(loopback, 0) == 0;
     if (in_process && !cfg_.box.lockstep)
