@@ -83,11 +83,6 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
   s.max_sequence_errors = r.integer("safety/max_sequence_errors", s.max_sequence_errors, 0, 100000);
   s.tracking_error_max = r.real("safety/tracking_error_max", s.tracking_error_max, 1e-3, 3.0, "rad");
   s.limit_margin = r.real("safety/limit_margin", s.limit_margin, 0.0, 0.5, "rad");
-  for (int j = 0; j < 2; ++j)
-  {
-    s.lower[j] = limits[j].lower;
-    s.upper[j] = limits[j].upper;
-  }
   p.pot_range_slack = r.real("safety/pot_range_slack", p.pot_range_slack, 0.0, 1.0, "rad");
   // trusting the box (doc/driver.md): the link's heartbeat and encoder rules, the pot checks
   l.link.max_missed = std::max(1, s.max_missed_frames);

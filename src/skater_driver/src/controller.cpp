@@ -20,8 +20,23 @@ const char* modeName(Mode m)
   return "?";
 }
 
+namespace
+{
+/// The safety thresholds with the URDF's joint limits (their one home).
+SafetyConfig withLimits(SafetyConfig s, const RigDynamics& dyn)
+{
+  for (int j = 0; j < 2; ++j)
+  {
+    s.lower[j] = dyn.limit(j).lower;
+    s.upper[j] = dyn.limit(j).upper;
+  }
+  return s;
+}
+}  // namespace
+
 Controller::Controller(const skater_description::Rig& rig, const ControllerParams& p, const PotCalibration& cal)
-  : dyn_(rig, skater_description::InertiaMode::kPinned, p.motor.rotor_inertia), p_(p), safety_(p.safety), maps_(cal.arm), calibrated_(cal.fitted)
+  : dyn_(rig, skater_description::InertiaMode::kPinned, p.motor.rotor_inertia), p_(p),
+    safety_(withLimits(p.safety, dyn_)), maps_(cal.arm), calibrated_(cal.fitted)
   , checks_(p.sensor_checks)
 {
   for (auto& v : vel_) v = VelocityEstimator(p.velocity_cutoff_hz);

@@ -40,9 +40,10 @@ TEST(Config, DefaultsAreValidAndUseTheUrdf)
   const DriverConfig c = load({});
   EXPECT_NEAR(c.loop.period, 4e-4, 1e-15);
   EXPECT_FALSE(c.loop.lockstep);
-  EXPECT_DOUBLE_EQ(c.controller.gains[0].tau_max, 0.6);  // URDF effort
-  EXPECT_DOUBLE_EQ(c.script.joint[1].upper, 5.370);
-  EXPECT_DOUBLE_EQ(c.controller.safety.lower[0], 0.848);
+  const skater_description::Rig rig = model();
+  EXPECT_EQ(c.controller.gains[0].tau_max, rig.limits.at(skater_description::kArm1Joint).effort);
+  EXPECT_EQ(c.script.joint[1].upper, rig.limits.at(skater_description::kArm2Joint).upper);
+  EXPECT_EQ(c.script.joint[0].lower, rig.limits.at(skater_description::kArm1Joint).lower);
   EXPECT_STREQ(c.controller.gains[0].check(), "");
 }
 

@@ -53,7 +53,6 @@ TEST(Controller, IdleUntilCommandedThenMovesAndHolds)
   L.run(0.5);
   EXPECT_EQ(L.ctl->mode(), Mode::kHold);
   // stated: tracking error during a 1 s move < 0.01 rad; hold error <= the quiet hold's wake band
-  // (4 mrad; the law alone holds to < 2 mrad, pot quantum 1.4 mrad)
   EXPECT_LT(max_e, 0.01);
   EXPECT_NEAR(L.box->q(0), 3.0, L.params.hold.wake_band);
   EXPECT_NEAR(L.box->q(1), 2.4, L.params.hold.wake_band);
@@ -71,7 +70,7 @@ TEST(Controller, QuietHoldLetsASettledArmGoAndWakesWhenPushed)
   EXPECT_TRUE(L.ctl->quiet(0));
   EXPECT_TRUE(L.ctl->quiet(1));
   EXPECT_TRUE(L.cmd.enable);
-  // only the damping on the slow velocity estimate: torques under 1 mN m (the law's are ~10 mN m)
+  // only the damping on the slow velocity estimate: torques under 1 mN m
   double tau_q = 0.0;
   for (int i = 0; i < 2500; ++i)
   {
@@ -216,7 +215,7 @@ TEST(Controller, FollowsScriptWithStatedRmsAndFeedForwardHelps)
   const double with_ff = runScriptRms(true);
   const double without = runScriptRms(false);
   std::printf("script RMS tracking error: %.3g rad with feed-forward, %.3g rad without\n", with_ff, without);
-  EXPECT_LT(with_ff, 8e-3);  // stated: RMS < 8 mrad on 1 Hz, 0.6 rad loops against the emulation (default gains)
+  EXPECT_LT(with_ff, 8e-3);  // stated (doc/control.md): RMS < 8 mrad on 1 Hz, 0.6 rad loops, default gains
   EXPECT_LT(with_ff, without);
 }
 

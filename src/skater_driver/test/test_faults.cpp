@@ -26,6 +26,8 @@ SafetyConfig config()
   c.max_sequence_errors = 2;
   c.tracking_error_max = 0.2;
   c.limit_margin = 0.02;
+  c.lower = { { 0.848, 0.848 } };  // this test's stops (SafetyMonitor takes any limits; the numbers in
+  c.upper = { { 5.370, 5.370 } };  // the tests below are relative to these, not read from the URDF)
   c.pot_counts = { { { 100, 4000 }, { 100, 4000 } } };
   return c;
 }

@@ -49,8 +49,9 @@ constexpr int kMaxCalSamples = 2500;
 /// quiet_band (error of the low-passed angle) at under quiet_velocity for settle_cycles, the
 /// sliding-mode law is replaced by a soft PD on the low-passed angle and a slow velocity
 /// estimate, tau = J (stiffness e_lp - damping v_slow), until |e_lp| exceeds wake_band.
-/// Without it the law turns the pots' noise into ~20-100 mN m of torque dither (the free joint
-/// breaks away at 0.5 mN m: the body creeps while the arms are held). quiet_band = 0: off.
+/// Without it the law turns the pots' noise into torque dither far above the free joint's
+/// break-away torque (URDF <dynamics friction>): the body creeps while the arms are held
+/// (measured figures: doc/control.md). quiet_band = 0: off.
 struct HoldParams
 {
   double quiet_band = 0.002;      ///< [rad]

@@ -42,8 +42,9 @@ struct SafetyConfig
   int max_sequence_errors = 3;      ///< kSequence after more than this many mismatches in a row
   double tracking_error_max = 0.3;  ///< [rad]
   double limit_margin = 0.02;       ///< [rad] inside the URDF limits
-  std::array<double, 2> lower{ { 0.848, 0.848 } };  ///< URDF limits [rad]
-  std::array<double, 2> upper{ { 5.370, 5.370 } };
+  /// Joint limits [rad]: the Controller sets them from the URDF (its RigDynamics); no default.
+  std::array<double, 2> lower{ { 0.0, 0.0 } };
+  std::array<double, 2> upper{ { 0.0, 0.0 } };
   /// Pot counts a healthy sensor can give, per arm: [min, max] (from the calibration + slack).
   std::array<std::array<double, 2>, 2> pot_counts{ { { { 0.0, 4095.0 } }, { { 0.0, 4095.0 } } } };
 };
