@@ -13,13 +13,6 @@ generate_messages(DEPENDENCIES actionlib_msgs std_msgs trajectory_msgs)
 
 catkin_package(CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs trajectory_msgs)
 
-if(CATKIN_ENABLE_TESTING)
-  # C++ message generation, checked by a round trip through the serializers. (The conventions
-  # the project relies on are checked in skater_tests/test/test_msg_conventions.py.)
-  catkin_add_gtest(test_msgs_cpp test/test_msgs.cpp)
-  if(TARGET test_msgs_cpp)
-    add_dependencies(test_msgs_cpp ${PROJECT_NAME}_generate_messages_cpp)
-    target_include_directories(test_msgs_cpp PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(test_msgs_cpp ${catkin_LIBRARIES})
-  endif()
-endif()
+# No tests here: a round trip through the generated serializers tests ROS, not the project. The
+# conventions the project relies on (mode constants against the driver's enum, box states,
+# plan methods) are checked in tests/test/test_msg_conventions.py.

@@ -11,5 +11,4 @@
   <depend>trajectory_msgs</depend>
   <depend>actionlib_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
-  <test_depend>rosunit</test_depend>
 </package>

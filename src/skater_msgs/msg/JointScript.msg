@@ -10,6 +10,7 @@
 string METHOD_SINUSOID=sinusoid
 string METHOD_MAX_PHASE=max_phase
 string METHOD_MIN_EFFORT=min_effort
+string METHOD_TIME_OPTIMAL=time_optimal
 string METHOD_MOVE=move
 string METHOD_LOOPS=loops
 string METHOD_CORRECTION=correction
