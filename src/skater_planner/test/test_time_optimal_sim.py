@@ -88,7 +88,8 @@ class TestTimeOptimalSim(unittest.TestCase):
             tau = lagrangian_torques(k, sim_state(k, plan.script, rows), t)[1:]
             _, v, _ = plan.script.eval(t)
             volt = np.max(np.abs(m.voltage(tau, v)))
-            print(f"time-optimal {math.degrees(delta):+.0f} deg on rig physics: psi3 {rows[-1, 1] - plan.target_psi3:+.4e} "
+            print(f"time-optimal {math.degrees(delta):+.0f} deg on rig physics: psi3 "
+                  f"{rows[-1, 1] - plan.target_psi3:+.4e} "
                   f"rad from the target {3.0:.0f} s after the script (stuck: {bool(rows[-1, 3])}); voltage needed "
                   f"{volt:.4f} V of {self.lim.voltage:g} V (rotor {jr:g} kg m^2 and friction, not in the plan's model)")
             self.assertTrue(np.isfinite(rows[-1, 1]))

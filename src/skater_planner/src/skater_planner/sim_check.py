@@ -21,7 +21,7 @@ from __future__ import annotations
 import os
 import re
 import subprocess
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -128,7 +128,8 @@ def chord_rule_bound(system, box, script: Script, substep: float, grid: int = 12
 
 def mass_q(k, psi1: np.ndarray, psi2: np.ndarray) -> np.ndarray:
     """Mq (M, 3, 3) = S^T M_theta S from skater_description's KCoefficients.mass_matrix."""
-    return np.array([S.T @ k.mass_matrix(float(a), float(b)) @ S for a, b in zip(np.atleast_1d(psi1), np.atleast_1d(psi2))])
+    return np.array([S.T @ k.mass_matrix(float(a), float(b)) @ S
+                     for a, b in zip(np.atleast_1d(psi1), np.atleast_1d(psi2))])
 
 
 def _lagrangian(k, q: np.ndarray, qd: np.ndarray) -> np.ndarray:

@@ -324,7 +324,8 @@ class LimitReport:
     max_accel: float = 0.0  #: [rad/s^2]
 
     def within(self, tol: float = 1e-9) -> bool:
-        return max(self.voltage, self.torque, self.velocity, self.acceleration) <= 1.0 + tol and self.box_distance >= -tol
+        worst = max(self.voltage, self.torque, self.velocity, self.acceleration)
+        return worst <= 1.0 + tol and self.box_distance >= -tol
 
 
 def sample_times(script: Script, dt: float = 2e-4) -> np.ndarray:
@@ -740,7 +741,8 @@ class TimeOptimalPlanner:
             if not self.box.contains(p, -self.guard):
                 raise TimeOptimalError(f"{name} shape ({p[0]:.6g}, {p[1]:.6g}) rad is not inside the joint limits less "
                                        f"the margin {self.planner.config.margin} and the guard {self.guard} rad: "
-                                       f"[{self.box.lower[0] + self.guard:.6g}, {self.box.upper[0] - self.guard:.6g}] rad")
+                                       f"[{self.box.lower[0] + self.guard:.6g}, "
+                                       f"{self.box.upper[0] - self.guard:.6g}] rad")
         if counts is None:
             usable = self.planner.family("max_phase").max_phase * (1.0 - 1e-6)
             n0 = max(1, int(math.ceil(abs(delta) / usable)))
