@@ -71,10 +71,9 @@ class TestTimeOptimal(unittest.TestCase):
         vals = {ln[1:].split()[0]: float(ln[1:].split()[1]) for ln in out.stdout.splitlines()
                 if ln.startswith("# motor/")}
         self.assertEqual(to.MotorModel.from_params(vals), m)
-        self.assertEqual(len(vals), 8)  # the 7 keys and the rotor
-        # 24 V supply below the 12-bit DAC's largest code (10 V * 2047/2048) times the gain 3
-        self.assertEqual(m.max_voltage, min(vals["motor/supply_voltage"],
-                                            vals["motor/amp_gain"] * vals["motor/dac_full_scale"] * 2047 / 2048))
+        self.assertEqual(set(vals) - {"motor/rotor_inertia"}, {"motor/" + k for k in to.MotorModel.KEYS})
+        # the 24 V supply below the amplified DAC's largest set-point (DBC: 2047 counts of 10/2048 V)
+        self.assertEqual(m.max_voltage, min(vals["motor/supply_voltage"], vals["motor/amp_gain"] * 10.0 * 2047 / 2048))
 
     def test_torque_bounds_are_the_winding_equation(self):
         # physics.cpp Physics::forces: tau = K_t / R (V - K_e omega); at the bounds |V| = V_max
@@ -180,6 +179,17 @@ class TestTimeOptimal(unittest.TestCase):
         self.assertLessEqual(self.res.solution.T, min(ok.values()))
         self.assertLess(self.res.stretch - 1.0, 1e-2)  # the checks between the NLP's points moved it little
 
+    def test_fallback_when_every_solve_fails(self):
+        # IPOPT stopped after 2 iterations: the fastest TOPP-timed max-phase script, within the limits
+        tp = to.TimeOptimalPlanner(self.p, self.lim, extra_counts=1, max_iter=2)
+        res = tp.plan(self.c, self.c, 0.3)
+        self.assertIsNone(res.solution)
+        self.assertIn("Maximum_Iterations_Exceeded", res.fallback)
+        self.assertEqual(res.candidates, {1: None, 2: None})
+        self.assertEqual(res.script.duration, min(res.baseline.values()))
+        self.assertTrue(res.limits.within(), res.limits)
+        self.assertAlmostEqual(res.script.predicted_final_psi3, 0.3, delta=1e-9)
+
     # -- the planner's method -----------------------------------------------------------------
     def test_planner_method_and_bad_input(self):
         p = self.p
@@ -200,7 +210,7 @@ class TestTimeOptimal(unittest.TestCase):
                 p.plan_reorient([self.c[0], self.c[1], 0.0], 1.0, method="time_optimal", loop_count=0)
             with self.assertRaisesRegex(PlanError, "outside"):
                 p.plan_reorient([self.c[0], 9.0, 0.0], 1.0, method="time_optimal")
-            with self.assertRaisesRegex(PlanError, "time_optimal.*not loops"):
+            with self.assertRaisesRegex(PlanError, "time_optimal.*no loop family"):
                 p.plan_loops([self.c[0], self.c[1], 0.0], 2, 0.1, method="time_optimal")
         finally:
             del p.actuator_limits

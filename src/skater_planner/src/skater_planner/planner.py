@@ -225,7 +225,8 @@ class Planner:
         elif method == "min_effort":
             fam = _MinEffortFamily(self)
         elif method == "time_optimal":
-            raise PlanError("method 'time_optimal' plans whole reorientations (reorient), not loops of a given phase")
+            raise PlanError("method 'time_optimal' has no loop family: it plans whole frictionless reorientations "
+                            "(reorient), not loops of a given phase nor friction-aware plans")
         else:
             raise PlanError(f"method '{method}' unknown; use one of {METHODS}")
         if fam.max_phase < 1e-6:

@@ -19,7 +19,6 @@
 from __future__ import annotations
 
 import os
-import re
 import subprocess
 from typing import Dict, List, Optional, Sequence
 
@@ -27,27 +26,14 @@ import numpy as np
 
 from .script import Script
 
-_HERE = os.path.dirname(os.path.abspath(__file__))
 S = np.array([[1.0, 1.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 1.0]])  # theta = S q, q = (psi3, psi1, psi2)
 
 
-def command_period(dbc: Optional[str] = None) -> float:
-    """The box's control cycle [s]: the Command frame's GenMsgCycleTime in skater_can's DBC (the
-    protocol's one spec; skater_can::kCommandPeriod, the simulator's cycle).  @throw ValueError."""
-    if dbc is None:
-        dbc = os.path.normpath(os.path.join(_HERE, "..", "..", "..", "skater_can", "dbc", "skater_box.dbc"))
-        if not os.path.isfile(dbc):
-            import rospkg  # installed layout only
+def command_period() -> float:
+    """The box's (and the simulator's) control cycle [s]: box_protocol.command_period (the DBC)."""
+    from .box_protocol import command_period as period
 
-            dbc = os.path.join(rospkg.RosPack().get_path("skater_can"), "dbc", "skater_box.dbc")
-    with open(dbc, encoding="utf-8") as f:
-        text = f.read()
-    ids = re.findall(r"^BO_ (\d+) Command:", text, re.M)
-    cyc = re.findall(r'^BA_ "GenMsgCycleTime" BO_ (\d+) ([0-9.eE+-]+);', text, re.M)
-    for i, ms in cyc:
-        if ids and i == ids[0]:
-            return float(ms) * 1e-3
-    raise ValueError(f"{dbc}: no GenMsgCycleTime for the Command frame")
+    return period()
 
 
 def find_sim_prescribed() -> Optional[str]:

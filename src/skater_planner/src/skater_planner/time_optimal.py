@@ -21,14 +21,17 @@ amp_gain * DAC full scale) (24 V), n the gear ratio (1: direct drive, memo 4.1);
 Method: direct transcription with free final time T over the whole path from the start shape to
 the end shape (at rest at both): N equal intervals of piecewise-constant joint acceleration (the
 position a quadratic, the velocity linear in each: the double integrator integrated exactly), the
-phase int b . psi' dt by 3-point Gauss per interval, torque/voltage limits at each interval's ends
-and middle, the joint box (limits less the planner's margin, less `guard`) at its quarter points,
-velocity and acceleration limits exact (linear/constant per interval).  Minimise T.  The loop
-count is not a variable of a smooth problem: each count n is started from the max-phase script of n
-loops time-scaled by TOPP (below) and the fastest result kept.  Afterwards the plan is checked on
-a fine grid (every interval at `check_samples` points, the exact extremum of each quadratic for the
-box) and, if a limit is exceeded between the checked points, stretched in time by the least factor
-that puts it inside (time t -> f t divides velocity by f, acceleration and torque by f^2).
+phase int b . psi' dt by 3-point Gauss per interval (then the 8-point phase made exact by a secant
+on the phase asked), torque/voltage limits at both ends of each interval (both sides of every
+acceleration jump), the joint box (limits less the planner's margin, less `guard`) at its quarter
+points, velocity and acceleration limits exact (linear/constant per interval).  Minimise T (plus
+1e-7 of a penalty on acceleration jumps, against chattering controls on singular arcs).  The loop
+count is not a variable of a smooth problem: each count n is started from the max-phase script of
+n loops time-scaled by TOPP (below) and the fastest result kept.  Afterwards the plan is checked
+every 0.2 ms and just inside both ends of every interval (the box exactly: each quadratic's
+extremum) and, if a limit is exceeded between the NLP's points, stretched in time by the least
+factor that puts it inside (t -> f t divides velocity by f, acceleration and torque by f^2).  If
+every solve fails, the fastest TOPP-timed script is the plan (`TimeOptimalResult.fallback`).
 
 Baseline (`topp_script`): the geometric planner's script (its curves fixed) re-timed to the same
 limits by a time-optimal path parameterisation (TOPP-RA, Pham & Pham 2018: controllable sets
@@ -69,47 +72,49 @@ def _casadi():
 
 @dataclass(frozen=True)
 class MotorModel:
-    """DC servo + voltage amplifier + DAC of one arm: skater_sim's MotorParams (physics.h; doc/sim.md
-    sec. 4, the same in memo-ideal and rig mode) and skater_driver's (controller.h, driver.yaml).
-    Keys as skater_sim's ~physics options (`from_params`)."""
+    """DC servo + voltage amplifier of one arm: skater_description's MotorParams (motor.h, the one
+    home the simulator and the driver share; skater_sim doc/sim.md sec. 4; driver.yaml), keys as
+    skater_sim's ~physics options (`from_params`); the DAC's range is the box protocol's
+    (box_protocol.setpoint_max_voltage: the DBC)."""
 
     torque_constant: float = 0.0435  #: K_t [N m/A]
     back_emf: float = 0.0435  #: K_e [V s/rad]
     resistance: float = 2.0  #: [ohm]
     amp_gain: float = 3.0  #: [V/V]
     supply_voltage: float = 24.0  #: amplifier saturation [V]
-    dac_bits: int = 12
-    dac_full_scale: float = 10.0  #: [V]
+    dac_max_voltage: Optional[float] = None  #: largest set-point [V]; None: the box protocol's (DBC)
     gear_ratio: float = 1.0  #: motor turns per arm turn (1: direct drive, memo 4.1)
 
-    KEYS = ("torque_constant", "back_emf", "resistance", "amp_gain", "supply_voltage", "dac_bits", "dac_full_scale")
+    KEYS = ("torque_constant", "back_emf", "resistance", "amp_gain", "supply_voltage")
 
     @staticmethod
     def from_params(values: Mapping[str, float], prefix: str = "motor/") -> "MotorModel":
         """From skater_sim's option names (`motor/torque_constant`, ...; e.g. sim_prescribed's '#'
         lines or /sim/effective_physics flattened); other keys ignored, missing ones default."""
-        kw = {k: values[prefix + k] for k in MotorModel.KEYS if prefix + k in values}
-        if "dac_bits" in kw:
-            kw["dac_bits"] = int(kw["dac_bits"])
+        kw = {k: float(values[prefix + k]) for k in MotorModel.KEYS if prefix + k in values}
         return MotorModel(**kw).validate()
 
     def validate(self) -> "MotorModel":
-        for key in ("torque_constant", "resistance", "amp_gain", "supply_voltage", "dac_full_scale", "gear_ratio"):
+        for key in ("torque_constant", "resistance", "amp_gain", "supply_voltage", "gear_ratio", "dac_max_voltage"):
             v = getattr(self, key)
+            if v is None and key == "dac_max_voltage":
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise TimeOptimalError(f"motor parameter '{key}' = {v!r} must be a finite number > 0")
         if not (math.isfinite(self.back_emf) and self.back_emf >= 0):
             raise TimeOptimalError(f"motor parameter 'back_emf' = {self.back_emf!r} must be finite and >= 0")
-        if not (isinstance(self.dac_bits, int) and 8 <= self.dac_bits <= 16):
-            raise TimeOptimalError(f"motor parameter 'dac_bits' = {self.dac_bits!r} must be an integer in [8, 16]")
         return self
 
     @property
     def max_voltage(self) -> float:
-        """Largest |V| at the winding [V]: the supply, or the amplified DAC's largest code
-        (setDacCounts: counts in [-2^(b-1), 2^(b-1) - 1] of full_scale / 2^(b-1) each)."""
-        half = 1 << (self.dac_bits - 1)
-        return min(self.supply_voltage, self.amp_gain * self.dac_full_scale * (half - 1) / half)
+        """Largest |V| at the winding [V]: the supply, or the amplified DAC's largest set-point
+        (skater_sim's Physics::setDacCounts: clamp(amp_gain * V_dac, +-supply))."""
+        dac = self.dac_max_voltage
+        if dac is None:
+            from .box_protocol import setpoint_max_voltage
+
+            dac = setpoint_max_voltage()
+        return min(self.supply_voltage, self.amp_gain * dac)
 
     def voltage(self, tau, omega):
         """Winding voltage that gives joint torque tau [N m] at joint speed omega [rad/s]."""
@@ -657,17 +662,20 @@ def winding(path: QuadraticPath, centre) -> float:
 
 @dataclass
 class TimeOptimalResult:
-    """The chosen plan and what was compared: script (one time_optimal segment, plus a TOPP-timed
-    move into the margin box if the start is outside it), the candidates per loop count
-    (count -> time [s] or None), the TOPP baseline of the max-phase script with the same count."""
+    """The chosen plan and what was compared: script (one time_optimal segment), the candidates per
+    loop count (count -> time [s] before the check, or None: IPOPT's status in `statuses`), the
+    TOPP-timed max-phase script of each count (count -> time [s]).  `fallback`: why the script is
+    the fastest of those TOPP-timed scripts instead (every solve failed; "" normally)."""
 
     script: Script
     loops: int
     candidates: Dict[int, Optional[float]]
     baseline: Dict[int, float]
-    solution: Solution
+    solution: Optional[Solution]
     stretch: float
     limits: LimitReport
+    statuses: Dict[int, str] = field(default_factory=dict)
+    fallback: str = ""
 
 
 class TimeOptimalPlanner:
@@ -677,7 +685,7 @@ class TimeOptimalPlanner:
     max-phase loops as give delta) and keeps the fastest; intervals = per_loop * n + 40."""
 
     def __init__(self, planner, limits: ActuatorLimits, per_loop: int = 64, extra_counts: int = 2,
-                 guard: float = 1e-4, phase_tolerance: float = 1e-9) -> None:
+                 guard: float = 1e-4, phase_tolerance: float = 1e-9, max_iter: int = 3000) -> None:
         self.planner = planner
         self.system = planner.system
         if not hasattr(self.system, "k"):
@@ -686,12 +694,13 @@ class TimeOptimalPlanner:
         self.dyn = ArmDynamics(self.system.k)
         self.box = planner.box
         self.per_loop, self.extra, self.guard = per_loop, extra_counts, guard
-        self.phase_tolerance = phase_tolerance
+        self.phase_tolerance, self.max_iter = phase_tolerance, max_iter
         self._nlp: Dict[int, Transcription] = {}
 
     def transcription(self, N: int) -> Transcription:
         if N not in self._nlp:
-            self._nlp[N] = Transcription(self.system, self.dyn, self.limits, self.box, N, self.guard)
+            self._nlp[N] = Transcription(self.system, self.dyn, self.limits, self.box, N, self.guard,
+                                         max_iter=self.max_iter)
         return self._nlp[N]
 
     def baseline(self, start_shape, end_shape, delta: float, loops: Optional[int] = None, method: str = "max_phase"):
@@ -707,9 +716,9 @@ class TimeOptimalPlanner:
         return plan, topp_script(plan.script, self.dyn, self.limits)
 
     def solve_count(self, start, end, delta: float, n: int, N: Optional[int] = None,
-                    family: str = "max_phase") -> Tuple[Solution, float]:
-        """The transcription from the TOPP-timed script of n loops of `family`; (solution, the
-        baseline's time)."""
+                    family: str = "max_phase") -> Tuple[Solution, Script]:
+        """The transcription from the TOPP-timed script of n loops of `family`; (solution, that
+        TOPP-timed script)."""
         plan, base = self.baseline(start, end, delta, n, method=family)
         N = N or self.per_loop * n + 40
         nlp = self.transcription(N)
@@ -729,7 +738,7 @@ class TimeOptimalPlanner:
             z0 = z
         centre = self.planner.family("max_phase").centre
         sol = Solution(path, Ts, str(st.get("return_status")), iters, N, n, ph, winding(path, centre))
-        return sol, base.duration
+        return sol, base
 
     def plan(self, start_shape, end_shape, delta: float, counts: Optional[Sequence[int]] = None) -> TimeOptimalResult:
         """Least-time path from start_shape (at rest, inside the margin box) to end_shape (at rest)
@@ -747,26 +756,33 @@ class TimeOptimalPlanner:
             usable = self.planner.family("max_phase").max_phase * (1.0 - 1e-6)
             n0 = max(1, int(math.ceil(abs(delta) / usable)))
             counts = range(n0, n0 + self.extra + 1)
-        best, cands, base = None, {}, {}
+        best, cands, base, scripts, status = None, {}, {}, {}, {}
         for n in counts:
             try:
-                sol, tb = self.solve_count(start, end, delta, n)
-            except TimeOptimalError:
-                cands[n] = None
+                sol, scripts[n] = self.solve_count(start, end, delta, n)
+            except TimeOptimalError as e:  # no geometric plan of n loops (the baseline): not this count
+                cands[n], status[n] = None, str(e)
                 continue
-            base[n] = tb
+            base[n] = scripts[n].duration
             good = sol.status == "Solve_Succeeded" and abs(sol.phase - delta) <= 1e-6
-            cands[n] = sol.T if good else None
+            cands[n], status[n] = (sol.T if good else None), sol.status
             if good and (best is None or sol.T < best.T):
                 best = sol
         if best is None:
-            raise TimeOptimalError(f"no time-optimal plan of {delta:.6g} rad with {list(counts)} loops "
-                                   f"(IPOPT: {', '.join(str(v) for v in cands.values())})")
+            if not scripts:
+                raise TimeOptimalError(f"no plan of {delta:.6g} rad with {list(counts)} loops: "
+                                       + "; ".join(f"{n}: {m}" for n, m in status.items()))
+            # every solve failed: the fastest TOPP-timed geometric script (within the limits: topp_script)
+            n = min(base, key=base.get)
+            why = "IPOPT: " + ", ".join(f"{k} loops {v}" for k, v in status.items())
+            script = Script(start, 0.0, list(scripts[n].segments))
+            rep = check_limits(script, self.dyn, self.limits, self.box)
+            return TimeOptimalResult(script, n, cands, base, None, 1.0, rep, status, why)
         script = Script(start, 0.0, [quadratic_segment(best.path, best.phase)])
         f = stretch_factor(script, self.dyn, self.limits)
         script = stretch_script(script, f)
         rep = check_limits(script, self.dyn, self.limits, self.box)
-        return TimeOptimalResult(script, best.loops, cands, base, best, f, rep)
+        return TimeOptimalResult(script, best.loops, cands, base, best, f, rep, status)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -827,7 +843,7 @@ def plan_reorient(planner, start, target_psi3: float, target_shape=None, relativ
             pre = topp_segment(line, tp.dyn, limits_for(planner), "move", line_integral(planner.system, line))
             segs.append(pre.stretched(stretch_factor(Script(p0, 0.0, [pre]), tp.dyn, tp.limits)))
         rest = delta - sum(s.phase for s in segs)
-        n, per = 0, 0.0
+        n, per, res = 0, 0.0, None
         if abs(rest) > 1e-12 or np.any(q != p1):
             res = tp.plan(q, p1, rest, counts=None if loop_count is None else [loop_count])
             segs += res.script.segments
@@ -844,5 +860,7 @@ def plan_reorient(planner, start, target_psi3: float, target_shape=None, relativ
     if segs:
         pts = script.eval(np.linspace(0.0, script.duration, 2001))[0]
         amp = float(np.max(np.linalg.norm(pts - p1[:, None], axis=0)))
-    return Plan(script, "time_optimal", target_psi3=target, loop_count=n, loop_amplitude=amp, phase_per_loop=per,
+    plan = Plan(script, "time_optimal", target_psi3=target, loop_count=n, loop_amplitude=amp, phase_per_loop=per,
                 model=planner.model, knot_spacing=h)
+    plan.time_optimal = res  # what was compared (TimeOptimalResult; its `fallback` says if IPOPT failed)
+    return plan
