@@ -24,7 +24,7 @@ PKGS=(
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-lxml python3-venv python3-pip
   python3-nose python3-pytest
   # viz, CAN tools, fuzzing
-  rviz xvfb xauth x11-apps imagemagick can-utils clang libclang-rt-14-dev iproute2
+  rviz xvfb xauth x11-apps imagemagick can-utils clang libclang-rt-14-dev iproute2 clang-format
 )
 
 missing=()

@@ -12,7 +12,6 @@ import tempfile
 import time
 import unittest
 
-import numpy as np
 import rospkg
 import rospy
 import rostest

@@ -26,7 +26,6 @@ import signal
 import struct
 import socket
 import subprocess
-import sys
 import tempfile
 import time
 import unittest

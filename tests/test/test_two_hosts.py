@@ -18,7 +18,6 @@ same; and the planner's bus info shows its /joint_states coming from the rig's /
 (the driver nodelet's process) at 127.0.0.1.
 """
 import os
-import re
 import signal
 import socket
 import subprocess

@@ -256,7 +256,9 @@ class Loops(unittest.TestCase):
 class ClockOffset(unittest.TestCase):
     def test_finds_the_lag_of_the_truth_stamps(self):
         te = np.arange(0.0, 10.0, 4e-4)
-        g = lambda t: 0.3 * np.sin(2.0 * t) + 0.05 * t
+        def g(t):
+            return 0.3 * np.sin(2.0 * t) + 0.05 * t
+
         enc = np.floor(g(te) / 3.1e-3) * 3.1e-3  # quantised like the encoder
         tt = np.arange(0.0, 10.0, 0.02)
         truth = g(tt + 0.137)  # stamps 0.137 s late

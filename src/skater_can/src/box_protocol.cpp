@@ -8,7 +8,10 @@ namespace skater_can
 {
 namespace
 {
-long long ms(std::chrono::nanoseconds t) { return std::chrono::duration_cast<std::chrono::milliseconds>(t).count(); }
+long long ms(std::chrono::nanoseconds t)
+{
+  return std::chrono::duration_cast<std::chrono::milliseconds>(t).count();
+}
 }  // namespace
 
 void BoxConfig::validate() const
@@ -55,7 +58,10 @@ BoxProtocol::BoxProtocol(const BoxConfig& config)
   seq_.setMaxJump(int(config_.watchdog_100us) * 100 / int(kCommandPeriodUs) + 1);
 }
 
-void BoxProtocol::motorsOff() { setpoint_ = { { 0, 0 } }; }
+void BoxProtocol::motorsOff()
+{
+  setpoint_ = { { 0, 0 } };
+}
 
 void BoxProtocol::latch(uint16_t faults)
 {
@@ -210,7 +216,10 @@ void DriverLinkConfig::validate() const
                                 " outside [1, 1000] counts");
 }
 
-DriverLink::DriverLink(const DriverLinkConfig& config) : config_(config) { config_.validate(); }
+DriverLink::DriverLink(const DriverLinkConfig& config) : config_(config)
+{
+  config_.validate();
+}
 
 Result DriverLink::makeCommand(const std::array<int16_t, 2>& setpoint, bool enable, bool estop, bool clear_fault,
                                std::chrono::nanoseconds now, Frame& out)

@@ -15,27 +15,47 @@ const char* toString(BusEvent event)
 {
   switch (event)
   {
-    case BusEvent::kNone: return "none";
-    case BusEvent::kBusOff: return "bus-off";
-    case BusEvent::kRestarted: return "controller restarted";
-    case BusEvent::kErrorPassive: return "error passive";
-    case BusEvent::kErrorWarning: return "error warning";
-    case BusEvent::kControllerOverflow: return "controller buffer overflow";
-    case BusEvent::kTxTimeout: return "tx timeout";
-    case BusEvent::kLostArbitration: return "lost arbitration";
-    case BusEvent::kProtocolViolation: return "protocol violation";
-    case BusEvent::kNoAck: return "no ack";
-    case BusEvent::kBusError: return "bus error";
-    case BusEvent::kInterfaceDown: return "interface down";
-    case BusEvent::kReopened: return "reopened";
-    case BusEvent::kTransportError: return "transport error";
+    case BusEvent::kNone:
+      return "none";
+    case BusEvent::kBusOff:
+      return "bus-off";
+    case BusEvent::kRestarted:
+      return "controller restarted";
+    case BusEvent::kErrorPassive:
+      return "error passive";
+    case BusEvent::kErrorWarning:
+      return "error warning";
+    case BusEvent::kControllerOverflow:
+      return "controller buffer overflow";
+    case BusEvent::kTxTimeout:
+      return "tx timeout";
+    case BusEvent::kLostArbitration:
+      return "lost arbitration";
+    case BusEvent::kProtocolViolation:
+      return "protocol violation";
+    case BusEvent::kNoAck:
+      return "no ack";
+    case BusEvent::kBusError:
+      return "bus error";
+    case BusEvent::kInterfaceDown:
+      return "interface down";
+    case BusEvent::kReopened:
+      return "reopened";
+    case BusEvent::kTransportError:
+      return "transport error";
   }
   return "invalid event";
 }
 
 // the driver also listens for Commands: none of them is its own (doc/protocol.md "Threat model")
-std::vector<uint32_t> driverRxIds() { return { kEmergencyId, kCommandId, kSensorId, kHeartbeatId }; }
-std::vector<uint32_t> boxRxIds() { return { kCommandId }; }
+std::vector<uint32_t> driverRxIds()
+{
+  return { kEmergencyId, kCommandId, kSensorId, kHeartbeatId };
+}
+std::vector<uint32_t> boxRxIds()
+{
+  return { kCommandId };
+}
 
 bool passesFilter(const std::vector<uint32_t>& rx_ids, uint32_t id)
 {
@@ -53,9 +73,8 @@ bool passesFilter(const std::vector<uint32_t>& rx_ids, uint32_t id)
 
 namespace
 {
-const char* const kForms =
-    "accepted forms: an interface name such as 'vcan0' or 'socketcan://can0', "
-    "'udp://HOST:PORT[?local=LOCAL_PORT]', 'loopback://NAME'";
+const char* const kForms = "accepted forms: an interface name such as 'vcan0' or 'socketcan://can0', "
+                           "'udp://HOST:PORT[?local=LOCAL_PORT]', 'loopback://NAME'";
 
 [[noreturn]] void badSpec(const std::string& spec, const std::string& why)
 {

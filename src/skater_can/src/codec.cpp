@@ -75,9 +75,9 @@ Result checkFrame(const Frame& in, uint32_t id, uint8_t dlc, uint64_t used_mask)
 }
 
 // Used-bit masks (1 = belongs to a signal).
-constexpr uint64_t kCommandUsed = (1ULL << 35) - 1ULL;                  // bits 0..34
-constexpr uint64_t kSensorUsed = (1ULL << 53) - 1ULL;                   // bits 0..52
-constexpr uint64_t kHeartbeatUsed = ~(put(0x1F, 27, 5) | put(0xF, 44, 4));  // 27..31, 44..47 reserved
+constexpr uint64_t kCommandUsed = (1ULL << 35) - 1ULL;                          // bits 0..34
+constexpr uint64_t kSensorUsed = (1ULL << 53) - 1ULL;                           // bits 0..52
+constexpr uint64_t kHeartbeatUsed = ~(put(0x1F, 27, 5) | put(0xF, 44, 4));      // 27..31, 44..47 reserved
 constexpr uint64_t kEmergencyUsed = ((1ULL << 32) - 1ULL) & ~put(0x1F, 19, 5);  // 19..23 reserved
 
 template <typename T>
@@ -95,16 +95,26 @@ const char* toString(ErrorCode code)
 {
   switch (code)
   {
-    case ErrorCode::kOk: return "ok";
-    case ErrorCode::kUnknownId: return "unknown id";
-    case ErrorCode::kBadFrameType: return "not a standard data frame";
-    case ErrorCode::kWrongDlc: return "wrong DLC";
-    case ErrorCode::kReservedBit: return "reserved bit set";
-    case ErrorCode::kOutOfRange: return "out of range";
-    case ErrorCode::kVersionMismatch: return "protocol version mismatch";
-    case ErrorCode::kCounterJump: return "counter jump";
-    case ErrorCode::kRepeated: return "repeated counter";
-    case ErrorCode::kOutOfOrder: return "out-of-order counter";
+    case ErrorCode::kOk:
+      return "ok";
+    case ErrorCode::kUnknownId:
+      return "unknown id";
+    case ErrorCode::kBadFrameType:
+      return "not a standard data frame";
+    case ErrorCode::kWrongDlc:
+      return "wrong DLC";
+    case ErrorCode::kReservedBit:
+      return "reserved bit set";
+    case ErrorCode::kOutOfRange:
+      return "out of range";
+    case ErrorCode::kVersionMismatch:
+      return "protocol version mismatch";
+    case ErrorCode::kCounterJump:
+      return "counter jump";
+    case ErrorCode::kRepeated:
+      return "repeated counter";
+    case ErrorCode::kOutOfOrder:
+      return "out-of-order counter";
   }
   return "invalid error code";
 }
@@ -115,12 +125,15 @@ std::string Result::message() const
   os << toString(code);
   switch (code)
   {
-    case ErrorCode::kOk: break;
+    case ErrorCode::kOk:
+      break;
     case ErrorCode::kUnknownId:
     case ErrorCode::kBadFrameType:
       os << ": " << field << " 0x" << std::hex << value << " is not a protocol data frame";
       break;
-    case ErrorCode::kReservedBit: os << ": bit " << value << " of the payload must be 0"; break;
+    case ErrorCode::kReservedBit:
+      os << ": bit " << value << " of the payload must be 0";
+      break;
     case ErrorCode::kWrongDlc:
     case ErrorCode::kVersionMismatch:
     case ErrorCode::kCounterJump:
@@ -141,11 +154,16 @@ MessageKind kindOf(const Frame& frame)
     return MessageKind::kUnknown;
   switch (frame.id)
   {
-    case kEmergencyId: return MessageKind::kEmergency;
-    case kCommandId: return MessageKind::kCommand;
-    case kSensorId: return MessageKind::kSensor;
-    case kHeartbeatId: return MessageKind::kHeartbeat;
-    default: return MessageKind::kUnknown;
+    case kEmergencyId:
+      return MessageKind::kEmergency;
+    case kCommandId:
+      return MessageKind::kCommand;
+    case kSensorId:
+      return MessageKind::kSensor;
+    case kHeartbeatId:
+      return MessageKind::kHeartbeat;
+    default:
+      return MessageKind::kUnknown;
   }
 }
 
@@ -196,9 +214,8 @@ Result encode(const SensorFrame& in, Frame& out) noexcept
   if (!r.ok())
     return r;
   const uint64_t raw = put(in.seq_echo, 0, 8) | put(in.pot[0], 8, 12) | put(in.pot[1], 20, 12) |
-                       put(in.encoder, 32, 16) | put(in.motors_enabled, 48, 1) |
-                       put(in.fault_latched, 49, 1) | put(in.estop_active, 50, 1) |
-                       put(in.seq_anomaly, 51, 1) | put(in.power_up, 52, 1);
+                       put(in.encoder, 32, 16) | put(in.motors_enabled, 48, 1) | put(in.fault_latched, 49, 1) |
+                       put(in.estop_active, 50, 1) | put(in.seq_anomaly, 51, 1) | put(in.power_up, 52, 1);
   out = store(kSensorId, kSensorDlc, raw);
   return r;
 }
@@ -236,9 +253,9 @@ Result encode(const Heartbeat& in, Frame& out) noexcept
     r = range("Heartbeat.state", static_cast<uint8_t>(in.state), 0, kBoxStateMax);
   if (!r.ok())
     return r;
-  const uint64_t raw = put(in.protocol_version, 0, 8) | put(in.counter, 8, 8) |
-                       put(in.fault_flags, 16, 11) | put(in.watchdog_100us, 32, 8) |
-                       put(static_cast<uint8_t>(in.state), 40, 4) | put(in.bad_frames, 48, 16);
+  const uint64_t raw = put(in.protocol_version, 0, 8) | put(in.counter, 8, 8) | put(in.fault_flags, 16, 11) |
+                       put(in.watchdog_100us, 32, 8) | put(static_cast<uint8_t>(in.state), 40, 4) |
+                       put(in.bad_frames, 48, 16);
   out = store(kHeartbeatId, kHeartbeatDlc, raw);
   return r;
 }
@@ -257,8 +274,8 @@ Result decode(const Frame& in, Heartbeat& out) noexcept
   const auto state = static_cast<uint8_t>(bits(raw, 40, 4));
   h.bad_frames = static_cast<uint16_t>(bits(raw, 48, 16));
   if (h.protocol_version != kProtocolVersion)
-    return fail(ErrorCode::kVersionMismatch, "Heartbeat.protocol_version", h.protocol_version,
-                kProtocolVersion, kProtocolVersion);
+    return fail(ErrorCode::kVersionMismatch, "Heartbeat.protocol_version", h.protocol_version, kProtocolVersion,
+                kProtocolVersion);
   r = range("Heartbeat.watchdog_100us", h.watchdog_100us, kWatchdogMin100us, kWatchdogMax100us);
   if (r.ok())
     r = range("Heartbeat.state", state, 0, kBoxStateMax);
@@ -277,8 +294,7 @@ Result encode(const Emergency& in, Frame& out) noexcept
     r = range("Emergency.fault_flags", in.fault_flags, 0, fault::kDefinedMask);
   if (!r.ok())
     return r;
-  const uint64_t raw = put(static_cast<uint8_t>(in.code), 0, 8) | put(in.fault_flags, 8, 11) |
-                       put(in.counter, 24, 8);
+  const uint64_t raw = put(static_cast<uint8_t>(in.code), 0, 8) | put(in.fault_flags, 8, 11) | put(in.counter, 24, 8);
   out = store(kEmergencyId, kEmergencyDlc, raw);
   return r;
 }
@@ -301,10 +317,22 @@ Result decode(const Frame& in, Emergency& out) noexcept
   return r;
 }
 
-Frame encode(const CommandFrame& in) { return encodeOrThrow(in); }
-Frame encode(const SensorFrame& in) { return encodeOrThrow(in); }
-Frame encode(const Heartbeat& in) { return encodeOrThrow(in); }
-Frame encode(const Emergency& in) { return encodeOrThrow(in); }
+Frame encode(const CommandFrame& in)
+{
+  return encodeOrThrow(in);
+}
+Frame encode(const SensorFrame& in)
+{
+  return encodeOrThrow(in);
+}
+Frame encode(const Heartbeat& in)
+{
+  return encodeOrThrow(in);
+}
+Frame encode(const Emergency& in)
+{
+  return encodeOrThrow(in);
+}
 
 Result SequenceTracker::check(uint8_t seq) noexcept
 {

@@ -95,7 +95,10 @@ LoopbackBus::LoopbackBus(std::shared_ptr<LoopbackHub> hub, const BusOptions& opt
 {
 }
 
-LoopbackBus::~LoopbackBus() { hub_->detach(this); }
+LoopbackBus::~LoopbackBus()
+{
+  hub_->detach(this);
+}
 
 bool LoopbackBus::send(const Frame& frame)
 {
@@ -159,7 +162,9 @@ BusStats LoopbackBus::stats() const
 
 // ---------------------------------------------------------------- ScriptedBus
 
-ScriptedBus::ScriptedBus(std::string description) : description_(std::move(description)) {}
+ScriptedBus::ScriptedBus(std::string description) : description_(std::move(description))
+{
+}
 
 void ScriptedBus::expect(const Frame& request, const std::vector<Frame>& replies)
 {
@@ -282,8 +287,8 @@ ReceiveResult ScriptedBus::receive(Frame& frame, std::chrono::nanoseconds timeou
       ++stats_.restarts;
       stats_.is_bus_off = false;
     }
-    return ReceiveResult{ ReceiveStatus::kBusEvent,
-                          item.event == BusEvent::kNone ? BusEvent::kBusError : item.event, 0 };
+    return ReceiveResult{ ReceiveStatus::kBusEvent, item.event == BusEvent::kNone ? BusEvent::kBusError : item.event,
+                          0 };
   }
   ++stats_.rx_frames;
   return ReceiveResult{ ReceiveStatus::kFrame, BusEvent::kNone, 0 };

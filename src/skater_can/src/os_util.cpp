@@ -25,8 +25,8 @@ int pollIn(int fd, std::chrono::nanoseconds timeout, short* revents)
   {
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
-    long long left = (static_cast<long long>(deadline.tv_sec) - now.tv_sec) * 1000000000LL +
-                     (deadline.tv_nsec - now.tv_nsec);
+    long long left =
+        (static_cast<long long>(deadline.tv_sec) - now.tv_sec) * 1000000000LL + (deadline.tv_nsec - now.tv_nsec);
     if (left < 0)
       left = 0;
     const timespec ts{ static_cast<time_t>(left / 1000000000LL), static_cast<long>(left % 1000000000LL) };
@@ -40,8 +40,7 @@ int pollIn(int fd, std::chrono::nanoseconds timeout, short* revents)
   }
 }
 
-ssize_t recvStamped(int fd, void* buf, size_t len, std::chrono::nanoseconds& stamp, sockaddr* src,
-                    socklen_t* src_len)
+ssize_t recvStamped(int fd, void* buf, size_t len, std::chrono::nanoseconds& stamp, sockaddr* src, socklen_t* src_len)
 {
   iovec iov{ buf, len };
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + 64];

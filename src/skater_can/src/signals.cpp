@@ -7,7 +7,10 @@ namespace skater_can
 {
 namespace
 {
-Result missing(const char* name) { return Result{ ErrorCode::kOutOfRange, name, 0, 0, 0 }; }
+Result missing(const char* name)
+{
+  return Result{ ErrorCode::kOutOfRange, name, 0, 0, 0 };
+}
 
 /// Checks that `signals` has exactly the names in `names`; stores the first offender in `bad`.
 bool sameNames(const SignalMap& signals, const std::set<std::string>& names, std::string& bad)
@@ -38,12 +41,12 @@ Result width(const SignalMap& s, const char* name, int64_t min, int64_t max)
   return Result{};
 }
 
-#define SKATER_CAN_WIDTH(name, min, max)    \
-  do                                        \
-  {                                         \
-    const Result w = width(s, name, min, max); \
-    if (!w.ok())                            \
-      return w;                             \
+#define SKATER_CAN_WIDTH(name, min, max)                                                                               \
+  do                                                                                                                   \
+  {                                                                                                                    \
+    const Result w = width(s, name, min, max);                                                                         \
+    if (!w.ok())                                                                                                       \
+      return w;                                                                                                        \
   } while (0)
 }  // namespace
 
@@ -51,11 +54,16 @@ std::string messageName(const Frame& frame)
 {
   switch (kindOf(frame))
   {
-    case MessageKind::kCommand: return "Command";
-    case MessageKind::kSensor: return "Sensor";
-    case MessageKind::kHeartbeat: return "Heartbeat";
-    case MessageKind::kEmergency: return "Emergency";
-    case MessageKind::kUnknown: break;
+    case MessageKind::kCommand:
+      return "Command";
+    case MessageKind::kSensor:
+      return "Sensor";
+    case MessageKind::kHeartbeat:
+      return "Heartbeat";
+    case MessageKind::kEmergency:
+      return "Emergency";
+    case MessageKind::kUnknown:
+      break;
   }
   return "";
 }
@@ -72,8 +80,8 @@ Result toSignals(const Frame& frame, std::string& message, SignalMap& s)
       CommandFrame c;
       r = decode(frame, c);
       if (r.ok())
-        s = { { "Seq", c.seq }, { "Setpoint1", c.setpoint[0] }, { "Setpoint2", c.setpoint[1] },
-              { "Enable", c.enable }, { "Estop", c.estop }, { "ClearFault", c.clear_fault } };
+        s = { { "Seq", c.seq },       { "Setpoint1", c.setpoint[0] }, { "Setpoint2", c.setpoint[1] },
+              { "Enable", c.enable }, { "Estop", c.estop },           { "ClearFault", c.clear_fault } };
       break;
     }
     case MessageKind::kSensor:
@@ -81,10 +89,15 @@ Result toSignals(const Frame& frame, std::string& message, SignalMap& s)
       SensorFrame m;
       r = decode(frame, m);
       if (r.ok())
-        s = { { "SeqEcho", m.seq_echo }, { "Pot1", m.pot[0] }, { "Pot2", m.pot[1] },
-              { "Encoder", m.encoder }, { "MotorsEnabled", m.motors_enabled },
-              { "FaultLatched", m.fault_latched }, { "EstopActive", m.estop_active },
-              { "SeqAnomaly", m.seq_anomaly }, { "PowerUp", m.power_up } };
+        s = { { "SeqEcho", m.seq_echo },
+              { "Pot1", m.pot[0] },
+              { "Pot2", m.pot[1] },
+              { "Encoder", m.encoder },
+              { "MotorsEnabled", m.motors_enabled },
+              { "FaultLatched", m.fault_latched },
+              { "EstopActive", m.estop_active },
+              { "SeqAnomaly", m.seq_anomaly },
+              { "PowerUp", m.power_up } };
       break;
     }
     case MessageKind::kHeartbeat:
@@ -92,9 +105,12 @@ Result toSignals(const Frame& frame, std::string& message, SignalMap& s)
       Heartbeat h;
       r = decode(frame, h);
       if (r.ok())
-        s = { { "ProtocolVersion", h.protocol_version }, { "Counter", h.counter },
-              { "FaultFlags", h.fault_flags }, { "WatchdogTimeout", h.watchdog_100us },
-              { "BoxState", static_cast<int64_t>(h.state) }, { "BadFrames", h.bad_frames } };
+        s = { { "ProtocolVersion", h.protocol_version },
+              { "Counter", h.counter },
+              { "FaultFlags", h.fault_flags },
+              { "WatchdogTimeout", h.watchdog_100us },
+              { "BoxState", static_cast<int64_t>(h.state) },
+              { "BadFrames", h.bad_frames } };
       break;
     }
     case MessageKind::kEmergency:
@@ -102,7 +118,8 @@ Result toSignals(const Frame& frame, std::string& message, SignalMap& s)
       Emergency e;
       r = decode(frame, e);
       if (r.ok())
-        s = { { "FaultCode", static_cast<int64_t>(e.code) }, { "FaultFlags", e.fault_flags },
+        s = { { "FaultCode", static_cast<int64_t>(e.code) },
+              { "FaultFlags", e.fault_flags },
               { "Counter", e.counter } };
       break;
     }
@@ -140,8 +157,9 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
   }
   if (message == "Sensor")
   {
-    if (!sameNames(s, { "SeqEcho", "Pot1", "Pot2", "Encoder", "MotorsEnabled", "FaultLatched", "EstopActive",
-                        "SeqAnomaly", "PowerUp" },
+    if (!sameNames(s,
+                   { "SeqEcho", "Pot1", "Pot2", "Encoder", "MotorsEnabled", "FaultLatched", "EstopActive", "SeqAnomaly",
+                     "PowerUp" },
                    bad))
       return missing((g_bad_name = bad).c_str());
     SKATER_CAN_WIDTH("SeqEcho", 0, 255);
@@ -164,8 +182,7 @@ Result fromSignals(const std::string& message, const SignalMap& s, Frame& frame)
   }
   if (message == "Heartbeat")
   {
-    if (!sameNames(s, { "ProtocolVersion", "Counter", "FaultFlags", "WatchdogTimeout", "BoxState", "BadFrames" },
-                   bad))
+    if (!sameNames(s, { "ProtocolVersion", "Counter", "FaultFlags", "WatchdogTimeout", "BoxState", "BadFrames" }, bad))
       return missing((g_bad_name = bad).c_str());
     SKATER_CAN_WIDTH("ProtocolVersion", 0, 255);
     SKATER_CAN_WIDTH("Counter", 0, 255);

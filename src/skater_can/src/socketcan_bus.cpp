@@ -18,12 +18,15 @@
 
 namespace skater_can
 {
-static_assert(kEffFlag == CAN_EFF_FLAG && kRtrFlag == CAN_RTR_FLAG && kErrFlag == CAN_ERR_FLAG,
-              "Frame flags must match <linux/can.h>");
+static_assert(kEffFlag == CAN_EFF_FLAG && kRtrFlag == CAN_RTR_FLAG && kErrFlag == CAN_ERR_FLAG, "Frame flags must "
+                                                                                                "match <linux/can.h>");
 
 namespace
 {
-bool isDownErrno(int err) { return err == ENETDOWN || err == ENODEV || err == ENXIO; }
+bool isDownErrno(int err)
+{
+  return err == ENETDOWN || err == ENODEV || err == ENXIO;
+}
 constexpr size_t kMaxFilters = 64;
 }  // namespace
 
@@ -197,7 +200,10 @@ bool SocketCanBus::ensureOpen()
   return true;
 }
 
-ssize_t SocketCanBus::writeFrame(int fd, const void* can_frame, size_t size) { return write(fd, can_frame, size); }
+ssize_t SocketCanBus::writeFrame(int fd, const void* can_frame, size_t size)
+{
+  return write(fd, can_frame, size);
+}
 
 bool SocketCanBus::send(const Frame& frame)
 {

@@ -38,8 +38,8 @@ void cannelloniPutHeader(uint8_t* out, uint8_t seq_no, uint16_t count)
   out[4] = static_cast<uint8_t>(count);
 }
 
-UdpBus::UdpBus(const std::string& remote_host, uint16_t remote_port, uint16_t local_port,
-               const BusOptions& options, std::string description, const std::string& bind_address)
+UdpBus::UdpBus(const std::string& remote_host, uint16_t remote_port, uint16_t local_port, const BusOptions& options,
+               std::string description, const std::string& bind_address)
   : options_(options), description_(std::move(description))
 {
   if (description_.empty())
@@ -72,8 +72,8 @@ UdpBus::UdpBus(const std::string& remote_host, uint16_t remote_port, uint16_t lo
   {
     const int err = errno;
     close(fd_);
-    throw std::runtime_error(detail::errnoText(
-        ("udp bus: bind to " + bind_address + ":" + std::to_string(local_port)).c_str(), err));
+    throw std::runtime_error(
+        detail::errnoText(("udp bus: bind to " + bind_address + ":" + std::to_string(local_port)).c_str(), err));
   }
   socklen_t len = sizeof local;
   getsockname(fd_, reinterpret_cast<sockaddr*>(&local), &len);
@@ -218,6 +218,9 @@ ReceiveResult UdpBus::receive(Frame& frame, std::chrono::nanoseconds timeout)
   }
 }
 
-BusStats UdpBus::stats() const { return stats_.snapshot(); }
+BusStats UdpBus::stats() const
+{
+  return stats_.snapshot();
+}
 
 }  // namespace skater_can

@@ -354,10 +354,10 @@ TEST_F(Udp, FramesBothWaysWithKernelTimestamps)
 TEST_F(Udp, WireFormatIsCannelloniV2AndMultiFrameDatagramsAreSplit)
 {
   // A datagram as cannelloni sends it: 3 frames (standard, extended, error) in one packet.
-  std::vector<uint8_t> dg = { 2, 0, 17, 0, 3,                            // version, DATA, seq, count
-                              0x00, 0x00, 0x01, 0x80, 2, 0xAB, 0xCD,      // 0x180, 2 bytes
-                              0x92, 0x34, 0x56, 0x78, 1, 0xEE,            // 0x12345678 | EFF
-                              0x20, 0x00, 0x00, 0x40, 8, 0, 0, 0, 0, 0, 0, 0, 0 };  // error: bus-off
+  std::vector<uint8_t> dg = { 2,    0,    17,   0,    3,                                  // version, DATA, seq, count
+                              0x00, 0x00, 0x01, 0x80, 2, 0xAB, 0xCD,                      // 0x180, 2 bytes
+                              0x92, 0x34, 0x56, 0x78, 1, 0xEE,                            // 0x12345678 | EFF
+                              0x20, 0x00, 0x00, 0x40, 8, 0,    0,    0, 0, 0, 0, 0, 0 };  // error: bus-off
   a.reset();  // the raw socket plays the peer, from the peer's address and port
   sendRaw(pb, dg, "127.0.0.1", pa);
   Frame got;
@@ -460,8 +460,8 @@ TEST(UdpPeerAbsent, SendsSurviveAnUnreachablePeer)
 TEST(Factory, BadSpecsNameTheSpecAndTheForms)
 {
   for (const char* spec : { "", "udp://", "udp://127.0.0.1", "udp://127.0.0.1:0", "udp://127.0.0.1:70000",
-                            "udp://127.0.0.1:20000?remote=1", "udp://127.0.0.1:x", "loopback://",
-                            "socketcan://", "can 0", "averyveryverylongname0" })
+                            "udp://127.0.0.1:20000?remote=1", "udp://127.0.0.1:x", "loopback://", "socketcan://",
+                            "can 0", "averyveryverylongname0" })
   {
     try
     {
@@ -618,10 +618,10 @@ TEST(Candump, ReadsCanUtilsLinesAndRejectsMalformedOnes)
   SensorFrame s;
   EXPECT_TRUE(decode(e.frame, s).ok());
   EXPECT_EQ(s.pot[0], 4095);
-  for (const char* bad : { "", "1436509052.249713 can0 180#01", "(1436509052.2497) can0 180#01",
-                           "(1436509052.249713) can0", "(1436509052.249713)  180#01", "(x.249713) can0 180#01",
-                           "(1436509052.249713) can0 180#0",
-                           "(9436509052.249713) can0 187#00FF0F" /* ns overflow, found by the fuzzer */ })
+  for (const char* bad :
+       { "", "1436509052.249713 can0 180#01", "(1436509052.2497) can0 180#01", "(1436509052.249713) can0",
+         "(1436509052.249713)  180#01", "(x.249713) can0 180#01", "(1436509052.249713) can0 180#0",
+         "(9436509052.249713) can0 187#00FF0F" /* ns overflow, found by the fuzzer */ })
     EXPECT_FALSE(parseCandumpLine(bad, e)) << bad;
   std::istringstream in("(1.000000) vcan0 100#00\n(2.000000) vcan0 garbage\n");
   try

@@ -369,8 +369,8 @@ TEST(Golden, CantoolsEncodedVectorsDecodeAndReencode)
 
 TEST(Signals, NameViewRejectsMissingUnknownAndTooWideValues)
 {
-  SignalMap s = { { "Seq", 1 }, { "Setpoint1", 0 }, { "Setpoint2", 0 }, { "Enable", 0 }, { "Estop", 0 },
-                  { "ClearFault", 0 } };
+  SignalMap s = { { "Seq", 1 },    { "Setpoint1", 0 }, { "Setpoint2", 0 },
+                  { "Enable", 0 }, { "Estop", 0 },     { "ClearFault", 0 } };
   Frame f;
   ASSERT_TRUE(fromSignals("Command", s, f).ok());
   s["Seq"] = 256;  // would silently wrap to 0 without the width check

@@ -62,8 +62,8 @@ TEST(Box, AcceptsNextAndJumpRejectsRepeatAndOutOfOrderAndInvalid)
   sample.pot = { { 1000, 3000 } };
   sample.encoder = 65535;
   Frame ans;
-  ASSERT_TRUE(box.onFrame(command(200, false, { { 0, 0 } }, false, true), 0ms, sample, ans))
-      << "first command: any seq";
+  ASSERT_TRUE(box.onFrame(command(200, false, { { 0, 0 } }, false, true), 0ms, sample, ans)) << "first command: any "
+                                                                                                "seq";
   SensorFrame s = answerOf(ans);
   EXPECT_EQ(s.seq_echo, 200);
   EXPECT_EQ(s.pot[1], 3000);
@@ -413,9 +413,9 @@ TEST(DriverAndBox, LoopWithLossesFaultsAndRecovers)
     const bool clear = link.lastSensor().fault_latched && link.commOk();  // as a driver sees it
     Frame cmd;
     ASSERT_TRUE(link.makeCommand({ { 200, -200 } }, !clear, false, clear, t, cmd).ok());
-    const bool command_lost = (k >= 1000 && k < 1010)  // 4 ms outage: trips the watchdog
+    const bool command_lost = (k >= 1000 && k < 1010)   // 4 ms outage: trips the watchdog
                               || k == 500 || k == 501;  // 2 commands lost: a seq jump the box sees
-    const bool sensor_lost = k % 97 == 0;             // isolated losses
+    const bool sensor_lost = k % 97 == 0;               // isolated losses
     truth += 30;
     sample.encoder = static_cast<uint16_t>(truth & 0xFFFF);
     Frame ans;
@@ -457,7 +457,10 @@ struct Pair
   nanoseconds t{ 0 };
   bool drop_heartbeats = false;
   uint8_t heartbeat_version = kProtocolVersion;
-  explicit Pair(DriverLinkConfig c = DriverLinkConfig()) : link(c) { sample.pot = { { 2000, 2000 } }; }
+  explicit Pair(DriverLinkConfig c = DriverLinkConfig()) : link(c)
+  {
+    sample.pot = { { 2000, 2000 } };
+  }
   uint16_t cycle(bool enable, bool clear = false)
   {
     Frame cmd, ans;

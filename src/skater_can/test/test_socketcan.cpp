@@ -29,7 +29,10 @@ std::string iface()
   return e ? e : "vcan0";
 }
 
-int sh(const std::string& cmd) { return std::system(cmd.c_str()); }
+int sh(const std::string& cmd)
+{
+  return std::system(cmd.c_str());
+}
 
 /// Receives until a data frame (skipping bus events) or timeout.
 bool receiveData(Bus& bus, Frame& f, std::chrono::nanoseconds timeout)
@@ -77,18 +80,18 @@ TEST(SocketCan, KernelFiltersPassOnlyTheProtocolIds)
   o.rx_ids = driverRxIds();
   SocketCanBus drv(iface(), o), box(iface());
   Frame other;
-  other.id = 0x300;                   // not a protocol ID: filtered out
+  other.id = 0x300;  // not a protocol ID: filtered out
   other.dlc = 1;
   box.send(other);
-  drv.send(encode(CommandFrame()));   // the driver's own Command: never looped back to it
+  drv.send(encode(CommandFrame()));  // the driver's own Command: never looped back to it
   Frame ext = encode(SensorFrame());
-  ext.id = kSensorId | kEffFlag;      // extended 0x180: filtered out
+  ext.id = kSensorId | kEffFlag;  // extended 0x180: filtered out
   box.send(ext);
   Frame rtr;
-  rtr.id = kSensorId | kRtrFlag;      // remote frame: filtered out
+  rtr.id = kSensorId | kRtrFlag;  // remote frame: filtered out
   box.send(rtr);
   box.send(encode(Heartbeat()));
-  box.send(encode(CommandFrame()));   // somebody else's Command: heard (foreign_commander)
+  box.send(encode(CommandFrame()));  // somebody else's Command: heard (foreign_commander)
   Frame got;
   ASSERT_TRUE(receiveData(drv, got, 2s));
   EXPECT_EQ(got.id, kHeartbeatId);

@@ -37,14 +37,29 @@ struct Msg
 // Raw ranges, from dbc/skater_box.dbc (physical range / factor).
 const std::vector<Msg> kMessages = {
   { "Command",
-    { { "Seq", 0, 255 }, { "Setpoint1", -2047, 2047 }, { "Setpoint2", -2047, 2047 }, { "Enable", 0, 1 },
-      { "Estop", 0, 1 }, { "ClearFault", 0, 1 } } },
+    { { "Seq", 0, 255 },
+      { "Setpoint1", -2047, 2047 },
+      { "Setpoint2", -2047, 2047 },
+      { "Enable", 0, 1 },
+      { "Estop", 0, 1 },
+      { "ClearFault", 0, 1 } } },
   { "Sensor",
-    { { "SeqEcho", 0, 255 }, { "Pot1", 0, 4095 }, { "Pot2", 0, 4095 }, { "Encoder", 0, 65535 },
-      { "MotorsEnabled", 0, 1 }, { "FaultLatched", 0, 1 }, { "EstopActive", 0, 1 }, { "SeqAnomaly", 0, 1 }, { "PowerUp", 0, 1 } } },
+    { { "SeqEcho", 0, 255 },
+      { "Pot1", 0, 4095 },
+      { "Pot2", 0, 4095 },
+      { "Encoder", 0, 65535 },
+      { "MotorsEnabled", 0, 1 },
+      { "FaultLatched", 0, 1 },
+      { "EstopActive", 0, 1 },
+      { "SeqAnomaly", 0, 1 },
+      { "PowerUp", 0, 1 } } },
   { "Heartbeat",
-    { { "ProtocolVersion", 2, 2 }, { "Counter", 0, 255 }, { "FaultFlags", 0, 2047 }, { "WatchdogTimeout", 4, 250 },
-      { "BoxState", 0, 3 }, { "BadFrames", 0, 65535 } } },
+    { { "ProtocolVersion", 2, 2 },
+      { "Counter", 0, 255 },
+      { "FaultFlags", 0, 2047 },
+      { "WatchdogTimeout", 4, 250 },
+      { "BoxState", 0, 3 },
+      { "BadFrames", 0, 65535 } } },
   { "Emergency", { { "FaultCode", 0, 8 }, { "FaultFlags", 0, 2047 }, { "Counter", 0, 255 } } },
 };
 
@@ -77,7 +92,8 @@ int emit(skater_can::CandumpWriter* log = nullptr)
     {
       const Sig& sig = m.sigs[i];
       const int64_t span = sig.max - sig.min;
-      std::vector<int64_t> values = { sig.min, sig.max, sig.min + span / 3, sig.min + (2 * span) / 3, sig.min + span / 2 };
+      std::vector<int64_t> values = { sig.min, sig.max, sig.min + span / 3, sig.min + (2 * span) / 3,
+                                      sig.min + span / 2 };
       if (sig.min < 0)
         values.push_back(0);
       for (int64_t v : values)
@@ -91,7 +107,8 @@ int emit(skater_can::CandumpWriter* log = nullptr)
           else if (o.max - o.min == 1)  // flags alternate, so set bits sit next to other signals
             s[o.name] = o.min + static_cast<int64_t>((i + j + static_cast<size_t>(v & 1)) % 2);
           else
-            s[o.name] = o.min + ((o.max - o.min) * static_cast<int64_t>(j + 1)) / static_cast<int64_t>(m.sigs.size() + 1);
+            s[o.name] =
+                o.min + ((o.max - o.min) * static_cast<int64_t>(j + 1)) / static_cast<int64_t>(m.sigs.size() + 1);
         }
         Frame f;
         const auto r = skater_can::fromSignals(m.name, s, f);
@@ -153,8 +170,8 @@ int check(const char* path)
     if (!rd.ok() || got_msg != msg || got != want)
     {
       ++bad;
-      std::cout << "DECODE MISMATCH: " << text << "\n  C++ got: "
-                << (rd.ok() ? line(got_msg, f, got) : rd.message()) << "\n";
+      std::cout << "DECODE MISMATCH: " << text << "\n  C++ got: " << (rd.ok() ? line(got_msg, f, got) : rd.message())
+                << "\n";
     }
     Frame enc;
     const auto re = skater_can::fromSignals(msg, want, enc);

@@ -112,8 +112,7 @@ Inertial linkInertial(const urdf::Link& link)
   const auto& ine = *link.inertial;
   const double m = ine.mass;
   if (!std::isfinite(m) || m <= 0.0)
-    throw ModelError("link '" + link.name + "': <mass value=\"" + pyFloat(ine.mass) +
-                     "\"> must be > 0 and finite");
+    throw ModelError("link '" + link.name + "': <mass value=\"" + pyFloat(ine.mass) + "\"> must be > 0 and finite");
   Eigen::Matrix3d I;
   I << ine.ixx, ine.ixy, ine.ixz, ine.ixy, ine.iyy, ine.iyz, ine.ixz, ine.iyz, ine.izz;
   if (!I.allFinite())
@@ -121,11 +120,10 @@ Inertial linkInertial(const urdf::Link& link)
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d ev = es.eigenvalues();  // ascending
   if (ev.minCoeff() <= 0.0)
-    throw ModelError("link '" + link.name + "': <inertia> is not positive definite (eigenvalues " +
-                     pyList(ev) + ")");
+    throw ModelError("link '" + link.name + "': <inertia> is not positive definite (eigenvalues " + pyList(ev) + ")");
   if (ev[0] + ev[1] < ev[2] * (1 - 1e-12))
-    throw ModelError("link '" + link.name + "': <inertia> violates the triangle inequality " +
-                     "(principal moments " + pyList(ev) + "): no physical body has it");
+    throw ModelError("link '" + link.name + "': <inertia> violates the triangle inequality " + "(principal moments " +
+                     pyList(ev) + "): no physical body has it");
   const Eigen::Matrix3d R = rotation(ine.origin.rotation);
   out.mass = m;
   out.com = position(ine.origin.position);
@@ -195,8 +193,7 @@ urdf::JointConstSharedPtr joint(const urdf::ModelInterface& robot, const std::st
     std::string need;
     for (size_t i = 0; i < kinds.size(); ++i)
       need += (i ? " or " : "") + jointTypeName(kinds[i]);
-    throw ModelError("joint '" + name + "': type '" + jointTypeName(j->type) + "' but the skater needs " +
-                     need);
+    throw ModelError("joint '" + name + "': type '" + jointTypeName(j->type) + "' but the skater needs " + need);
   }
   const Eigen::Vector3d axis = position(j->axis);
   if ((axis - Eigen::Vector3d(0, 0, 1)).norm() > 1e-9)
@@ -283,12 +280,11 @@ Rig loadRig(const std::string& urdf, const std::array<std::string, 3>& joint_nam
   const std::string &arm1_name = joint_names[0], &arm2_name = joint_names[1], &free_name = joint_names[2];
   auto jf = joint(*robot, free_name, { urdf::Joint::CONTINUOUS, urdf::Joint::REVOLUTE });
   std::array<urdf::JointConstSharedPtr, 2> ja{ { joint(*robot, arm1_name, { urdf::Joint::REVOLUTE }),
-                                                  joint(*robot, arm2_name, { urdf::Joint::REVOLUTE }) } };
+                                                 joint(*robot, arm2_name, { urdf::Joint::REVOLUTE }) } };
   const std::string middle = jf->child_link_name;
   for (const auto& j : ja)
     if (j->parent_link_name != middle)
-      throw ModelError("joint '" + j->name + "': parent is '" + j->parent_link_name + "' but must be '" + middle +
-                       "'");
+      throw ModelError("joint '" + j->name + "': parent is '" + j->parent_link_name + "' but must be '" + middle + "'");
 
   Rig rig;
   rig.joint_names = joint_names;
@@ -307,8 +303,8 @@ Rig loadRig(const std::string& urdf, const std::array<std::string, 3>& joint_nam
   const double fr = jf->dynamics ? jf->dynamics->friction : 0.0;
   const double da = jf->dynamics ? jf->dynamics->damping : 0.0;
   if (!(fr >= 0.0 && da >= 0.0 && std::isfinite(fr) && std::isfinite(da)))
-    throw ModelError("joint '" + free_name + "': <dynamics friction=\"" + pyFloat(fr) + "\" damping=\"" +
-                     pyFloat(da) + "\"> must be >= 0");
+    throw ModelError("joint '" + free_name + "': <dynamics friction=\"" + pyFloat(fr) + "\" damping=\"" + pyFloat(da) +
+                     "\"> must be >= 0");
   rig.free_joint = FreeJointDynamics{ fr, da };
 
   rig.middle = planar(*robot, middle, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
@@ -327,7 +323,7 @@ Rig loadRig(const std::string& urdf, const std::array<std::string, 3>& joint_nam
   for (const PlanarBody* b : { &rig.middle, &rig.arm1, &rig.arm2 })
   {
     const std::pair<const char*, const Eigen::Vector2d*> items[2] = { { "centre of mass", &b->com },
-                                                                       { "pivot", &b->pivot } };
+                                                                      { "pivot", &b->pivot } };
     for (const auto& it : items)
       if (std::abs((*it.second)[1]) > kCollinearTol)
         throw ModelError("link '" + b->name + "': " + it.first + " at y = " + g3((*it.second)[1]) +

@@ -95,14 +95,14 @@ Vec3 RigDynamics::coriolis(const Vec3& q, const Vec3& qd) const
   return c;
 }
 
-Eigen::Vector2d RigDynamics::armTorques(const Vec3& q, const Vec3& qd, const Eigen::Vector2d& arm_acc,
-                                        double tau_free, Eigen::Vector2d* reduced_inertia) const
+Eigen::Vector2d RigDynamics::armTorques(const Vec3& q, const Vec3& qd, const Eigen::Vector2d& arm_acc, double tau_free,
+                                        Eigen::Vector2d* reduced_inertia) const
 {
   const Mat3 m = massMatrix(q);
   const Vec3 c = coriolis(q, qd);
   // free joint's row: M_01 a1 + M_02 a2 + M_00 psi3'' + c_0 = tau_free
-  const double psi3_dd = (tau_free - c(kPsi3) - m(kPsi3, kPsi1) * arm_acc(0) - m(kPsi3, kPsi2) * arm_acc(1)) /
-                         m(kPsi3, kPsi3);
+  const double psi3_dd =
+      (tau_free - c(kPsi3) - m(kPsi3, kPsi1) * arm_acc(0) - m(kPsi3, kPsi2) * arm_acc(1)) / m(kPsi3, kPsi3);
   Eigen::Vector2d tau;
   for (int i = 0; i < 2; ++i)
   {

@@ -32,8 +32,8 @@ void put(const std::string& key, const std::vector<double>& values)
 void printRig(const sd::Rig& rig, const std::vector<std::pair<double, double>>& shapes)
 {
   const std::pair<const char*, const sd::PlanarBody*> bodies[3] = { { "arm1", &rig.arm1 },
-                                                                     { "middle", &rig.middle },
-                                                                     { "arm2", &rig.arm2 } };
+                                                                    { "middle", &rig.middle },
+                                                                    { "arm2", &rig.arm2 } };
   for (const auto& b : bodies)
   {
     const std::string n = b.first;

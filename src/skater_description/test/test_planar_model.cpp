@@ -84,8 +84,8 @@ TEST(PlanarModel, BodiesAndKMatchPython)
   ASSERT_EQ(py.count("error"), 0u) << py.at("error");
   const sd::Rig rig = sd::loadRig(SKATER_URDF);
   const std::pair<const char*, const sd::PlanarBody*> bodies[3] = { { "arm1", &rig.arm1 },
-                                                                     { "middle", &rig.middle },
-                                                                     { "arm2", &rig.arm2 } };
+                                                                    { "middle", &rig.middle },
+                                                                    { "arm2", &rig.arm2 } };
   for (const auto& b : bodies)
   {
     const std::string n = b.first;
@@ -103,7 +103,7 @@ TEST(PlanarModel, BodiesAndKMatchPython)
     const sd::KCoefficients k = sd::inertiaCoefficients(rig, sd::parseInertiaMode(mode));
     const std::string m = mode;
     const std::pair<const char*, double> ks[6] = { { "k11", k.k11 }, { "k12", k.k12 }, { "k13", k.k13 },
-                                                    { "k22", k.k22 }, { "k23", k.k23 }, { "k33", k.k33 } };
+                                                   { "k22", k.k22 }, { "k23", k.k23 }, { "k33", k.k33 } };
     for (const auto& kv : ks)
       EXPECT_NEAR(kv.second, num(py, m + "." + kv.first), 1e-16) << m << "." << kv.first;
   }

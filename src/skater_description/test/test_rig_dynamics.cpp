@@ -36,8 +36,9 @@ TEST(RigDynamics, CoriolisMatchesFiniteDifferenceEulerLagrange)
     }
     return g;
   };
-  const Vec3 ddt = (dLdqd(q + qd * h + 0.5 * qdd * h * h, qd + qdd * h) -
-                    dLdqd(q - qd * h + 0.5 * qdd * h * h, qd - qdd * h)) / (2 * h);
+  const Vec3 ddt =
+      (dLdqd(q + qd * h + 0.5 * qdd * h * h, qd + qdd * h) - dLdqd(q - qd * h + 0.5 * qdd * h * h, qd - qdd * h)) /
+      (2 * h);
   Vec3 dLdq;
   for (int i = 0; i < 3; ++i)
   {

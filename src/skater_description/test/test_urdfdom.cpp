@@ -5,23 +5,29 @@
 
 #include <cmath>
 
-namespace {
+namespace
+{
 
-urdf::ModelInterfaceSharedPtr load() {
+urdf::ModelInterfaceSharedPtr load()
+{
   urdf::ModelInterfaceSharedPtr m = urdf::parseURDFFile(SKATER_URDF);
-  if (!m) throw std::runtime_error("urdfdom failed to parse " SKATER_URDF);
+  if (!m)
+    throw std::runtime_error("urdfdom failed to parse " SKATER_URDF);
   return m;
 }
 
-double mass(const urdf::ModelInterfaceSharedPtr& m, const std::string& link) {
+double mass(const urdf::ModelInterfaceSharedPtr& m, const std::string& link)
+{
   auto l = m->getLink(link);
-  if (!l || !l->inertial) throw std::runtime_error("no inertial on " + link);
+  if (!l || !l->inertial)
+    throw std::runtime_error("no inertial on " + link);
   return l->inertial->mass;
 }
 
 }  // namespace
 
-TEST(Urdfdom, MassesAreTheMemos) {
+TEST(Urdfdom, MassesAreTheMemos)
+{
   auto m = load();
   EXPECT_DOUBLE_EQ(mass(m, "middle_body"), 0.115);
   EXPECT_DOUBLE_EQ(mass(m, "motor1"), 0.203);
@@ -32,11 +38,13 @@ TEST(Urdfdom, MassesAreTheMemos) {
   EXPECT_DOUBLE_EQ(mass(m, "arm2_weight"), 0.253);
   double total = 0;
   for (const auto& kv : m->links_)
-    if (kv.second->inertial) total += kv.second->inertial->mass;
+    if (kv.second->inertial)
+      total += kv.second->inertial->mass;
   EXPECT_NEAR(total, 1.147, 1e-12);
 }
 
-TEST(Urdfdom, JointsLimitsAxesAndGeometry) {
+TEST(Urdfdom, JointsLimitsAxesAndGeometry)
+{
   auto m = load();
   auto free = m->getJoint("free_joint");
   ASSERT_TRUE(free);
@@ -47,8 +55,9 @@ TEST(Urdfdom, JointsLimitsAxesAndGeometry) {
   ASSERT_TRUE(free->dynamics);
   EXPECT_GT(free->dynamics->friction, 0.0);
   EXPECT_GT(free->dynamics->damping, 0.0);
-  const double sx[2] = {-0.125, 0.125};
-  for (int i = 0; i < 2; ++i) {
+  const double sx[2] = { -0.125, 0.125 };
+  for (int i = 0; i < 2; ++i)
+  {
     auto j = m->getJoint("arm" + std::to_string(i + 1) + "_joint");
     ASSERT_TRUE(j);
     EXPECT_EQ(j->type, urdf::Joint::REVOLUTE);
@@ -74,7 +83,8 @@ TEST(Urdfdom, JointsLimitsAxesAndGeometry) {
   }
 }
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv)
+{
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -82,11 +82,16 @@ std::string shown(const ParamValue& v)
 {
   switch (v.type)
   {
-    case ParamValue::Type::kBool: return v.b ? "true" : "false";
-    case ParamValue::Type::kInt: return std::to_string(v.i);
-    case ParamValue::Type::kDouble: return formatNumber(v.d);
-    case ParamValue::Type::kString: return "'" + v.s + "'";
-    default: return "a list";
+    case ParamValue::Type::kBool:
+      return v.b ? "true" : "false";
+    case ParamValue::Type::kInt:
+      return std::to_string(v.i);
+    case ParamValue::Type::kDouble:
+      return formatNumber(v.d);
+    case ParamValue::Type::kString:
+      return "'" + v.s + "'";
+    default:
+      return "a list";
   }
 }
 }  // namespace
@@ -99,14 +104,17 @@ const ParamValue* ParamReader::find(const std::string& key) const
 
 double ParamReader::asDouble(const std::string& key, const ParamValue& v) const
 {
-  if (v.type == ParamValue::Type::kDouble) return v.d;
-  if (v.type == ParamValue::Type::kInt) return double(v.i);
+  if (v.type == ParamValue::Type::kDouble)
+    return v.d;
+  if (v.type == ParamValue::Type::kInt)
+    return double(v.i);
   throw ParamError("parameter '" + resolve(key) + "' = " + shown(v) + " is not a number");
 }
 
 long ParamReader::asInt(const std::string& key, const ParamValue& v) const
 {
-  if (v.type == ParamValue::Type::kInt) return v.i;
+  if (v.type == ParamValue::Type::kInt)
+    return v.i;
   const double d = asDouble(key, v);
   if (!std::isfinite(d) || d != std::floor(d) || std::abs(d) > 9e15)
     throw ParamError("parameter '" + resolve(key) + "' = " + formatNumber(d) + " is not an integer");
@@ -115,8 +123,10 @@ long ParamReader::asInt(const std::string& key, const ParamValue& v) const
 
 bool ParamReader::asBool(const std::string& key, const ParamValue& v) const
 {
-  if (v.type == ParamValue::Type::kBool) return v.b;
-  if (v.type == ParamValue::Type::kInt && (v.i == 0 || v.i == 1)) return v.i == 1;
+  if (v.type == ParamValue::Type::kBool)
+    return v.b;
+  if (v.type == ParamValue::Type::kInt && (v.i == 0 || v.i == 1))
+    return v.i == 1;
   throw ParamError("parameter '" + resolve(key) + "' = " + shown(v) + " is not a boolean (true or false)");
 }
 

@@ -24,7 +24,7 @@ bool prob(double p)
 {
   return std::isfinite(p) && p >= 0.0 && p <= 1.0;
 }
-constexpr uint64_t kHeartbeatCycles = sc::kHeartbeatPeriodMs * 1000 / sc::kCommandPeriodUs;  // 250
+constexpr uint64_t kHeartbeatCycles = sc::kHeartbeatPeriodMs * 1000 / sc::kCommandPeriodUs;          // 250
 constexpr uint64_t kEmergencyInhibitCycles = sc::kEmergencyInhibitMs * 1000 / sc::kCommandPeriodUs;  // 25
 }  // namespace
 

@@ -228,8 +228,8 @@ void BoxRunner::loop()
     if (!lockstep)
     {
       const auto now = Clock::now();
-      timeout = next > now ? std::chrono::duration_cast<std::chrono::nanoseconds>(next - now)
-                           : std::chrono::nanoseconds(0);
+      timeout =
+          next > now ? std::chrono::duration_cast<std::chrono::nanoseconds>(next - now) : std::chrono::nanoseconds(0);
     }
     const sc::ReceiveResult r = bus_.receive(in, timeout);
     if (r.ok())

@@ -205,9 +205,12 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
     if (auto v = get(init_keys[i]))
       c.initial_q(i) = asDouble(init_keys[i], *v);
 
-  static const std::vector<std::string> top = { "mode",        "clock",        "transport",         "inertia",
-                                                "seed",        "ground_truth_rate", "publish_tf",   "realtime_priority",
-                                                "watchdog_ms", "initial/psi3", "initial/psi1",      "initial/psi2",
+  static const std::vector<std::string> top = { "mode",         "clock",
+                                                "transport",    "inertia",
+                                                "seed",         "ground_truth_rate",
+                                                "publish_tf",   "realtime_priority",
+                                                "watchdog_ms",  "initial/psi3",
+                                                "initial/psi1", "initial/psi2",
                                                 "urdf" };
   for (const auto& kv : params)
   {
@@ -218,14 +221,15 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
     {
       const std::string sub = k.substr(8);
       if (!physicsOptions().count(sub))
-        fail(k, "unknown physics option; known: physics/{" + [] {
-          std::string n;
-          for (const auto& s : physicsOptionNames())
-            n += (n.empty() ? "" : ", ") + s;
-          return n;
-        }() + "}");
-      const double d = integral(sub) && kv.second.type == ParamValue::Type::kBool ? (kv.second.b ? 1 : 0)
-                                                                                   : asDouble(k, kv.second);
+        fail(
+            k, "unknown physics option; known: physics/{" + [] {
+              std::string n;
+              for (const auto& s : physicsOptionNames())
+                n += (n.empty() ? "" : ", ") + s;
+              return n;
+            }() + "}");
+      const double d =
+          integral(sub) && kv.second.type == ParamValue::Type::kBool ? (kv.second.b ? 1 : 0) : asDouble(k, kv.second);
       try
       {
         setPhysicsOption(c.physics, sub, d);

@@ -50,8 +50,8 @@ void checkRange(const char* key, double v, double lower = -HUGE_VAL)
   const auto text = [](double x) {
     return std::abs(std::abs(x) - 2 * M_PI) < 1e-12 ? std::string(x < 0 ? "-2 pi" : "2 pi") : num(x);
   };
-  const bool ok = finite(v) && (r->min_open ? v > r->min : v >= r->min) && (r->max_open ? v < r->max : v <= r->max) &&
-                  v >= lower;
+  const bool ok =
+      finite(v) && (r->min_open ? v > r->min : v >= r->min) && (r->max_open ? v < r->max : v <= r->max) && v >= lower;
   const std::string lo = *r->at_least ? std::string(r->at_least) : text(r->min);
   const std::string unit = std::string(r->unit) == "1" ? "" : std::string(" ") + r->unit;
   check(ok, key, v, (r->min_open ? "(" : "[") + lo + ", " + text(r->max) + (r->max_open ? ")" : "]") + unit);
@@ -70,8 +70,8 @@ void PhysicsConfig::validate() const
   checkRange("free_joint/tilt_angle", f.tilt_angle);
   checkRange("free_joint/tilt_direction", f.tilt_direction);
   checkRange("motor/rotor_inertia", motor.rotor_inertia);
-  check(finite(stops.stiffness) && stops.stiffness > 0 && stops.stiffness <= 1e6, "stops/stiffness",
-        stops.stiffness, "(0, 1e6] N m/rad");
+  check(finite(stops.stiffness) && stops.stiffness > 0 && stops.stiffness <= 1e6, "stops/stiffness", stops.stiffness,
+        "(0, 1e6] N m/rad");
   check(finite(stops.damping) && stops.damping >= 0 && stops.damping <= 1000, "stops/damping", stops.damping,
         "[0, 1000] N m s/rad");
   motor.validate("motor/");
@@ -94,7 +94,7 @@ PhysicsConfig rigConfig(const sd::Rig& rig)
 {
   PhysicsConfig c;
   c.free_joint.coulomb_torque = rig.free_joint.friction;  // URDF <dynamics friction>
-  c.free_joint.damping = rig.free_joint.damping;           // URDF <dynamics damping>
+  c.free_joint.damping = rig.free_joint.damping;          // URDF <dynamics damping>
   // the rest: skater_description/config/rig_physics.yaml (assumptions; doc/sim.md gives each source)
   namespace rp = sd::rig_physics;
   c.free_joint.static_torque = rp::rigValue("free_joint/static_ratio") * rig.free_joint.friction;
@@ -313,8 +313,8 @@ void Physics::forces(const Vec3& qb, const Vec3& v, double /*h*/, double frictio
   }
 }
 
-void Physics::residual(double h, const Vec3& q0, const Vec3& p0, const Vec3& d, double friction_dir, Vec3& r,
-                       Mat3* jac, Vec3* p1) const
+void Physics::residual(double h, const Vec3& q0, const Vec3& p0, const Vec3& d, double friction_dir, Vec3& r, Mat3* jac,
+                       Vec3* p1) const
 {
   // unknown is the increment d = q1 - q0: v = d / h keeps full relative precision even after
   // hundreds of turns of psi3 (q1 - q0 of two large angles would lose ~1e-10 of v per step)

@@ -325,7 +325,7 @@ TEST(BoxFaults, DropDuplicateAndCorruptAnswers)
     else if (bad[0] != good[0])
       ++altered;
   }
-  EXPECT_GT(undecodable, 50);  // short DLC, reserved bits, ...
+  EXPECT_GT(undecodable, 50);             // short DLC, reserved bits, ...
   EXPECT_GT(altered + undecodable, 190);  // a flipped bit may land in noise-free equality rarely
 }
 

@@ -9,10 +9,10 @@
 #include <functional>
 
 namespace sd = skater_description;
+using skater_sim::Lagrangian;
 using skater_sim::Mat3;
 using skater_sim::Physics;
 using skater_sim::PhysicsConfig;
-using skater_sim::Lagrangian;
 using skater_sim::Vec3;
 
 namespace
@@ -104,7 +104,9 @@ TEST(Physics, MassMatrixMatchesFiniteDifferencesOfKineticEnergy)
                       geometricKinetic(rig(), free, jr, q, ej);
         }
       EXPECT_LT((M - Mfd).cwiseAbs().maxCoeff(), 1e-9 * M.cwiseAbs().maxCoeff())
-          << (free ? "free" : "pinned") << " q = " << q.transpose() << "\nM =\n" << M << "\nFD =\n" << Mfd;
+          << (free ? "free" : "pinned") << " q = " << q.transpose() << "\nM =\n"
+          << M << "\nFD =\n"
+          << Mfd;
       // and the derivatives used by Newton against differences of M
       sd::DynamicsData dd;
       dyn.kinetic().compute(q, dd, true);
@@ -239,8 +241,8 @@ TEST(Physics, PrescribedLoopPhaseMatchesLineIntegral)
     worst = std::max(worst, err);
     EXPECT_LT(err, 1e-6) << "amplitude " << amp << ": sim " << dpsi3 << " vs line integral " << ref;
     EXPECT_GT(std::abs(ref), 1e-4) << "a loop with no phase checks nothing";
-    std::printf("[ phase ] amplitude %.2f rad: dpsi3 sim %.12f, line integral %.12f, error %.2e rad\n", amp, dpsi3,
-                ref, err);
+    std::printf("[ phase ] amplitude %.2f rad: dpsi3 sim %.12f, line integral %.12f, error %.2e rad\n", amp, dpsi3, ref,
+                err);
   }
   std::printf("[ phase ] worst error %.2e rad\n", worst);
 }

@@ -39,8 +39,7 @@ void physicsBench(const skater_description::Rig& rig, const std::string& mode, i
   }
   const double dt = seconds(t0, Clock::now());
   std::printf("physics %-10s: %9.0f steps/s  %8.0f cycles/s  real-time factor %6.1f  (%d substeps, order %d)\n",
-              mode.c_str(), cycles * cfg.substeps / dt, cycles / dt, cycles * cfg.cycle / dt, cfg.substeps,
-              cfg.order);
+              mode.c_str(), cycles * cfg.substeps / dt, cycles / dt, cycles * cfg.cycle / dt, cfg.substeps, cfg.order);
 }
 
 void lockstepBench(const skater_description::Rig& rig, const std::string& box_spec, const std::string& drv_spec,

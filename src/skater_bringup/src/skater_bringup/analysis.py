@@ -419,7 +419,9 @@ def identify_friction(ex: Experiment, make_body, measured: Sequence[Optional[tup
         body = make_body(scale)
         return np.array([body.simulate(a, p0).final_psi3 - p0 for a, p0 in zip(arms, starts)])
 
-    cost = lambda ls: float(np.sum((model(math.exp(ls)) - target) ** 2))
+    def cost(ls):
+        return float(np.sum((model(math.exp(ls)) - target) ** 2))
+
     res = optimize.minimize_scalar(cost, bounds=(math.log(bounds[0]), math.log(bounds[1])), method="bounded",
                                    options={"xatol": 1e-3})
     scale = math.exp(res.x)

@@ -17,7 +17,10 @@ struct AtomicBusStats
   std::atomic<uint64_t> rx_foreign{ 0 };
   std::atomic<uint64_t> foreign_peer{ 0 };  ///< (IPv4 << 16) | port, host byte order
 
-  static void inc(std::atomic<uint64_t>& c) { c.fetch_add(1, std::memory_order_relaxed); }
+  static void inc(std::atomic<uint64_t>& c)
+  {
+    c.fetch_add(1, std::memory_order_relaxed);
+  }
 
   BusStats snapshot() const
   {

@@ -22,7 +22,7 @@ namespace skater_can
 struct BoxConfig
 {
   uint8_t watchdog_100us = kWatchdogDefault100us;  ///< [kWatchdogMin100us, kWatchdogMax100us]
-  std::chrono::nanoseconds heartbeat_period = std::chrono::milliseconds(kHeartbeatPeriodMs);  ///< [10 ms, 1 s]
+  std::chrono::nanoseconds heartbeat_period = std::chrono::milliseconds(kHeartbeatPeriodMs);    ///< [10 ms, 1 s]
   std::chrono::nanoseconds emergency_inhibit = std::chrono::milliseconds(kEmergencyInhibitMs);  ///< >= 10 ms
   /// @throw std::invalid_argument for a value out of range (message names it)
   void validate() const;
@@ -62,19 +62,46 @@ public:
   size_t poll(std::chrono::nanoseconds now, uint16_t hw_faults, std::array<Frame, 2>& out);
 
   /// Set-points to apply to the amplifiers (zero unless enabled and fault-free).
-  const std::array<int16_t, 2>& setpoint() const { return setpoint_; }
-  bool amplifiersOn() const { return state_ == BoxState::kEnabled; }
-  BoxState state() const { return state_; }
+  const std::array<int16_t, 2>& setpoint() const
+  {
+    return setpoint_;
+  }
+  bool amplifiersOn() const
+  {
+    return state_ == BoxState::kEnabled;
+  }
+  BoxState state() const
+  {
+    return state_;
+  }
   /// Not acknowledged since power-up (Sensor.PowerUp): Enable is ignored until a valid Command
   /// with ClearFault = 1 and Enable = 0 arrives.
-  bool powerUp() const { return power_up_; }
+  bool powerUp() const
+  {
+    return power_up_;
+  }
   /// Largest sequence jump accepted (rule 4): the commands a watchdog period can lose, + 1.
-  int maxJump() const { return seq_.maxJump(); }
-  uint16_t latchedFaults() const { return latched_; }
+  int maxJump() const
+  {
+    return seq_.maxJump();
+  }
+  uint16_t latchedFaults() const
+  {
+    return latched_;
+  }
   /// Latched plus informational flags, as sent in Heartbeat.FaultFlags.
-  uint16_t faultFlags() const { return static_cast<uint16_t>(latched_ | info_); }
-  uint16_t badFrames() const { return bad_frames_; }
-  const BoxConfig& config() const { return config_; }
+  uint16_t faultFlags() const
+  {
+    return static_cast<uint16_t>(latched_ | info_);
+  }
+  uint16_t badFrames() const
+  {
+    return bad_frames_;
+  }
+  const BoxConfig& config() const
+  {
+    return config_;
+  }
 
 private:
   void latch(uint16_t faults);
@@ -117,29 +144,29 @@ struct DriverLinkConfig
 /// Classification of a frame the driver received.
 enum class LinkEvent : uint8_t
 {
-  kFreshSensor,     ///< the answer to this cycle's Command: use it
-  kLateSensor,      ///< the answer to an earlier Command: stale, discarded
-  kRepeatedSensor,  ///< same SeqEcho as the last accepted one: discarded
-  kForeignSensor,   ///< SeqEcho matches no Command sent: discarded
-  kHeartbeat,       ///< valid Heartbeat (box alive)
-  kVersionMismatch, ///< Heartbeat with another ProtocolVersion: never enable
-  kEmergency,       ///< valid Emergency (see lastEmergency())
-  kForeignCommand,  ///< a Command this driver did not send (another node commands the box)
-  kInvalid,         ///< a protocol ID that failed to decode
-  kIgnored,         ///< not a frame the driver consumes
+  kFreshSensor,      ///< the answer to this cycle's Command: use it
+  kLateSensor,       ///< the answer to an earlier Command: stale, discarded
+  kRepeatedSensor,   ///< same SeqEcho as the last accepted one: discarded
+  kForeignSensor,    ///< SeqEcho matches no Command sent: discarded
+  kHeartbeat,        ///< valid Heartbeat (box alive)
+  kVersionMismatch,  ///< Heartbeat with another ProtocolVersion: never enable
+  kEmergency,        ///< valid Emergency (see lastEmergency())
+  kForeignCommand,   ///< a Command this driver did not send (another node commands the box)
+  kInvalid,          ///< a protocol ID that failed to decode
+  kIgnored,          ///< not a frame the driver consumes
 };
 
 /// What DriverLink holds against the box this cycle (endCycle()); each bit names one rule of
 /// doc/protocol.md "Driver rules".
 namespace link_fault
 {
-constexpr uint16_t kMissedSensors = 1U << 0;  ///< max_missed cycles in a row without a fresh Sensor
-constexpr uint16_t kHeartbeatLost = 1U << 1;  ///< no valid Heartbeat for heartbeat_timeout
-constexpr uint16_t kVersion = 1U << 2;        ///< the box speaks another ProtocolVersion
-constexpr uint16_t kBoxReset = 1U << 3;       ///< Sensor.PowerUp after this driver's acknowledgement
-constexpr uint16_t kForeignCommand = 1U << 4; ///< a Command from another sender this cycle
-constexpr uint16_t kEncoderJump = 1U << 5;    ///< encoder step beyond encoder_max_rate this cycle
-constexpr uint16_t kBoxFault = 1U << 6;       ///< the fresh Sensor reports a latched fault / e-stop
+constexpr uint16_t kMissedSensors = 1U << 0;   ///< max_missed cycles in a row without a fresh Sensor
+constexpr uint16_t kHeartbeatLost = 1U << 1;   ///< no valid Heartbeat for heartbeat_timeout
+constexpr uint16_t kVersion = 1U << 2;         ///< the box speaks another ProtocolVersion
+constexpr uint16_t kBoxReset = 1U << 3;        ///< Sensor.PowerUp after this driver's acknowledgement
+constexpr uint16_t kForeignCommand = 1U << 4;  ///< a Command from another sender this cycle
+constexpr uint16_t kEncoderJump = 1U << 5;     ///< encoder step beyond encoder_max_rate this cycle
+constexpr uint16_t kBoxFault = 1U << 6;        ///< the fresh Sensor reports a latched fault / e-stop
 }  // namespace link_fault
 
 class DriverLink
@@ -164,35 +191,71 @@ public:
 
   /// link_fault bits in force at the last endCycle(): conditions (missed sensors, heartbeat,
   /// version, box reset, box fault) and this cycle's events (foreign Command, encoder jump).
-  uint16_t faults() const { return faults_; }
+  uint16_t faults() const
+  {
+    return faults_;
+  }
   /// A fresh Sensor arrived in this cycle (since the last makeCommand()).
-  bool freshThisCycle() const { return fresh_this_cycle_; }
+  bool freshThisCycle() const
+  {
+    return fresh_this_cycle_;
+  }
 
   /// False after max_missed consecutive misses, a heartbeat timeout, or before the first
   /// heartbeat and fresh Sensor. Recovers once both are seen again.
-  bool commOk() const { return comm_ok_; }
-  bool versionMismatch() const { return version_mismatch_; }
+  bool commOk() const
+  {
+    return comm_ok_;
+  }
+  bool versionMismatch() const
+  {
+    return version_mismatch_;
+  }
   /// The version the box's last Heartbeat carried (kProtocolVersion until one says otherwise).
-  uint8_t boxVersion() const { return box_version_; }
+  uint8_t boxVersion() const
+  {
+    return box_version_;
+  }
   /// This driver has acknowledged the box's power-up (seen Sensor.PowerUp = 0).
-  bool acknowledged() const { return acknowledged_; }
-  const SensorFrame& lastSensor() const { return sensor_; }
+  bool acknowledged() const
+  {
+    return acknowledged_;
+  }
+  const SensorFrame& lastSensor() const
+  {
+    return sensor_;
+  }
   /// Continuous free-joint encoder count (unwrapped over every fresh Sensor). Re-homed on a box
   /// reset and on an encoder jump so that it continues from the last plausible count: the
   /// jump's counts are not motion (the box's counter restarted or miscounted).
-  int64_t encoderCount() const { return encoder_count_; }
+  int64_t encoderCount() const
+  {
+    return encoder_count_;
+  }
   /// Counts removed by re-homing so far (box resets and encoder jumps).
-  int64_t encoderRehomed() const { return rehomed_; }
-  const Heartbeat& lastHeartbeat() const { return heartbeat_; }
-  const Emergency& lastEmergency() const { return emergency_; }
+  int64_t encoderRehomed() const
+  {
+    return rehomed_;
+  }
+  const Heartbeat& lastHeartbeat() const
+  {
+    return heartbeat_;
+  }
+  const Emergency& lastEmergency() const
+  {
+    return emergency_;
+  }
 
   struct Counters
   {
     uint64_t fresh = 0, late = 0, repeated = 0, foreign = 0, missed = 0, invalid = 0, box_seq_anomalies = 0,
-             heartbeats = 0, emergencies = 0, comm_faults = 0, foreign_commands = 0, box_resets = 0,
-             encoder_jumps = 0, version_mismatches = 0;
+             heartbeats = 0, emergencies = 0, comm_faults = 0, foreign_commands = 0, box_resets = 0, encoder_jumps = 0,
+             version_mismatches = 0;
   };
-  const Counters& counters() const { return counters_; }
+  const Counters& counters() const
+  {
+    return counters_;
+  }
 
 private:
   void freshSensor(const SensorFrame& s, std::chrono::nanoseconds now);
@@ -211,8 +274,8 @@ private:
   std::chrono::nanoseconds last_heartbeat_{ 0 };
   std::chrono::nanoseconds first_command_{ 0 };
   bool acknowledged_ = false;
-  bool box_reset_ = false;       // PowerUp seen after the acknowledgement, not yet acknowledged again
-  uint16_t events_ = 0;          // link_fault event bits since the last endCycle()
+  bool box_reset_ = false;  // PowerUp seen after the acknowledgement, not yet acknowledged again
+  uint16_t events_ = 0;     // link_fault event bits since the last endCycle()
   uint16_t faults_ = 0;
   bool have_fresh_time_ = false;
   std::chrono::nanoseconds last_fresh_{ 0 };

@@ -17,19 +17,19 @@ namespace skater_can
 enum class BusEvent : uint8_t
 {
   kNone = 0,
-  kBusOff,             ///< controller went bus-off (CAN_ERR_BUSOFF)
-  kRestarted,          ///< controller restarted after bus-off (CAN_ERR_RESTARTED)
-  kErrorPassive,       ///< controller error-passive (CAN_ERR_CRTL_*_PASSIVE)
-  kErrorWarning,       ///< controller error-warning level (CAN_ERR_CRTL_*_WARNING)
-  kControllerOverflow, ///< controller RX/TX buffer overflow (CAN_ERR_CRTL_*_OVERFLOW)
-  kTxTimeout,          ///< CAN_ERR_TX_TIMEOUT
-  kLostArbitration,    ///< CAN_ERR_LOSTARB
-  kProtocolViolation,  ///< CAN_ERR_PROT
-  kNoAck,              ///< CAN_ERR_ACK
-  kBusError,           ///< CAN_ERR_BUSERROR or other error class
-  kInterfaceDown,      ///< the network interface went down / disappeared (ENETDOWN, ENODEV)
-  kReopened,           ///< the transport reopened its socket after kInterfaceDown
-  kTransportError,     ///< malformed datagram or other transport-level failure
+  kBusOff,              ///< controller went bus-off (CAN_ERR_BUSOFF)
+  kRestarted,           ///< controller restarted after bus-off (CAN_ERR_RESTARTED)
+  kErrorPassive,        ///< controller error-passive (CAN_ERR_CRTL_*_PASSIVE)
+  kErrorWarning,        ///< controller error-warning level (CAN_ERR_CRTL_*_WARNING)
+  kControllerOverflow,  ///< controller RX/TX buffer overflow (CAN_ERR_CRTL_*_OVERFLOW)
+  kTxTimeout,           ///< CAN_ERR_TX_TIMEOUT
+  kLostArbitration,     ///< CAN_ERR_LOSTARB
+  kProtocolViolation,   ///< CAN_ERR_PROT
+  kNoAck,               ///< CAN_ERR_ACK
+  kBusError,            ///< CAN_ERR_BUSERROR or other error class
+  kInterfaceDown,       ///< the network interface went down / disappeared (ENETDOWN, ENODEV)
+  kReopened,            ///< the transport reopened its socket after kInterfaceDown
+  kTransportError,      ///< malformed datagram or other transport-level failure
 };
 /// Name of a BusEvent, e.g. "bus-off".
 const char* toString(BusEvent event);
@@ -48,28 +48,31 @@ struct ReceiveResult
   ReceiveStatus status = ReceiveStatus::kTimeout;
   BusEvent event = BusEvent::kNone;  ///< most severe event for kBusEvent/kError
   int errno_value = 0;               ///< OS errno for kError
-  bool ok() const { return status == ReceiveStatus::kFrame; }
+  bool ok() const
+  {
+    return status == ReceiveStatus::kFrame;
+  }
 };
 
 /// Counters since the bus was opened (monotonic, never reset by reopen).
 struct BusStats
 {
-  uint64_t tx_frames = 0;      ///< frames handed to the transport
-  uint64_t tx_enobufs = 0;     ///< sends refused with ENOBUFS (TX queue full), survived
-  uint64_t tx_errors = 0;      ///< other send failures (interface down, ...)
-  uint64_t rx_frames = 0;      ///< data frames received
-  uint64_t rx_errors = 0;      ///< receive failures and malformed datagrams
-  uint64_t error_frames = 0;   ///< error frames received
-  uint64_t bus_off = 0;        ///< bus-off events
-  uint64_t restarts = 0;       ///< controller restarts
-  uint64_t reopens = 0;        ///< successful socket reopenings after the interface vanished
-  bool is_bus_off = false;     ///< last controller state seen was bus-off (cleared by restart)
-  bool is_down = false;        ///< the interface is down right now
+  uint64_t tx_frames = 0;     ///< frames handed to the transport
+  uint64_t tx_enobufs = 0;    ///< sends refused with ENOBUFS (TX queue full), survived
+  uint64_t tx_errors = 0;     ///< other send failures (interface down, ...)
+  uint64_t rx_frames = 0;     ///< data frames received
+  uint64_t rx_errors = 0;     ///< receive failures and malformed datagrams
+  uint64_t error_frames = 0;  ///< error frames received
+  uint64_t bus_off = 0;       ///< bus-off events
+  uint64_t restarts = 0;      ///< controller restarts
+  uint64_t reopens = 0;       ///< successful socket reopenings after the interface vanished
+  bool is_bus_off = false;    ///< last controller state seen was bus-off (cleared by restart)
+  bool is_down = false;       ///< the interface is down right now
   /// Datagrams from a sender other than the configured peer (address and port), dropped
   /// unread (UDP transport; 0 elsewhere).
   uint64_t rx_foreign = 0;
-  uint32_t foreign_addr = 0;   ///< the last such sender's IPv4 address (host byte order)
-  uint16_t foreign_port = 0;   ///< and its UDP port
+  uint32_t foreign_addr = 0;  ///< the last such sender's IPv4 address (host byte order)
+  uint16_t foreign_port = 0;  ///< and its UDP port
 };
 
 /// "A.B.C.D:PORT" of the last foreign sender in `s`, "" if none.

@@ -17,9 +17,9 @@ namespace skater_can
 /// One parsed log line.
 struct LogEntry
 {
-  Frame frame;        ///< frame.timestamp = the logged time (us or ns resolution, as logged)
-  std::string iface;  ///< interface name as logged (padding removed)
-  char direction = 0; ///< 'T' sent, 'R' received (candump -x), 0 if not logged
+  Frame frame;         ///< frame.timestamp = the logged time (us or ns resolution, as logged)
+  std::string iface;   ///< interface name as logged (padding removed)
+  char direction = 0;  ///< 'T' sent, 'R' received (candump -x), 0 if not logged
 };
 
 /// Formats one log line (no newline), e.g. "(1700000000.123456) vcan0 100#0102030405";
@@ -34,7 +34,9 @@ class CandumpWriter
 {
 public:
   /// `iface` is the interface name written on each line (e.g. "vcan0", "can0").
-  CandumpWriter(std::ostream& out, std::string iface) : out_(out), iface_(std::move(iface)) {}
+  CandumpWriter(std::ostream& out, std::string iface) : out_(out), iface_(std::move(iface))
+  {
+  }
   /// Writes one line; a frame without timestamp is stamped with realtimeNow(). direction: 'T'
   /// (this node sent it) or 'R' (received), written as candump -x does; 0 writes none.
   void write(const Frame& frame, char direction = 0);

@@ -40,7 +40,10 @@ struct Result
   int64_t min = 0;         ///< allowed minimum (or expected value)
   int64_t max = 0;         ///< allowed maximum (or expected value)
 
-  bool ok() const { return code == ErrorCode::kOk; }
+  bool ok() const
+  {
+    return code == ErrorCode::kOk;
+  }
   /// Human-readable, e.g. "out of range: CommandFrame.setpoint[0] = 3000, allowed [-2047, 2047]".
   /// Allocates; not for the real-time loop.
   std::string message() const;
@@ -51,8 +54,13 @@ using DecodeError = Result;
 class CodecError : public std::invalid_argument
 {
 public:
-  explicit CodecError(const Result& result) : std::invalid_argument(result.message()), result_(result) {}
-  const Result& result() const { return result_; }
+  explicit CodecError(const Result& result) : std::invalid_argument(result.message()), result_(result)
+  {
+  }
+  const Result& result() const
+  {
+    return result_;
+  }
 
 private:
   Result result_;
@@ -97,7 +105,10 @@ constexpr int seqDiff(uint8_t from, uint8_t to)
   return static_cast<int>(static_cast<int8_t>(static_cast<uint8_t>(to - from)));
 }
 /// Next sequence number (wraps 255 -> 0).
-constexpr uint8_t seqNext(uint8_t seq) { return static_cast<uint8_t>(seq + 1U); }
+constexpr uint8_t seqNext(uint8_t seq)
+{
+  return static_cast<uint8_t>(seq + 1U);
+}
 
 /// Classifies a stream of 8-bit sequence numbers (command seq, sensor seq_echo,
 /// heartbeat/emergency counters) with the rules of doc/protocol.md:
@@ -111,15 +122,33 @@ public:
   /// makes it the new last value. kCounterJump's min/max hold the expected seq.
   Result check(uint8_t seq) noexcept;
   /// Forgets the history: the next check() accepts anything.
-  void reset() noexcept { valid_ = false; }
+  void reset() noexcept
+  {
+    valid_ = false;
+  }
   /// Largest forward jump accepted as kCounterJump, [2, 127] (default 127); a seq further
   /// ahead is kOutOfOrder (protocol 2: the box bounds it by its watchdog, doc/protocol.md).
-  void setMaxJump(int d) noexcept { max_jump_ = d < 2 ? 2 : (d > 127 ? 127 : d); }
-  int maxJump() const { return max_jump_; }
-  bool valid() const { return valid_; }
-  uint8_t last() const { return last_; }
+  void setMaxJump(int d) noexcept
+  {
+    max_jump_ = d < 2 ? 2 : (d > 127 ? 127 : d);
+  }
+  int maxJump() const
+  {
+    return max_jump_;
+  }
+  bool valid() const
+  {
+    return valid_;
+  }
+  uint8_t last() const
+  {
+    return last_;
+  }
   /// Frames missed in the last kCounterJump (seqDiff - 1), 0 otherwise.
-  int lastGap() const { return last_gap_; }
+  int lastGap() const
+  {
+    return last_gap_;
+  }
 
 private:
   bool valid_ = false;
@@ -137,8 +166,15 @@ public:
   /// (so the continuous count starts in [0, 65535]).
   int64_t update(uint16_t raw) noexcept;
   /// Continuous count after the last update() (0 before any).
-  int64_t count() const { return count_; }
-  void reset() noexcept { valid_ = false; count_ = 0; }
+  int64_t count() const
+  {
+    return count_;
+  }
+  void reset() noexcept
+  {
+    valid_ = false;
+    count_ = 0;
+  }
 
 private:
   bool valid_ = false;

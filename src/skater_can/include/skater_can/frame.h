@@ -23,18 +23,30 @@ constexpr uint8_t kMaxDlc = 8;              ///< classic CAN payload limit
 /// One classic CAN 2.0 frame.
 struct Frame
 {
-  uint32_t id = 0;                 ///< identifier plus kEffFlag/kRtrFlag/kErrFlag, as can_id
-  uint8_t dlc = 0;                 ///< payload length, 0..8 (a value > 8 is invalid)
-  std::array<uint8_t, 8> data{};   ///< payload; bytes past dlc are zero by convention
+  uint32_t id = 0;                ///< identifier plus kEffFlag/kRtrFlag/kErrFlag, as can_id
+  uint8_t dlc = 0;                ///< payload length, 0..8 (a value > 8 is invalid)
+  std::array<uint8_t, 8> data{};  ///< payload; bytes past dlc are zero by convention
   /// Receive time in ns since the Unix epoch (CLOCK_REALTIME; kernel SO_TIMESTAMPNS on
   /// SocketCAN and UDP); 0 when the transport has none or the frame was built locally.
   std::chrono::nanoseconds timestamp{ 0 };
 
-  bool isExtended() const { return (id & kEffFlag) != 0; }
-  bool isRemote() const { return (id & kRtrFlag) != 0; }
-  bool isError() const { return (id & kErrFlag) != 0; }
+  bool isExtended() const
+  {
+    return (id & kEffFlag) != 0;
+  }
+  bool isRemote() const
+  {
+    return (id & kRtrFlag) != 0;
+  }
+  bool isError() const
+  {
+    return (id & kErrFlag) != 0;
+  }
   /// The bare identifier without flags (11 or 29 bits).
-  uint32_t canId() const { return id & (isExtended() ? kEffMask : kSffMask); }
+  uint32_t canId() const
+  {
+    return id & (isExtended() ? kEffMask : kSffMask);
+  }
 };
 
 /// Equal id, dlc and first dlc payload bytes; the timestamp is ignored.
@@ -47,7 +59,10 @@ inline bool operator==(const Frame& a, const Frame& b)
       return false;
   return true;
 }
-inline bool operator!=(const Frame& a, const Frame& b) { return !(a == b); }
+inline bool operator!=(const Frame& a, const Frame& b)
+{
+  return !(a == b);
+}
 
 /// Formats a frame in can-utils' cansend/candump syntax: "100#0102AB", "12345678#..", "100#R".
 std::string toString(const Frame& frame);

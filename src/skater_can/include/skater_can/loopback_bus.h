@@ -25,8 +25,9 @@ public:
   /// The hub registered under `name` (created on first use); used by "loopback://NAME".
   static std::shared_ptr<LoopbackHub> named(const std::string& name);
   /// A new endpoint on this hub.
-  std::unique_ptr<LoopbackBus> connect(const BusOptions& options = BusOptions(),
-                                       const std::string& description = "loopback");
+  std::unique_ptr<LoopbackBus> connect(const BusOptions& options = BusOptions(), const std::string& description = "loop"
+                                                                                                                  "bac"
+                                                                                                                  "k");
   /// Called with each frame delivered to a synchronous endpoint.
   using Handler = std::function<void(const Frame&)>;
   /// A new synchronous endpoint: every frame another endpoint sends (and that passes
@@ -61,8 +62,14 @@ public:
   bool send(const Frame& frame) override;
   ReceiveResult receive(Frame& frame, std::chrono::nanoseconds timeout) override;
   BusStats stats() const override;
-  std::string description() const override { return description_; }
-  std::string lastError() const override { return std::string(); }
+  std::string description() const override
+  {
+    return description_;
+  }
+  std::string lastError() const override
+  {
+    return std::string();
+  }
 
 private:
   friend class LoopbackHub;
@@ -109,7 +116,10 @@ public:
   bool send(const Frame& frame) override;
   ReceiveResult receive(Frame& frame, std::chrono::nanoseconds timeout) override;
   BusStats stats() const override;
-  std::string description() const override { return description_; }
+  std::string description() const override
+  {
+    return description_;
+  }
   std::string lastError() const override;
 
 private:

@@ -25,20 +25,21 @@ constexpr uint8_t kSensorDlc = 7;
 constexpr uint8_t kHeartbeatDlc = 8;
 
 // Cycle times (DBC GenMsgCycleTime is in ms; the command period is 0.4 ms).
-constexpr uint32_t kCommandPeriodUs = 400;     ///< 2500 Hz
-constexpr double kCommandPeriod = kCommandPeriodUs / 1e6;  ///< [s] (= 4e-4 exactly rounded), the one home of the cycle time
-constexpr double kCommandRate = 1e6 / kCommandPeriodUs;     ///< [Hz]
-constexpr uint32_t kHeartbeatPeriodMs = 100;   ///< 10 Hz
-constexpr uint32_t kEmergencyInhibitMs = 10;   ///< at most one Emergency per 10 ms
+constexpr uint32_t kCommandPeriodUs = 400;  ///< 2500 Hz
+/// The cycle time [s], its one home (= 4e-4 exactly rounded).
+constexpr double kCommandPeriod = kCommandPeriodUs / 1e6;
+constexpr double kCommandRate = 1e6 / kCommandPeriodUs;  ///< [Hz]
+constexpr uint32_t kHeartbeatPeriodMs = 100;             ///< 10 Hz
+constexpr uint32_t kEmergencyInhibitMs = 10;             ///< at most one Emergency per 10 ms
 
 // Signal ranges.
-constexpr int16_t kSetpointMin = -2047;  ///< DAC counts (12-bit signed; -2048 is reserved)
-constexpr int16_t kSetpointMax = 2047;   ///< DAC counts
+constexpr int16_t kSetpointMin = -2047;              ///< DAC counts (12-bit signed; -2048 is reserved)
+constexpr int16_t kSetpointMax = 2047;               ///< DAC counts
 constexpr double kDacVoltsPerCount = 10.0 / 2048.0;  ///< +-10 V bipolar 12-bit DAC
-constexpr uint16_t kAdcMax = 4095;       ///< 12-bit ADC, unipolar counts 0..4095
-constexpr uint8_t kWatchdogMin100us = 4;    ///< 0.4 ms = one command period
-constexpr uint8_t kWatchdogMax100us = 250;  ///< 25.0 ms
-constexpr uint8_t kWatchdogDefault100us = 20;  ///< 2.0 ms = 5 command periods
+constexpr uint16_t kAdcMax = 4095;                   ///< 12-bit ADC, unipolar counts 0..4095
+constexpr uint8_t kWatchdogMin100us = 4;             ///< 0.4 ms = one command period
+constexpr uint8_t kWatchdogMax100us = 250;           ///< 25.0 ms
+constexpr uint8_t kWatchdogDefault100us = 20;        ///< 2.0 ms = 5 command periods
 
 /// One cycle's command, driver -> box (ID 0x100, DLC 5).
 struct CommandFrame
@@ -58,7 +59,7 @@ struct SensorFrame
   uint8_t seq_echo = 0;  ///< seq of the command this sample answers
   /// Potentiometer ADC counts 0..kAdcMax; index 0 = arm1_joint, 1 = arm2_joint.
   std::array<uint16_t, 2> pot{ { 0, 0 } };
-  uint16_t encoder = 0;  ///< free-joint quadrature count modulo 2^16 (see EncoderUnwrapper)
+  uint16_t encoder = 0;         ///< free-joint quadrature count modulo 2^16 (see EncoderUnwrapper)
   bool motors_enabled = false;  ///< amplifiers are on in this sample
   bool fault_latched = false;   ///< a fault is latched (details in Heartbeat/Emergency)
   bool estop_active = false;    ///< an emergency stop (command or button) is in force
@@ -99,9 +100,9 @@ constexpr uint16_t kDefinedMask = 0x07FF;
 /// Box status, box -> driver (ID 0x700, DLC 8, 10 Hz).
 struct Heartbeat
 {
-  uint8_t protocol_version = kProtocolVersion;  ///< must equal kProtocolVersion
-  uint8_t counter = 0;                          ///< +1 (mod 256) per heartbeat
-  uint16_t fault_flags = 0;                     ///< fault:: bits currently latched
+  uint8_t protocol_version = kProtocolVersion;     ///< must equal kProtocolVersion
+  uint8_t counter = 0;                             ///< +1 (mod 256) per heartbeat
+  uint16_t fault_flags = 0;                        ///< fault:: bits currently latched
   uint8_t watchdog_100us = kWatchdogDefault100us;  ///< watchdog time, 0.1 ms units [4, 250]
   BoxState state = BoxState::kInit;
   uint16_t bad_frames = 0;  ///< command frames rejected since power-up, modulo 2^16

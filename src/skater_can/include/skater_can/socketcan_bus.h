@@ -36,8 +36,14 @@ public:
 
   bool send(const Frame& frame) override;
   ReceiveResult receive(Frame& frame, std::chrono::nanoseconds timeout) override;
-  BusStats stats() const override { return stats_.snapshot(); }
-  std::string description() const override { return interface_; }
+  BusStats stats() const override
+  {
+    return stats_.snapshot();
+  }
+  std::string description() const override
+  {
+    return interface_;
+  }
   std::string lastError() const override;
 
 protected:
@@ -59,7 +65,7 @@ private:
   std::string interface_;
   BusOptions options_;
   std::atomic<int> fd_{ -1 };  // set once in the constructor; reopen replaces it via dup2
-  std::mutex reopen_mutex_;  // serialises reopen between sender and receiver threads (try_lock)
+  std::mutex reopen_mutex_;    // serialises reopen between sender and receiver threads (try_lock)
   std::chrono::steady_clock::time_point next_reopen_{};
   AtomicBusStats stats_;
   mutable std::mutex error_mutex_;

@@ -53,10 +53,16 @@ public:
   bool send(const Frame& frame) override;
   ReceiveResult receive(Frame& frame, std::chrono::nanoseconds timeout) override;
   BusStats stats() const override;
-  std::string description() const override { return description_; }
+  std::string description() const override
+  {
+    return description_;
+  }
   std::string lastError() const override;
   /// The local UDP port actually bound (useful with local_port = 0).
-  uint16_t localPort() const { return local_port_; }
+  uint16_t localPort() const
+  {
+    return local_port_;
+  }
 
 private:
   void setError(const char* what, int err);

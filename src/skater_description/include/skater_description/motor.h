@@ -17,12 +17,16 @@ struct MotorParams
   double torque_constant = 0.0435;  ///< K_t [N m/A]
   double back_emf = 0.0435;         ///< K_e [V s/rad] (= K_t in SI)
   double resistance = 2.0;          ///< winding resistance [ohm]
-  double rotor_inertia = rig_physics::rigValue("motor/rotor_inertia");  ///< turns with the arm [kg m^2] (rig_physics.yaml)
-  double amp_gain = 3.0;            ///< amplifier voltage gain [V/V]
-  double supply_voltage = 24.0;     ///< amplifier saturation [V]
+  double rotor_inertia =
+      rig_physics::rigValue("motor/rotor_inertia");  ///< turns with the arm [kg m^2] (rig_physics.yaml)
+  double amp_gain = 3.0;                             ///< amplifier voltage gain [V/V]
+  double supply_voltage = 24.0;                      ///< amplifier saturation [V]
 
   /// Stall torque at the supply clamp [N m].
-  double stallTorque() const { return torque_constant * supply_voltage / resistance; }
+  double stallTorque() const
+  {
+    return torque_constant * supply_voltage / resistance;
+  }
 
   /// @param prefix the parameter namespace used in messages (e.g. "motor/")
   /// @throw std::invalid_argument naming prefix + key, the value and the allowed range.

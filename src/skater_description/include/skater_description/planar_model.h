@@ -39,9 +39,9 @@ public:
 struct PlanarBody
 {
   std::string name;
-  double mass = 0.0;                          ///< [kg]
+  double mass = 0.0;                                ///< [kg]
   Eigen::Vector2d com = Eigen::Vector2d::Zero();    ///< centre of mass from the body's pivot [m]
-  double izz = 0.0;                           ///< inertia about its own com, vertical [kg m^2]
+  double izz = 0.0;                                 ///< inertia about its own com, vertical [kg m^2]
   Eigen::Vector2d pivot = Eigen::Vector2d::Zero();  ///< pivot in the middle frame [m]
 };
 
@@ -62,9 +62,9 @@ struct FreeJointDynamics
 /// The three planar bodies and the joint data of the skater, from a URDF.
 struct Rig
 {
-  PlanarBody arm1;    ///< body 1
-  PlanarBody middle;  ///< body 2 (pivot = the free joint, at the origin)
-  PlanarBody arm2;    ///< body 3
+  PlanarBody arm1;                            ///< body 1
+  PlanarBody middle;                          ///< body 2 (pivot = the free joint, at the origin)
+  PlanarBody arm2;                            ///< body 3
   std::map<std::string, JointLimits> limits;  ///< keyed by arm joint name
   FreeJointDynamics free_joint;
   std::array<std::string, 3> joint_names{ { kArm1Joint, kArm2Joint, kFreeJoint } };

@@ -34,9 +34,9 @@ constexpr int kPsi2 = 2;
 /// Per-call workspace of RigDynamics::compute (no allocation).
 struct DynamicsData
 {
-  Mat3 m = Mat3::Zero();                     ///< Mq [kg m^2]
-  std::array<Mat3, 3> dm;                    ///< dMq/dq_j
-  std::array<std::array<Mat3, 3>, 3> ddm;    ///< d2Mq/dq_j dq_k (symmetric in j, k)
+  Mat3 m = Mat3::Zero();                   ///< Mq [kg m^2]
+  std::array<Mat3, 3> dm;                  ///< dMq/dq_j
+  std::array<std::array<Mat3, 3>, 3> ddm;  ///< d2Mq/dq_j dq_k (symmetric in j, k)
 };
 
 /// The rig's kinetic energy in q = (psi3, psi1, psi2): constants only, thread-safe, RT-safe.
@@ -69,14 +69,32 @@ public:
                              Eigen::Vector2d* reduced_inertia = nullptr) const;
 
   /// The k_ij in use, rotor included [kg m^2].
-  const KCoefficients& k() const { return k_; }
-  const Rig& rig() const { return rig_; }
-  InertiaMode mode() const { return mode_; }
-  double rotorInertia() const { return rotor_inertia_; }
+  const KCoefficients& k() const
+  {
+    return k_;
+  }
+  const Rig& rig() const
+  {
+    return rig_;
+  }
+  InertiaMode mode() const
+  {
+    return mode_;
+  }
+  double rotorInertia() const
+  {
+    return rotor_inertia_;
+  }
   /// Limits of arm i (0 = arm1 = psi1, 1 = arm2 = psi2) from the URDF.
-  const JointLimits& limit(int i) const { return limits_[i]; }
+  const JointLimits& limit(int i) const
+  {
+    return limits_[i];
+  }
   /// sum_i m_i x_i (pinned about the pivot) as weights (s1, s2, s3) on e(theta_i) [kg m].
-  const Vec3& comWeights() const { return s_; }
+  const Vec3& comWeights() const
+  {
+    return s_;
+  }
 
 private:
   Rig rig_;

@@ -15,7 +15,9 @@ namespace skater_params
 class ParamError : public std::invalid_argument
 {
 public:
-  explicit ParamError(const std::string& what) : std::invalid_argument(what) {}
+  explicit ParamError(const std::string& what) : std::invalid_argument(what)
+  {
+  }
 };
 
 /// One parameter value as read from the parameter server.
@@ -52,13 +54,21 @@ ParamMap parseStrings(const std::map<std::string, std::string>& text);
 class ParamReader
 {
 public:
-  explicit ParamReader(const ParamMap& params, std::string prefix = "") : p_(params), prefix_(std::move(prefix)) {}
+  explicit ParamReader(const ParamMap& params, std::string prefix = "") : p_(params), prefix_(std::move(prefix))
+  {
+  }
 
   /// The key as the user sees it in messages.
-  std::string resolve(const std::string& key) const { return prefix_ + key; }
+  std::string resolve(const std::string& key) const
+  {
+    return prefix_ + key;
+  }
   /// The value of key, or nullptr if unset.
   const ParamValue* find(const std::string& key) const;
-  const ParamMap& values() const { return p_; }
+  const ParamMap& values() const
+  {
+    return p_;
+  }
 
   /// The value converted; @throw ParamError naming the key when it has another type.
   double asDouble(const std::string& key, const ParamValue& v) const;  ///< int and double
@@ -75,7 +85,10 @@ public:
   /// Every key read by real/integer/boolean/str so far, with the value used: the given one, or
   /// the default when unset. With an empty map: every key a config knows, and its default (the
   /// shipped YAML files are tested against it).
-  const ParamMap& used() const { return used_; }
+  const ParamMap& used() const
+  {
+    return used_;
+  }
 
 private:
   const ParamMap& p_;

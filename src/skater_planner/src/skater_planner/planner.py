@@ -177,7 +177,9 @@ class _Family:
 
         j = int(np.searchsorted(self.mags, phase_mag))
         j = min(max(j, 1), len(self.mags) - 1)
-        f = lambda x: self.sign * line_integral(self.system, self.make(x)) - phase_mag
+        def f(x):
+            return self.sign * line_integral(self.system, self.make(x)) - phase_mag
+
         return optimize.brentq(f, self.amps[j - 1], self.amps[j], xtol=1e-15, rtol=1e-15, maxiter=200)
 
     def loop(self, phase: float, toward):

@@ -47,7 +47,7 @@ struct BoxConfig
 {
   bool lockstep = true;  ///< one command frame = one physics cycle (else: real time)
   uint8_t watchdog_100us = skater_can::kWatchdogDefault100us;  ///< [4, 250] x 0.1 ms
-  uint64_t seed = 1;  ///< sensor noise and fault injection streams
+  uint64_t seed = 1;                                           ///< sensor noise and fault injection streams
   std::array<PotParams, 2> pots;
   EncoderParams encoder;
   uint16_t pot_range_min = 16;    ///< readings below are a wiring fault [counts]
@@ -79,19 +79,19 @@ struct Outbox
 /// What the node publishes as ground truth (a plain copy).
 struct GroundTruth
 {
-  double time = 0.0;         ///< simulated time [s]
-  uint64_t cycle = 0;        ///< cycles simulated
-  Vec3 q = Vec3::Zero();     ///< (psi3, psi1, psi2) [rad]
-  Vec3 qd = Vec3::Zero();    ///< [rad/s]
+  double time = 0.0;              ///< simulated time [s]
+  uint64_t cycle = 0;             ///< cycles simulated
+  Vec3 q = Vec3::Zero();          ///< (psi3, psi1, psi2) [rad]
+  Vec3 qd = Vec3::Zero();         ///< [rad/s]
   double angular_momentum = 0.0;  ///< about the pivot [N m s]
-  double energy = 0.0;       ///< [J]
+  double energy = 0.0;            ///< [J]
   bool motors_enabled = false;
   std::array<double, 2> motor_torque{ { 0.0, 0.0 } };  ///< [N m]
-  bool stuck = false;        ///< free joint in stiction
+  bool stuck = false;                                  ///< free joint in stiction
   uint16_t fault_flags = 0;
   skater_can::BoxState state = skater_can::BoxState::kInit;
-  uint64_t commands = 0;     ///< valid commands accepted
-  uint64_t answers = 0;      ///< sensor frames sent
+  uint64_t commands = 0;  ///< valid commands accepted
+  uint64_t answers = 0;   ///< sensor frames sent
 };
 
 class Box
@@ -173,7 +173,7 @@ private:
   std::uniform_real_distribution<double> uni_{ 0.0, 1.0 };
   skater_can::BoxConfig proto_cfg_;
   skater_can::BoxProtocol proto_;
-  uint16_t hw_pulse_ = 0;  // one-shot hardware faults (button press, encoder glitch)
+  uint16_t hw_pulse_ = 0;        // one-shot hardware faults (button press, encoder glitch)
   bool have_clock_seq_ = false;  // lockstep: the last Command Seq accounted as box time
   uint8_t clock_seq_ = 0;
   Outbox pending_;  // frames produced outside handleFrame/cycle (button press)
@@ -190,10 +190,9 @@ private:
 };
 
 /// Fault bits that switch the amplifiers off (BoxState::kFault).
-constexpr uint16_t kDisablingFaults = skater_can::fault::kWatchdog | skater_can::fault::kEstopCommand |
-                                      skater_can::fault::kEstopButton | skater_can::fault::kOvercurrent1 |
-                                      skater_can::fault::kOvercurrent2 | skater_can::fault::kPotRange1 |
-                                      skater_can::fault::kPotRange2 | skater_can::fault::kEncoder |
-                                      skater_can::fault::kBusError;
+constexpr uint16_t kDisablingFaults =
+    skater_can::fault::kWatchdog | skater_can::fault::kEstopCommand | skater_can::fault::kEstopButton |
+    skater_can::fault::kOvercurrent1 | skater_can::fault::kOvercurrent2 | skater_can::fault::kPotRange1 |
+    skater_can::fault::kPotRange2 | skater_can::fault::kEncoder | skater_can::fault::kBusError;
 
 }  // namespace skater_sim

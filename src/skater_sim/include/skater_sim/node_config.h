@@ -21,10 +21,10 @@ using skater_params::ParamValue;
 /// Everything the sim node needs.
 struct NodeConfig
 {
-  std::string mode = "rig";        ///< physics preset: "memo-ideal" or "rig"
-  std::string clock = "lockstep";  ///< "lockstep" or "realtime"
+  std::string mode = "rig";                                     ///< physics preset: "memo-ideal" or "rig"
+  std::string clock = "lockstep";                               ///< "lockstep" or "realtime"
   std::string transport = "udp://127.0.0.1:20000?local=20001";  ///< skater_can::openBus spec
-  std::string inertia = "pinned";  ///< "pinned" or "free"
+  std::string inertia = "pinned";                               ///< "pinned" or "free"
   uint64_t seed = 1;
   double ground_truth_rate = 50.0;  ///< [Hz of simulated time]
   bool publish_tf = false;          ///< world -> middle_body (the driver publishes the measured one)

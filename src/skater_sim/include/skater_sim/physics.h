@@ -72,11 +72,11 @@ struct PhysicsConfig
   StopParams stops;
   MotorParams motor;
   bool motors_enabled_default = false;
-  int substeps = 4;       ///< substeps per cycle (>= 4)
-  int order = 2;          ///< 2: midpoint rule, 4: triple-jump composition of it
+  int substeps = 4;                           ///< substeps per cycle (>= 4)
+  int order = 2;                              ///< 2: midpoint rule, 4: triple-jump composition of it
   double cycle = skater_can::kCommandPeriod;  ///< control cycle [s] (memo 4.1: 2500 Hz; the protocol's)
   double gravity = skater_description::rig_physics::rigValue("gravity");  ///< [m/s^2] (rig_physics.yaml)
-  double newton_tol = 1e-12;  ///< Newton stops when |dq| <= tol |q1 - q0|
+  double newton_tol = 1e-12;                                              ///< Newton stops when |dq| <= tol |q1 - q0|
   int newton_max_iter = 30;
 
   /// @throw std::invalid_argument naming the key, the value and the allowed range.
@@ -98,7 +98,7 @@ struct State
   bool stuck = false;     ///< free joint in stiction
   Eigen::Vector2d com_pos = Eigen::Vector2d::Zero();  ///< free mode: system com [m]
   Eigen::Vector2d com_vel = Eigen::Vector2d::Zero();  ///< free mode: [m/s]
-  double time = 0.0;      ///< [s]
+  double time = 0.0;                                  ///< [s]
 };
 
 /// Diagnostics of the last step.
@@ -250,8 +250,8 @@ public:
 private:
   // one midpoint step of length h with a subset of unknowns; returns false if Newton failed
   // unknowns are the increments d = q1 - q0; d_fixed holds the prescribed ones
-  bool solve(double h, const Vec3& q0, const Vec3& p0, const bool fixed[3], const Vec3& d_fixed,
-             double friction_dir, Vec3& d, Vec3& p1, Vec3& reaction, int& iters) const;
+  bool solve(double h, const Vec3& q0, const Vec3& p0, const bool fixed[3], const Vec3& d_fixed, double friction_dir,
+             Vec3& d, Vec3& p1, Vec3& reaction, int& iters) const;
   void residual(double h, const Vec3& q0, const Vec3& p0, const Vec3& d, double friction_dir, Vec3& r, Mat3* jac,
                 Vec3* p1) const;
   void forces(const Vec3& q0, const Vec3& q1, double h, double friction_dir, Vec3& f, Mat3& df_dv) const;

@@ -13,12 +13,12 @@ namespace skater_sim
 /// One joint potentiometer + ADC. Nominal map: counts = (psi - zero_angle) / range * (2^bits - 1).
 struct PotParams
 {
-  int adc_bits = 12;            ///< ADC resolution [bits]
-  double zero_angle = 0.2;      ///< joint angle at count 0, nominal [rad]
-  double range = 5.93;          ///< electrical travel mapped onto full scale, nominal (340 deg) [rad]
-  double gain_error = 0.0;      ///< relative scale error of this pot (e.g. 0.015 = +1.5 %)
-  double offset_error = 0.0;    ///< offset error [counts]
-  double noise_counts = 0.0;    ///< white noise standard deviation [counts]
+  int adc_bits = 12;          ///< ADC resolution [bits]
+  double zero_angle = 0.2;    ///< joint angle at count 0, nominal [rad]
+  double range = 5.93;        ///< electrical travel mapped onto full scale, nominal (340 deg) [rad]
+  double gain_error = 0.0;    ///< relative scale error of this pot (e.g. 0.015 = +1.5 %)
+  double offset_error = 0.0;  ///< offset error [counts]
+  double noise_counts = 0.0;  ///< white noise standard deviation [counts]
 
   /// @param key prefix for messages, e.g. "sensors/pot1". @throw std::invalid_argument.
   void validate(const std::string& key) const;

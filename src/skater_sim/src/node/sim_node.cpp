@@ -77,8 +77,13 @@ const char* simUsage()
 class SimNodeImpl
 {
 public:
-  SimNodeImpl(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {}
-  ~SimNodeImpl() { shutdown(); }
+  SimNodeImpl(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
+  {
+  }
+  ~SimNodeImpl()
+  {
+    shutdown();
+  }
 
   void init()
   {
@@ -109,14 +114,16 @@ public:
                                   "' (in-process) needs '~clock' = lockstep; real time runs its own box thread on "
                                   "udp:// or SocketCAN");
     {
-      auto model = urdf_text.find('<') == std::string::npos ? urdf::parseURDFFile(urdf_text) : urdf::parseURDF(urdf_text);
+      auto model =
+          urdf_text.find('<') == std::string::npos ? urdf::parseURDFFile(urdf_text) : urdf::parseURDF(urdf_text);
       auto j = model ? model->getJoint(rig_.joint_names[2]) : nullptr;
       if (j)
         joint_z_ = j->parent_to_joint_origin_transform.position.z;
     }
     box_ = std::make_unique<Box>(rig_, cfg_.physics, cfg_.box);
     box_->physics().reset(cfg_.initial_q);
-    const uint64_t every = std::max<uint64_t>(1, uint64_t(std::llround(skater_can::kCommandRate / cfg_.ground_truth_rate)));
+    const uint64_t every =
+        std::max<uint64_t>(1, uint64_t(std::llround(skater_can::kCommandRate / cfg_.ground_truth_rate)));
     skater_can::BusOptions bo;
     bo.rx_ids = skater_can::boxRxIds();
     try
@@ -333,9 +340,17 @@ private:
   std::thread publisher_;
 };
 
-SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : impl_(new SimNodeImpl(nh, pnh)) {}
+SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : impl_(new SimNodeImpl(nh, pnh))
+{
+}
 SimNode::~SimNode() = default;
-void SimNode::init() { impl_->init(); }
-void SimNode::shutdown() { impl_->shutdown(); }
+void SimNode::init()
+{
+  impl_->init();
+}
+void SimNode::shutdown()
+{
+  impl_->shutdown();
+}
 
 }  // namespace skater_sim

@@ -434,7 +434,8 @@ def stack_plans(plans: List[GeneralPlan]):
         def padded(a, fill):
             z = np.broadcast_to(fill, (pad,) + a.shape[1:]) if pad else a[:0]
             return np.concatenate([a[:3 + k], z, a[3 + k:]])
-        vfill = np.zeros((2, 3)); vfill[:, 2] = 1.0
+        vfill = np.zeros((2, 3))
+        vfill[:, 2] = 1.0
         out.append((padded(P, np.broadcast_to(np.eye(3), (2, 3, 3))), padded(v, vfill),
                     padded(c, np.zeros((2, 4))), padded(T, 0.0)))
     return tuple(np.stack([o[i] for o in out]) for i in range(4))
