@@ -110,9 +110,15 @@ class E2E(unittest.TestCase):
             self.assertLess(abs(miss), 0.005, f"script {int(script)}: the friction model on the measured arms "
                             f"misses the truth by {miss:+.5f} rad")
         self.check_identification(bag, out)
-        # the first (+90 deg) script's open-loop error is the arms' tracking: the model on the
-        # measured arms explains it, on the planned ones it does not
-        self.assertLess(abs(rows[0][5]), 0.5 * abs(rows[0][4]), f"script 1: {rows[0]}")
+        # the first (+90 deg) script's open-loop error, where it exceeds the 5 mrad the model on the
+        # measured arms is held to above, is the arms' tracking: the model on the measured arms
+        # explains it, the prediction on the planned ones does not (the circles' +90 deg fell
+        # short by more; the max-phase loops' need not: nothing to explain then)
+        if abs(rows[0][4]) > 0.005:
+            self.assertLess(abs(rows[0][5]), 0.5 * abs(rows[0][4]), f"script 1: {rows[0]}")
+        else:
+            print(f"script 1: open loop {rows[0][4] * 1e3:+.2f} mrad against the planned arms: within the model's "
+                  "5 mrad, no tracking shortfall to explain")
 
     def check_identification(self, bag, out):
         """identify_friction on the recorded bag, from a prior with twice the friction torques,
