@@ -32,7 +32,7 @@ catkin_package(
 
 # ROS-free C++ twin of skater_description.model (urdfdom + Eigen), used by skater_sim/driver.
 include_directories(include ${SKATER_GEN_INCLUDE} SYSTEM ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
-add_library(${PROJECT_NAME}_model src/planar_model.cpp src/rig_dynamics.cpp src/motor.cpp)
+add_library(${PROJECT_NAME}_model src/planar_model.cpp src/rig_dynamics.cpp src/motor.cpp src/rig_physics.cpp)
 target_link_libraries(${PROJECT_NAME}_model ${urdfdom_LIBRARIES})
 target_compile_features(${PROJECT_NAME}_model PUBLIC cxx_std_17)
 

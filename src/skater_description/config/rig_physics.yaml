@@ -19,6 +19,17 @@ rig:
   motor/rotor_inertia: 2.4e-6          # each motor's rotor, turning with its arm [kg m^2]
   gravity: 9.81                        # [m/s^2]
 
+# The arm motors and their amplifier (direct drive, Pittman DC servo class; assumptions, skater_sim
+# doc/sim.md): the simulator turns the DAC output into torque with them, the driver inverts the
+# same chain, the planner's time-optimal plans respect it. The DAC (counts, volts per count) is the
+# box's: skater_can's DBC and protocol.h.
+motor:
+  torque_constant: 0.0435   # K_t [N m/A]
+  back_emf: 0.0435          # K_e [V s/rad] (= K_t in SI)
+  resistance: 2.0           # winding [ohm]
+  amp_gain: 3.0             # amplifier voltage gain [V/V]
+  supply_voltage: 24.0      # amplifier saturation [V]
+
 # Allowed values: min..max, an end excluded where *_open is true; `at_least` names a key whose
 # value is a further lower bound (break-away >= kinetic).
 ranges:
@@ -32,4 +43,9 @@ ranges:
   free_joint/tilt_angle: {min: 0.0, max: 0.2, unit: rad}
   free_joint/tilt_direction: {min: -6.283185307179586, max: 6.283185307179586, unit: rad}
   motor/rotor_inertia: {min: 0.0, max: 1.0e-3, unit: kg m^2}
+  motor/torque_constant: {min: 0.0, min_open: true, max: 10.0, unit: N m/A}
+  motor/back_emf: {min: 0.0, max: 10.0, unit: V s/rad}
+  motor/resistance: {min: 0.0, min_open: true, max: 1000.0, unit: ohm}
+  motor/amp_gain: {min: 0.0, min_open: true, max: 100.0, unit: V/V}
+  motor/supply_voltage: {min: 0.0, min_open: true, max: 200.0, unit: V}
   gravity: {min: 0.0, max: 20.0, unit: m/s^2}

@@ -44,17 +44,7 @@ double sign(double x)
 // free-joint, rotor and gravity ranges); lower: a further lower bound named by the range's at_least
 void checkRange(const char* key, double v, double lower = -HUGE_VAL)
 {
-  const sd::rig_physics::Range* r = sd::rig_physics::range(key);
-  if (!r)
-    throw std::logic_error(std::string("rig_physics.yaml has no range for '") + key + "'");
-  const auto text = [](double x) {
-    return std::abs(std::abs(x) - 2 * M_PI) < 1e-12 ? std::string(x < 0 ? "-2 pi" : "2 pi") : num(x);
-  };
-  const bool ok =
-      finite(v) && (r->min_open ? v > r->min : v >= r->min) && (r->max_open ? v < r->max : v <= r->max) && v >= lower;
-  const std::string lo = *r->at_least ? std::string(r->at_least) : text(r->min);
-  const std::string unit = std::string(r->unit) == "1" ? "" : std::string(" ") + r->unit;
-  check(ok, key, v, (r->min_open ? "(" : "[") + lo + ", " + text(r->max) + (r->max_open ? ")" : "]") + unit);
+  sd::rig_physics::check(key, v, key, lower);
 }
 }  // namespace
 
@@ -97,14 +87,14 @@ PhysicsConfig rigConfig(const sd::Rig& rig)
   c.free_joint.damping = rig.free_joint.damping;          // URDF <dynamics damping>
   // the rest: skater_description/config/rig_physics.yaml (assumptions; doc/sim.md gives each source)
   namespace rp = sd::rig_physics;
-  c.free_joint.static_torque = rp::rigValue("free_joint/static_ratio") * rig.free_joint.friction;
-  c.free_joint.stick_velocity = rp::rigValue("free_joint/stick_velocity");
-  c.free_joint.tether_stiffness = rp::rigValue("free_joint/tether_stiffness");
-  c.free_joint.tether_neutral = rp::rigValue("free_joint/tether_neutral");
-  c.free_joint.tilt_angle = rp::rigValue("free_joint/tilt_angle");
-  c.free_joint.tilt_direction = rp::rigValue("free_joint/tilt_direction");
-  c.motor.rotor_inertia = rp::rigValue("motor/rotor_inertia");
-  c.gravity = rp::rigValue("gravity");
+  c.free_joint.static_torque = rp::value("free_joint/static_ratio") * rig.free_joint.friction;
+  c.free_joint.stick_velocity = rp::value("free_joint/stick_velocity");
+  c.free_joint.tether_stiffness = rp::value("free_joint/tether_stiffness");
+  c.free_joint.tether_neutral = rp::value("free_joint/tether_neutral");
+  c.free_joint.tilt_angle = rp::value("free_joint/tilt_angle");
+  c.free_joint.tilt_direction = rp::value("free_joint/tilt_direction");
+  c.motor.rotor_inertia = rp::value("motor/rotor_inertia");
+  c.gravity = rp::value("gravity");
   return c;
 }
 

@@ -6,7 +6,7 @@
 //   V = clamp(amp_gain * V_dac, +-supply_voltage),  tau = torque_constant (V - back_emf omega) / resistance
 #pragma once
 
-#include "skater_description/rig_physics_table.h"
+#include "skater_description/rig_physics.h"
 
 #include <string>
 
@@ -14,13 +14,13 @@ namespace skater_description
 {
 struct MotorParams
 {
-  double torque_constant = 0.0435;  ///< K_t [N m/A]
-  double back_emf = 0.0435;         ///< K_e [V s/rad] (= K_t in SI)
-  double resistance = 2.0;          ///< winding resistance [ohm]
-  double rotor_inertia =
-      rig_physics::rigValue("motor/rotor_inertia");  ///< turns with the arm [kg m^2] (rig_physics.yaml)
-  double amp_gain = 3.0;                             ///< amplifier voltage gain [V/V]
-  double supply_voltage = 24.0;                      ///< amplifier saturation [V]
+  // the values: config/rig_physics.yaml (motor: and rig: motor/rotor_inertia), via its C++ table
+  double torque_constant = rig_physics::value("motor/torque_constant");  ///< K_t [N m/A]
+  double back_emf = rig_physics::value("motor/back_emf");                ///< K_e [V s/rad]
+  double resistance = rig_physics::value("motor/resistance");            ///< winding [ohm]
+  double rotor_inertia = rig_physics::value("motor/rotor_inertia");      ///< turns with the arm [kg m^2]
+  double amp_gain = rig_physics::value("motor/amp_gain");                ///< amplifier gain [V/V]
+  double supply_voltage = rig_physics::value("motor/supply_voltage");    ///< amplifier saturation [V]
 
   /// Stall torque at the supply clamp [N m].
   double stallTorque() const

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Dict, Mapping, Optional
 
 #: the file in this package's source tree (devel space) or its installed share directory
@@ -73,6 +73,9 @@ class RigPhysics:
     rig: Dict[str, float]
     ranges: Dict[str, Range]
     path: str = ""
+    #: the motor section, keyed "motor/<name>" like the options (torque_constant, back_emf,
+    #: resistance, amp_gain, supply_voltage)
+    motor: Dict[str, float] = field(default_factory=dict)
 
     def check(self, key: str, value: float, values: Optional[Mapping[str, float]] = None) -> None:
         """@throw RigPhysicsError naming the key, the value and the allowed range (and the key of
@@ -155,5 +158,15 @@ def load(path: Optional[str] = None) -> RigPhysics:
         except RigPhysicsError as e:
             raise RigPhysicsError(f"rig physics file '{path}', rig: {e}") from None
         out.rig[key] = float(v)
+    motor_keys = ("torque_constant", "back_emf", "resistance", "amp_gain", "supply_voltage")
+    motor = data.get("motor")
+    if not isinstance(motor, dict) or sorted(motor) != sorted(motor_keys):
+        raise RigPhysicsError(f"rig physics file '{path}': needs the mapping 'motor' with exactly {list(motor_keys)}")
+    for key in motor_keys:
+        try:
+            out.check("motor/" + key, motor[key])
+        except RigPhysicsError as e:
+            raise RigPhysicsError(f"rig physics file '{path}', motor: {e}") from None
+        out.motor["motor/" + key] = float(motor[key])
     _cache[path] = out
     return out

@@ -75,8 +75,8 @@ struct PhysicsConfig
   int substeps = 4;                           ///< substeps per cycle (>= 4)
   int order = 2;                              ///< 2: midpoint rule, 4: triple-jump composition of it
   double cycle = skater_can::kCommandPeriod;  ///< control cycle [s] (memo 4.1: 2500 Hz; the protocol's)
-  double gravity = skater_description::rig_physics::rigValue("gravity");  ///< [m/s^2] (rig_physics.yaml)
-  double newton_tol = 1e-12;                                              ///< Newton stops when |dq| <= tol |q1 - q0|
+  double gravity = skater_description::rig_physics::value("gravity");  ///< [m/s^2] (rig_physics.yaml)
+  double newton_tol = 1e-12;                                           ///< Newton stops when |dq| <= tol |q1 - q0|
   int newton_max_iter = 30;
 
   /// @throw std::invalid_argument naming the key, the value and the allowed range.
