@@ -591,10 +591,11 @@ class Transcription:
                 "ipopt.mu_strategy": "adaptive"}
         self.solver = ca.nlpsol("time_optimal", "ipopt", {"x": z, "p": p, "f": obj, "g": g}, opts)
 
-    def bounds(self, start, end):
+    def bounds(self, start, end, guard: Optional[float] = None):
         N = self.N
-        lo = np.asarray(self.box.lower) + self.guard
-        hi = np.asarray(self.box.upper) - self.guard
+        guard = self.guard if guard is None else guard
+        lo = np.asarray(self.box.lower) + guard
+        hi = np.asarray(self.box.upper) - guard
         vel = np.asarray(self.limits.velocity)
         am = self.limits.max_acceleration if math.isfinite(self.limits.max_acceleration) else 1e5
         xl = np.tile(np.r_[lo, -vel], N + 1).reshape(N + 1, 4).T.copy()
@@ -618,8 +619,10 @@ class Transcription:
         U = z[4 * (N + 1): 4 * (N + 1) + 2 * N].reshape(N, 2).T
         return X, U, float(np.sum(z[4 * (N + 1) + 2 * N:]))
 
-    def solve(self, start, end, delta: float, z0: np.ndarray):
-        lbx, ubx, lbg, ubg = self.bounds(start, end)
+    def solve(self, start, end, delta: float, z0: np.ndarray, guard: Optional[float] = None):
+        """IPOPT from z0 for the phase delta [rad], the box `guard` [rad] inside the margin box at
+        the nodes and quarter points (default: the transcription's).  (z, IPOPT's stats)."""
+        lbx, ubx, lbg, ubg = self.bounds(start, end, guard)
         z0 = np.clip(z0, lbx, ubx)
         r = self.solver(x0=z0, p=delta, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
         st = self.solver.stats()
@@ -681,11 +684,13 @@ class TimeOptimalResult:
 class TimeOptimalPlanner:
     """Least-time reorientation for one Planner (model, box, margin) and one set of actuator limits.
 
-    plan(start_shape, end_shape, delta) tries loop counts n_min ... n_min + extra (n_min: as few
-    max-phase loops as give delta) and keeps the fastest; intervals = per_loop * n + 40."""
+    plan(start_shape, end_shape, delta) tries loop counts n_min, n_min + 1, ... n_min + extra (n_min:
+    as few max-phase loops as give delta), stopping at the first count slower than a smaller one
+    (unless not stop_when_slower), and keeps the fastest; intervals = per_loop * n + 40."""
 
     def __init__(self, planner, limits: ActuatorLimits, per_loop: int = 64, extra_counts: int = 2,
-                 guard: float = 1e-4, phase_tolerance: float = 1e-9, max_iter: int = 3000) -> None:
+                 guard: float = 1e-4, phase_tolerance: float = 1e-9, max_iter: int = 3000,
+                 stop_when_slower: bool = True) -> None:
         self.planner = planner
         self.system = planner.system
         if not hasattr(self.system, "k"):
@@ -694,7 +699,7 @@ class TimeOptimalPlanner:
         self.dyn = ArmDynamics(self.system.k)
         self.box = planner.box
         self.per_loop, self.extra, self.guard = per_loop, extra_counts, guard
-        self.phase_tolerance, self.max_iter = phase_tolerance, max_iter
+        self.phase_tolerance, self.max_iter, self.stop_when_slower = phase_tolerance, max_iter, stop_when_slower
         self._nlp: Dict[int, Transcription] = {}
 
     def transcription(self, N: int) -> Transcription:
@@ -723,19 +728,29 @@ class TimeOptimalPlanner:
         N = N or self.per_loop * n + 40
         nlp = self.transcription(N)
         X, U, T = guess_from_script(base, N)
-        target = delta
+        target, guard = delta, self.guard
         z0 = nlp.pack(X, U, T)
         iters = 0
-        for _ in range(4):  # the 3-point phase to the 8-point one: a secant on the phase asked
-            z, st = nlp.solve(start, end, target, z0)
-            iters += int(st.get("iter_count", 0))
-            Xs, Us, Ts = nlp.unpack(z)
-            path = path_from_solution(Xs, Us, Ts)
-            ph = path.phase(self.system)
-            if abs(ph - delta) <= self.phase_tolerance or not st.get("success", False):
+        lo_b, hi_b = np.asarray(self.box.lower), np.asarray(self.box.upper)
+        for _ in range(5):
+            for _ in range(4):  # the 3-point phase to the 8-point one: a secant on the phase asked
+                z, st = nlp.solve(start, end, target, z0, guard)
+                iters += int(st.get("iter_count", 0))
+                Xs, Us, Ts = nlp.unpack(z)
+                path = path_from_solution(Xs, Us, Ts)
+                ph = path.phase(self.system)
+                z0 = z
+                if abs(ph - delta) <= self.phase_tolerance or not st.get("success", False):
+                    break
+                target += delta - ph
+            # the box is held at the quarter points of each interval: a quadratic's extremum between
+            # them can stick out by up to |psi''| (h/4)^2 / 8, unknown before the solve.  If it does,
+            # again from this solution with the guard grown by twice the overshoot
+            lo, hi = path.bounds()
+            dist = float(min(np.min(lo - lo_b), np.min(hi_b - hi)))
+            if dist >= 0.0 or not st.get("success", False):
                 break
-            target += delta - ph
-            z0 = z
+            guard += 2.0 * (-dist)
         centre = self.planner.family("max_phase").centre
         sol = Solution(path, Ts, str(st.get("return_status")), iters, N, n, ph, winding(path, centre))
         return sol, base
@@ -764,8 +779,12 @@ class TimeOptimalPlanner:
                 cands[n], status[n] = None, str(e)
                 continue
             base[n] = scripts[n].duration
-            good = sol.status == "Solve_Succeeded" and abs(sol.phase - delta) <= 1e-6
-            cands[n], status[n] = (sol.T if good else None), sol.status
+            lo, hi = sol.path.bounds()
+            inside = bool(np.all(lo >= np.asarray(self.box.lower)) and np.all(hi <= np.asarray(self.box.upper)))
+            good = sol.status == "Solve_Succeeded" and abs(sol.phase - delta) <= 1e-6 and inside
+            cands[n], status[n] = (sol.T if good else None), sol.status + ("" if inside else " (outside the box)")
+            if good and best is not None and sol.T > best.T and self.stop_when_slower:
+                break  # a count slower than a smaller one: more loops only add turns (doc/planner.md)
             if good and (best is None or sol.T < best.T):
                 best = sol
         if best is None:
