@@ -1,5 +1,5 @@
 # planner node parameters (limits themselves come from the URDF)
-margin: 0.05            # rad kept from the joint limits by every sample
+# margin: unset = the driver's script/position_margin (its one home); a larger value may be set
 max_velocity: 2.0       # rad/s (at most the URDF velocity limit)
 max_acceleration: 8.0   # rad/s^2
 knot_tolerance: 1.0e-5  # rad: linear interpolation between knots reproduces the path to this

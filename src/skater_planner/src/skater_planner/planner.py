@@ -22,12 +22,13 @@ loop and transfer stays in the joint-limit box shrunk by the margin (hard invari
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .curves import Curve, FourierLoop, Line, Warped
+from .driver_limits import script_margin
 from .loops import Box, best_circle, max_phase_loop
 from .reconstruction import line_integral, loop_integral
 from .script import Script, Segment, loop_speed_warp, time_segment
@@ -48,7 +49,9 @@ class PlannerConfig:
     upper: Tuple[float, float]
     velocity_limit: Tuple[float, float] = (math.inf, math.inf)  #: URDF <limit velocity>
     effort_limit: Tuple[float, float] = (math.inf, math.inf)  #: URDF <limit effort> [N m] (time_optimal)
-    margin: float = 0.05  #: every script sample keeps this far from the hard limits
+    #: every script sample keeps this far from the hard limits; default: the driver's
+    #: script/position_margin (driver_limits: its one home)
+    margin: float = field(default_factory=script_margin)
     max_velocity: float = 2.0
     max_acceleration: float = 8.0
     knot_tolerance: float = 1e-5  #: linear interpolation between knots reproduces the path to this
@@ -96,7 +99,8 @@ class PlannerConfig:
         for k, v in overrides.items():
             if not hasattr(cfg, k):
                 raise PlanError(f"unknown planner parameter '{k}'")
-            setattr(cfg, k, v)
+            if v is not None:  # None: the default
+                setattr(cfg, k, v)
         return cfg.validate()
 
     @property
