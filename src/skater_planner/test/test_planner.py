@@ -106,13 +106,18 @@ class TestPlanner(unittest.TestCase):
 
     def test_loop_direction_from_xi(self):
         """The loop turns CCW where sign(delta) = sign(xi) (systems.py convention)."""
-        for target in (0.3, -0.3):
-            plan = self.p.plan_reorient((3.0, 3.0, 0.0), target)
-            loop = [s for s in plan.script.segments if s.kind == "loop"][0].curve
-            q = loop.d0(np.linspace(0, 1, 2001))
-            area = 0.5 * np.sum(q[0] * np.roll(q[1], -1) - np.roll(q[0], -1) * q[1])
-            xi_c = self.p.system.xi(*loop.c)
-            self.assertEqual(np.sign(area) * np.sign(xi_c), np.sign(target))
+        for method in ("sinusoid", "max_phase"):
+            for target in (0.3, -0.3):
+                plan = self.p.plan_reorient((3.0, 3.0, 0.0), target, method=method)
+                loop = [s for s in plan.script.segments if s.kind == "loop"][0].curve
+                q = loop.d0(np.linspace(0, 1, 2001))
+                cross = q[0] * np.roll(q[1], -1) - np.roll(q[0], -1) * q[1]
+                area = 0.5 * np.sum(cross)
+                # xi at the enclosed region's centroid (the loop lies where xi has one sign)
+                cx = np.sum((q[0] + np.roll(q[0], -1)) * cross) / (6 * area)
+                cy = np.sum((q[1] + np.roll(q[1], -1)) * cross) / (6 * area)
+                xi_c = self.p.system.xi(cx, cy)
+                self.assertEqual(np.sign(area) * np.sign(xi_c), np.sign(target), method)
 
     def test_knots_reproduce_path_at_2500hz(self):
         plan = self.p.plan_reorient((1.5, 5.0, 0.0), 1.0, (2.0, 2.0))
