@@ -13,8 +13,9 @@ if(CATKIN_ENABLE_TESTING)
     COMMENT "${PROJECT_NAME}: writing the replay fixture bag")
   add_custom_target(${PROJECT_NAME}_replay_bag ALL DEPENDS ${REPLAY_BAG})
 
-  # what skater_msgs adds (enum mirrors, the raw cycle offset, k_ij names and modes, plan methods)
-  catkin_add_nosetests(test/test_msg_conventions.py)
+  # what skater_msgs adds (enum mirrors, the raw cycle offset, k_ij names and modes, plan methods;
+  # the time_optimal plan among them is IPOPT solves: longer than the 60 s default)
+  catkin_add_nosetests(test/test_msg_conventions.py TIMEOUT 600)
   add_rostest(test/replay_tf.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
   add_rostest(test/replay_rviz.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
   # issue 7, end to end (skater_bringup): lockstep experiments against the simulator, /joint_states
