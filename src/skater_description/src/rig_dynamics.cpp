@@ -24,12 +24,14 @@ RigDynamics::RigDynamics(const Rig& rig, InertiaMode mode, double rotor_inertia)
   k_.k11 += rotor_inertia;
   k_.k33 += rotor_inertia;
   k_.k22 -= 2 * rotor_inertia;
+  // Mq = S^T M_theta S with M_theta = K0 + E12 cos psi1 + E23 cos psi2 + E13 cos(psi1 - psi2): the
+  // theta-space formula (Prop. 2) is implemented once, KCoefficients::massMatrix; its four
+  // constant parts are read off it at shapes where each cosine is 0 or +-1
+  const double h = 0.5 * M_PI;
+  const Mat3 a = k_.massMatrix(h, h), b = k_.massMatrix(h, -h);  // K0 + E13, K0 - E13
+  const Mat3 k0 = 0.5 * (a + b), e13 = 0.5 * (a - b);
+  const Mat3 e12 = k_.massMatrix(0.0, h) - k0, e23 = k_.massMatrix(h, 0.0) - k0;
   const Mat3 S = shapeSelection();
-  Mat3 k0 = Mat3::Zero(), e12 = Mat3::Zero(), e23 = Mat3::Zero(), e13 = Mat3::Zero();
-  k0.diagonal() << k_.k11, k_.k22, k_.k33;
-  e12(0, 1) = e12(1, 0) = k_.k12;
-  e23(1, 2) = e23(2, 1) = k_.k23;
-  e13(0, 2) = e13(2, 0) = k_.k13;
   c0_ = S.transpose() * k0 * S;
   c1_ = S.transpose() * e12 * S;
   c2_ = S.transpose() * e23 * S;
