@@ -10,9 +10,10 @@ ever (eq. 2.5: psi3' = b . psi') and, by Routh's reduction at zero momentum, the
     Mr = [[k11, k13 c12], [k13 c12, k33]] - (a1, a3)^T (a1, a3) / (a1 + a2 + a3)
 
 (the arms' mass matrix with psi3 eliminated).  Motor (skater_sim physics.cpp Physics::forces and
-setDacCounts; skater_driver controller.h, the same MotorParams): quasi-static current, so the
-torque at the joint is  tau = n K_t (V - K_e n omega) / R  with |V| <= V_max = min(supply,
-amp_gain * DAC full scale) (24 V), n the gear ratio (1: direct drive, memo 4.1); i.e.
+setDacCounts with skater_description's MotorParams, which the driver inverts too): quasi-static
+current, so the torque at the joint is  tau = n K_t (V - K_e n omega) / R  with |V| <= V_max =
+min(supply, amp_gain * the largest DAC set-point of the box protocol) (24 V), n the gear ratio
+(1: direct drive, memo 4.1); i.e.
 
     -V_max <= R tau / (n K_t) + n K_e omega <= V_max,   |tau| <= URDF effort,   |omega| <= URDF velocity
 
@@ -377,8 +378,9 @@ def stretch_factor(script: Script, dyn: ArmDynamics, limits: ActuatorLimits, t: 
     """Least f >= 1 such that the script run f times slower is within every torque, voltage,
     speed and acceleration limit at the sample times, with `headroom` (relative) to spare.  Under
     t -> f t: omega / f, psi'' / f^2, tau / f^2 (tau is quadratic in (omega, psi'')), so the
-    winding voltage is R tau / (n K_t f^2) + n K_e omega / f; f by bisection (each sample's
-    allowed 1/f is an interval [0, y_max] for every realistic motor: doc/planner.md)."""
+    winding voltage is R tau / (n K_t f^2) + n K_e omega / f, a parabola in y = 1/f through 0:
+    its allowed y form one interval [0, y_max] unless the back-EMF alone could exceed the limit
+    at y < 1 (B^2 / 4 |A| > V_max with B = n K_e omega ~ 0.35 V here), so f by bisection."""
     t = sample_times(script) if t is None else t
     p, v, a = script.eval(t)
     tau = dyn.tau(p, v, a)
