@@ -24,12 +24,20 @@ include_directories(include SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS}
 # ROS-free skater_description_model and skater_can (no roscpp).
 add_library(${PROJECT_NAME}_core
   src/calibration.cpp
+  src/calibration_motion.cpp
   src/config.cpp
   src/controller.cpp
+  src/estimator.cpp
   src/faults.cpp
+  src/feed_forward.cpp
+  src/motor_output.cpp
+  src/move.cpp
+  src/quiet_hold.cpp
   src/recorder.cpp
+  src/reset_handshake.cpp
   src/rt_loop.cpp
   src/script.cpp
+  src/script_follower.cpp
   src/script_validator.cpp
   src/sensor_checks.cpp
   src/sliding_mode.cpp

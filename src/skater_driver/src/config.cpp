@@ -197,7 +197,7 @@ DriverConfig DriverConfig::load(const ParamSource& src, const skater_description
   sl.start_tolerance = r.real("script/start_tolerance", 0.05, 1e-4, 1.0, "rad");
   sl.max_duration = r.real("script/max_duration", 600.0, 0.01, 86400.0, "s");
   sl.sample_period = l.period;
-  p.script_start_tolerance = sl.start_tolerance;
+  p.script = sl;  // moves and script starts: the same limits as the scripts (joint limits: the rig)
   p.hold.quiet_band = r.real("hold/quiet_band", 0.002, 0.0, 0.1, "rad (0: off)");
   p.hold.wake_band = r.real("hold/wake_band", 2.0 * p.hold.quiet_band, p.hold.quiet_band, 0.2, "rad (>= hold/quiet_band)");
   p.hold.quiet_velocity = r.real("hold/quiet_velocity", 0.01, 1e-5, 1.0, "rad/s");

@@ -1,17 +1,32 @@
-// The per-cycle pipeline of the monitor, without any I/O: sensor frame in → command frame out.
-// Decodes the box's sensor signals into joint angles (potentiometer calibration, encoder),
-// estimates velocities, evaluates the active reference (hold / move / script / calibration),
-// runs the sliding-mode law per arm with the rig's feed-forward, converts torque into DAC counts,
-// and runs the safety checks (faults latch and zero the motors in this same cycle).
-// RT-safe: step() never allocates, locks or logs. Driven by RtLoop (rt_loop.h) and by tests.
+// The per-cycle pipeline of the monitor, without any I/O: sensor frame in -> command frame out.
+// step() is a short pipeline of parts, each in its own file:
+//   estimate   StateEstimator (estimator.h): pot maps, encoder, velocities, pot plausibility
+//   reference  hold | MoveReference (move.h) | ScriptFollower (script_follower.h) |
+//              CalibrationMotion (calibration_motion.h), and the mode they leave behind
+//   law        rigFeedForward (feed_forward.h) + slidingModeLaw (sliding_mode.h), then the
+//              QuietHold (quiet_hold.h) for a settled arm
+//   safety     SafetyMonitor + LimitAllowance (faults.h), ResetHandshake (reset_handshake.h):
+//              a fault latches and zeroes the motors in this same cycle
+//   frame      MotorOutput (motor_output.h): torque -> DAC counts, enable/e-stop/clear_fault
+//   record     the CycleRecord
+// handle() takes the requests of the non-real-time side (one function per request type).
+// RT-safe: step() and handle() never allocate, lock or log (every part's storage is a member).
+// Driven by RtLoop (rt_loop.h) and by tests.
 #pragma once
 
 #include "skater_driver/calibration.h"
+#include "skater_driver/calibration_motion.h"
+#include "skater_driver/estimator.h"
 #include "skater_driver/faults.h"
+#include "skater_driver/motor_output.h"
+#include "skater_driver/move.h"
+#include "skater_driver/quiet_hold.h"
+#include "skater_driver/reset_handshake.h"
 #include "skater_driver/script.h"
+#include "skater_driver/script_follower.h"
+#include "skater_driver/script_validator.h"
 #include "skater_driver/sensor_checks.h"
 #include "skater_driver/sliding_mode.h"
-#include "skater_driver/velocity_estimator.h"
 
 #include <skater_can/codec.h>
 #include <skater_can/protocol.h>
@@ -32,36 +47,6 @@ using skater_description::Vec3;
 ///   V = R tau / Kt + Ke w,  counts = V / (amp_gain * kDacVoltsPerCount). One home: skater_description.
 using skater_description::MotorParams;
 
-/// Slow drive to the hard stops (calibrate service).
-struct CalibrationParams
-{
-  double speed = 0.4;          ///< reference speed toward a stop [rad/s]
-  double torque = 0.12;        ///< torque limit while seeking a stop [N m]
-  double stall_error = 0.15;   ///< reference ahead of the arm by this much = blocked [rad]
-  double stall_motion = 0.01;  ///< the arm moved less than this over settle_cycles = at rest [rad]
-  int settle_cycles = 250;     ///< at rest this many cycles before sampling
-  int samples = 250;           ///< pot readings averaged per stop (<= kMaxCalSamples)
-  double timeout = 30.0;       ///< per stop [s]
-};
-constexpr int kMaxCalSamples = 2500;
-
-/// The quiet hold (doc/control.md, "Quiet hold"). Once an arm has held its reference to within
-/// quiet_band (error of the low-passed angle) at under quiet_velocity for settle_cycles, the
-/// sliding-mode law is replaced by a soft PD on the low-passed angle and a slow velocity
-/// estimate, tau = J (stiffness e_lp - damping v_slow), until |e_lp| exceeds wake_band.
-/// Without it the law turns the pots' noise into ~20-100 mN m of torque dither (the free joint
-/// breaks away at 0.5 mN m: the body creeps while the arms are held). quiet_band = 0: off.
-struct HoldParams
-{
-  double quiet_band = 0.002;      ///< [rad]
-  double wake_band = 0.004;       ///< [rad] >= quiet_band
-  double quiet_velocity = 0.01;   ///< [rad/s] of the slow estimate
-  double stiffness = 25.0;        ///< [1/s^2] (times the joint's inertia -> N m/rad)
-  double damping = 10.0;          ///< [1/s] (times the joint's inertia -> N m s/rad)
-  double filter_hz = 5.0;         ///< cut-off of the low-passed angle and the slow velocity [Hz]
-  int settle_cycles = 250;        ///< cycles inside the band before the law is let go (>= 1)
-};
-
 /// Everything the controller needs, validated by DriverConfig (config.h).
 struct ControllerParams
 {
@@ -76,7 +61,9 @@ struct ControllerParams
   double pot_range_slack = 0.15;  ///< pot counts may exceed the stops' counts by this [rad]
   int encoder_counts_per_rev = 2000;
   int clear_fault_cycles = 250;   ///< cycles of clear_fault sent on reset / at start-up
-  double script_start_tolerance = 0.05;  ///< [rad] script start vs the current reference
+  /// The moves' and the scripts' limits (script/*: position_margin, max_velocity,
+  /// max_acceleration, start_tolerance); the joint limits are the rig's (set at construction).
+  ScriptLimits script;
   HoldParams hold;
   SensorCheckParams sensor_checks;
 };
@@ -100,7 +87,7 @@ struct Request
     kMove,        ///< target, duration
     kHold,        ///< hold where the reference (or the arm) is
     kDisable,     ///< motors off (idle)
-    kRunScript,   ///< script (owned by the ROS side until kRetired), start_time
+    kRunScript,   ///< script (borrowed from the non-RT side's ScriptStore until kRetired), start_time
     kAbort,       ///< stop a move/script/calibration, hold the current reference
     kEstop,
     kReset,
@@ -125,7 +112,7 @@ struct Event
     kAccepted,      ///< request id accepted
     kRejected,      ///< request id rejected: code says why
     kScriptDone,    ///< script finished (value = id of the run request)
-    kRetired,       ///< the loop no longer uses `script`: the ROS side may free it
+    kRetired,       ///< the loop no longer uses `script` (exactly one per kRunScript handled; id = its id)
     kCalibrationData,  ///< the stops were sampled: call CalibrationData on the controller
     kFault,         ///< a fault latched: bits in `faults`
   };
@@ -140,6 +127,7 @@ struct Event
     kNotCalibrated,
     kCalibrationFailed, ///< a stop was not found within the timeout
     kScriptRunning,     ///< refused: a script is running (abort or disable it first)
+    kMoveTooFast,       ///< move: peak velocity/acceleration over script/max_* (checkMove)
   };
   Type type = kNone;
   Code code = kOk;
@@ -188,13 +176,6 @@ struct CycleRecord
   uint32_t compute_ns = 0;
 };
 
-/// Readings collected at the stops by the calibration routine (read after kCalibrationData).
-struct CalibrationData
-{
-  std::array<std::array<int, 2>, 2> n{};  ///< [arm][stop lower/upper]
-  std::array<std::array<std::array<double, kMaxCalSamples>, 2>, 2> counts{};
-};
-
 class Controller
 {
 public:
@@ -204,7 +185,7 @@ public:
   /// The rig's dynamics the feed-forward uses (limits included).
   const RigDynamics& dynamics() const { return dyn_; }
 
-  /// Hand in a request (RT thread, before step()). Replies go to `events` via pushEvent.
+  /// Hand in a request (RT thread, before step()). Replies go to the events (popEvent).
   void handle(const Request& r);
   /// One cycle: fills `cmd` (the frame to send) and `rec`. The motors are zeroed (enable
   /// false, set-points 0) in the same cycle a fault latches.
@@ -219,82 +200,74 @@ public:
   /// none (the gated lockstep clock stands still then, rt_loop.h).
   bool busy() const
   {
-    return mode_ == Mode::kMove || mode_ == Mode::kScript || mode_ == Mode::kCalibrate || clear_fault_left_ > 0 ||
-           reset_pending_ || estop_request_;
+    return mode_ == Mode::kMove || mode_ == Mode::kScript || mode_ == Mode::kCalibrate || reset_.clearing() ||
+           reset_.pending() || estop_request_;
   }
   /// Arm j is in the quiet hold (soft PD on filtered signals instead of the law).
-  bool quiet(int j) const { return quiet_[j]; }
+  bool quiet(int j) const { return quiet_.quiet(j); }
   uint32_t faults() const { return safety_.latched(); }
   const SafetyMonitor& safety() const { return safety_; }
-  const CalibrationData& calibrationData() const { return cal_data_; }
-  const std::array<PotMap, 2>& potMaps() const { return maps_; }
+  /// The stop readings of the last calibration (complete after Event::kCalibrationData; not
+  /// written again until the next kCalibrate is accepted).
+  const CalibrationData& calibrationData() const { return cal_.data(); }
+  const std::array<PotMap, 2>& potMaps() const { return est_.maps(); }
   bool calibrated() const { return calibrated_; }
   /// Torque [N m] -> DAC counts at joint speed w [rad/s] (clamped to the DAC range).
-  int16_t torqueToDac(double tau, double w) const;
+  int16_t torqueToDac(double tau, double w) const { return motor_.dac(tau, w); }
 
 private:
+  // requests (handle): the refusal code, kOk when taken
+  Event::Code refusal(bool needs_state) const;
+  bool onReset(const Request& r);
+  Event::Code onHold();
+  void onAbort();
+  Event::Code onMove(const Request& r);
+  void onRunScript(const Request& r);
+  Event::Code onCalibrate(const Request& r);
+  void onApplyCalibration(const Request& r);
+  // the pipeline (step)
+  uint32_t estimate(const CycleInput& in);
+  void reference(double t, Reference& r, std::array<double, 2>& tau_max);
+  std::array<SlidingModeOutput, 2> law(const Reference& r, const std::array<double, 2>& tau_max);
+  bool safety(const CycleInput& in, const Reference& r, uint32_t sensor_causes);
+  void frame(bool enable, const std::array<SlidingModeOutput, 2>& out, skater_can::CommandFrame& cmd);
+  void record(const CycleInput& in, const Reference& r, const std::array<SlidingModeOutput, 2>& out,
+              const skater_can::CommandFrame& cmd, bool enable, CycleRecord& rec) const;
+  // helpers
+  bool tracking() const { return mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript; }
+  /// Where a new reference starts: the current one while tracking, else the arms.
+  const std::array<double, 2>& referenceStart() const { return tracking() ? last_ref_.q : est_.q(); }
   void pushEvent(const Event& e);
-  /// Hands the active script (if any) back to the non-RT side (Event::kRetired); no script after.
+  void pushEvent(Event::Type type, uint32_t id, Event::Code code = Event::kOk, uint32_t faults = 0);
+  /// Hands the followed script (if any) back to the non-RT side (Event::kRetired).
   void retireScript();
   void applyMaps(const std::array<PotMap, 2>& maps);
-  /// The arms' angles from pot_ on the current maps, the estimators restarted there at rest.
-  void restartEstimators();
   void enterHold();
-  void allowFrom(const std::array<double, 2>& q);
-  void reference(double t, Reference& r);
-  void calibrationStep(double t, Reference& r, std::array<double, 2>& tau_max);
+  /// Hold where the arms are (after a calibration, an abort of it, a new map).
+  void holdHere();
 
   RigDynamics dyn_;
   ControllerParams p_;
+  MotorOutput motor_;
   SafetyMonitor safety_;
-  std::array<PotMap, 2> maps_;
+  LimitAllowance allowance_;
+  ResetHandshake reset_;
+  StateEstimator est_;
+  QuietHold quiet_;
+  MoveReference move_;
+  ScriptFollower script_;
+  CalibrationMotion cal_;
   bool calibrated_ = false;
-  std::array<VelocityEstimator, 2> vel_;
-  std::array<VelocityEstimator, 2> vel_slow_;  ///< quiet hold
-  VelocityEstimator vel_free_;
   Mode mode_ = Mode::kIdle;
   uint64_t cycle_ = 0;
   bool estop_request_ = false;
-  int clear_fault_left_ = 0;
-  uint32_t reset_id_ = 0;
-  bool reset_pending_ = false;
   uint32_t last_faults_ = 0;
-  bool have_state_ = false;
-  std::array<double, 2> q_{ { 0, 0 } }, qd_{ { 0, 0 } };
-  std::array<double, 2> q_lp_{ { 0, 0 } };    ///< low-passed angles (quiet hold)
-  double lp_dt_ = -1.0, lp_a_ = 0.0;          ///< the low-pass's interval and coefficient
-  std::array<double, 2> qd_slow_{ { 0, 0 } };  ///< slow velocity estimate (quiet hold)
-  std::array<double, 2> joint_inertia_{ { 0, 0 } };  ///< this cycle's reduced inertia
-  std::array<bool, 2> quiet_{ { false, false } };
-  std::array<int, 2> quiet_count_{ { 0, 0 } };
-  double psi3_ = 0.0, psi3_dot_ = 0.0;
-  int64_t enc_count_ = 0;
-  SensorChecks checks_;
-  std::array<double, 2> applied_tau_{ { 0, 0 } };  ///< torque sent last cycle (0 when disabled)
-  std::array<double, 2> still_tau_{ { 0, 0 } };    ///< torque that would have kept arm j still
-  uint32_t sensor_causes_ = 0;                     ///< this cycle's sensor-check fault bits
-  double sensor_dt_ = 0.0;
-  bool startup_ = true;
-  std::array<uint16_t, 2> pot_{ { 0, 0 } };
-  // hold / move
-  std::array<double, 2> hold_{ { 0, 0 } };
-  std::array<double, 2> allow_lo_{ { 1e300, 1e300 } }, allow_hi_{ { -1e300, -1e300 } };
-  std::array<double, 2> move_from_{ { 0, 0 } }, move_to_{ { 0, 0 } };
-  double move_t0_ = 0.0, move_T_ = 1.0;
-  // script
-  const ScriptInterpolator* script_ = nullptr;
-  uint32_t script_id_ = 0;
-  double script_t0_ = 0.0;
-  bool script_started_ = false;
-  Reference last_ref_;
+  std::array<double, 2> hold_{ { 0, 0 } };  ///< the hold reference
+  Reference last_ref_;                       ///< last cycle's reference
   double last_ref_time_ = 0.0;
-  // calibration
-  int cal_arm_ = 0, cal_stop_ = 0;  // arm 0/1, stop 0 lower / 1 upper / 2 back to centre
-  double cal_ref_ = 0.0, cal_t0_ = 0.0;
-  int cal_rest_ = 0;
-  double cal_anchor_ = 0.0;
-  uint32_t cal_id_ = 0;
-  CalibrationData cal_data_;
+  std::array<double, 2> joint_inertia_{ { 0, 0 } };  ///< this cycle's reduced inertia
+  std::array<double, 2> applied_tau_{ { 0, 0 } };    ///< torque sent last cycle (0 when disabled)
+  std::array<double, 2> still_tau_{ { 0, 0 } };      ///< torque that would have kept arm j still
   // outgoing events (fixed ring, drained every cycle by the loop)
   std::array<Event, 32> ev_{};
   std::size_t ev_head_ = 0, ev_tail_ = 0;

@@ -70,6 +70,34 @@ struct SafetyInput
   uint32_t other_causes = 0;
 };
 
+/// SafetyInput's allow_lo/allow_hi over time: a reference that starts outside the band (a move
+/// or hold from a stop the arm rests at) may stay as far out as it started; the allowance
+/// shrinks back to the band for good as soon as the reference is inside it. RT-safe.
+class LimitAllowance
+{
+public:
+  /// Allow the reference to start at q (the arms' angles when tracking begins).
+  void allowFrom(const std::array<double, 2>& q)
+  {
+    lo_ = q;
+    hi_ = q;
+  }
+  /// This cycle's reference q_d against the band [lo, hi] per joint.
+  void update(const std::array<double, 2>& q_d, const std::array<double, 2>& lo, const std::array<double, 2>& hi)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      if (q_d[j] >= lo[j]) lo_[j] = 1e300;
+      if (q_d[j] <= hi[j]) hi_[j] = -1e300;
+    }
+  }
+  const std::array<double, 2>& lo() const { return lo_; }
+  const std::array<double, 2>& hi() const { return hi_; }
+
+private:
+  std::array<double, 2> lo_{ { 1e300, 1e300 } }, hi_{ { -1e300, -1e300 } };
+};
+
 /// The detectors with their latch. RT-safe: no allocation.
 class SafetyMonitor
 {
