@@ -25,19 +25,23 @@ include_directories(include SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS}
 add_library(${PROJECT_NAME}_core
   src/calibration.cpp
   src/calibration_motion.cpp
+  src/calibration_procedure.cpp
   src/config.cpp
   src/controller.cpp
   src/estimator.cpp
   src/faults.cpp
   src/feed_forward.cpp
+  src/loop_client.cpp
   src/motor_output.cpp
   src/move.cpp
+  src/progress.cpp
   src/quiet_hold.cpp
   src/recorder.cpp
   src/reset_handshake.cpp
   src/rt_loop.cpp
   src/script.cpp
   src/script_follower.cpp
+  src/script_store.cpp
   src/script_validator.cpp
   src/sensor_checks.cpp
   src/sliding_mode.cpp
@@ -100,7 +104,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # controller and rt_loop close the loop around the simulator's box (test/rig_fixture.h)
   foreach(t sliding_mode velocity_estimator script script_validator calibration faults sensor_checks spsc_timing
-      controller config rt_loop)
+      controller config rt_loop move estimator quiet_hold reset_handshake feed_forward script_store progress
+      loop_client)
     catkin_add_gtest(test_${t} test/test_${t}.cpp test/test_main.cpp)
     if(TARGET test_${t})
       target_include_directories(test_${t} SYSTEM PRIVATE ${skater_sim_INCLUDE_DIRS})

@@ -1,6 +1,12 @@
 // Record history for save data (recorder.h).
 #include "skater_driver/recorder.h"
 
+#include <skater_can/candump_log.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
 namespace skater_driver
 {
 Recorder::Recorder(std::size_t max_records, std::size_t max_frames) : rec_(max_records), fr_(max_frames) {}
@@ -126,6 +132,44 @@ Recorder::Window Recorder::lastScript() const
     last = script_last_;
   }
   return cycles(first, last);
+}
+
+SavePaths savePaths(const std::string& data_dir, const std::string& bag_path, const std::string& candump_path,
+                    uint64_t wall_ms)
+{
+  std::string dir = data_dir;
+  if (dir.empty())
+  {
+    const char* rh = std::getenv("ROS_HOME");
+    const char* home = std::getenv("HOME");
+    dir = rh ? rh : std::string(home ? home : "/tmp") + "/.ros";
+  }
+  SavePaths p;
+  p.bag = bag_path.empty() ? dir + "/skater_" + std::to_string(wall_ms) + ".bag" : bag_path;
+  if (!candump_path.empty())
+  {
+    p.candump = candump_path;
+    return p;
+  }
+  std::string b = p.bag;
+  if (b.size() > 4 && b.compare(b.size() - 4, 4, ".bag") == 0) b.resize(b.size() - 4);
+  p.candump = b + ".log";
+  return p;
+}
+
+void writeCandump(const Recorder::Window& w, const std::string& path, const std::string& iface)
+{
+  std::ofstream log(path);
+  if (!log) throw std::runtime_error("cannot write " + path);
+  skater_can::CandumpWriter wr(log, iface);
+  for (const RawFrame& f : w.frames)
+  {
+    skater_can::Frame fr = f.frame;
+    if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
+    wr.write(fr, f.tx ? 'T' : 'R');
+  }
+  log.close();
+  if (!log) throw std::runtime_error("error writing " + path);
 }
 
 }  // namespace skater_driver

@@ -100,3 +100,127 @@ TEST(Calibration, YamlRoundTripAndErrors)
   EXPECT_THROW(PotCalibration::loadYaml("/nonexistent/cal.yaml"), std::runtime_error);
   std::remove(path.c_str());
 }
+
+// ------------------------------------------------------------------- the calibration motion
+#include "skater_driver/calibration_motion.h"
+
+namespace
+{
+/// An arm that follows its reference at up to 1 rad/s and stops hard at the URDF limits; its pot
+/// reads the true map, the driver sees the nominal one.
+struct ModelArms
+{
+  std::array<double, 2> q{ { 2.5, 3.5 } };  // true angles [rad]
+  double true_gain = 5.93 / 4095 * 0.985, true_offset = 0.25;
+  double nominal_gain = 5.93 / 4095, nominal_offset = 0.2;
+  std::array<skater_description::JointLimits, 2> lim;
+  ModelArms()
+  {
+    for (auto& l : lim)
+    {
+      l.lower = 0.848;
+      l.upper = 5.370;
+    }
+  }
+  std::array<uint16_t, 2> pot() const
+  {
+    return { { uint16_t(std::lround((q[0] - true_offset) / true_gain)), uint16_t(std::lround((q[1] - true_offset) / true_gain)) } };
+  }
+  std::array<double, 2> seen() const
+  {
+    const auto p = pot();
+    return { { nominal_gain * p[0] + nominal_offset, nominal_gain * p[1] + nominal_offset } };
+  }
+  void follow(const Reference& r, double T)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      // the servo acts on the driver's (nominal) angles: move the true arm by the seen error
+      const double e = r.q[j] - seen()[j];
+      q[j] += std::max(-1.0 * T, std::min(1.0 * T, e));
+      q[j] = std::max(lim[j].lower, std::min(lim[j].upper, q[j]));
+    }
+  }
+};
+}  // namespace
+
+TEST(CalibrationMotion, SamplesBothStopsOfEachArmAndTheFitRecoversThePot)
+{
+  ModelArms arms;
+  CalibrationParams p;
+  p.speed = 0.8;
+  const double T = 4e-4;
+  CalibrationMotion m(p, arms.lim, T);
+  double t = 0.0;
+  m.start(9, t, arms.seen());
+  std::array<double, 2> hold = arms.seen();
+  const std::array<double, 2> hold0 = hold;
+  CalibrationMotion::Status st = CalibrationMotion::Status::kRunning;
+  bool arm2_started = false;
+  int cycles = 0;
+  while (st == CalibrationMotion::Status::kRunning && cycles < 200000)
+  {
+    Reference r;
+    std::array<double, 2> tau_max{ { 0.6, 0.6 } };
+    st = m.step(t, arms.seen(), arms.pot(), hold, r, tau_max);
+    // one arm at a time: the other holds its reference, the seeking arm's torque is limited
+    const int seeking = std::abs(r.q[0] - hold[0]) > 1e-12 ? 0 : 1;
+    arm2_started = arm2_started || seeking == 1;
+    if (!arm2_started)
+    {
+      ASSERT_EQ(r.q[1], hold0[1]) << "cycle " << cycles;
+      if (m.data().n[0][1] == 0) ASSERT_LE(tau_max[0], p.torque);
+    }
+    arms.follow(r, T);
+    t += T;
+    ++cycles;
+  }
+  ASSERT_EQ(st, CalibrationMotion::Status::kDone) << cycles << " cycles";
+  EXPECT_EQ(m.id(), 9u);
+  const CalibrationData& d = m.data();
+  for (int a = 0; a < 2; ++a)
+    for (int s = 0; s < 2; ++s)
+    {
+      ASSERT_EQ(d.n[a][s], p.samples);
+      const double stop = s == 0 ? arms.lim[a].lower : arms.lim[a].upper;
+      const double counts = std::lround((stop - arms.true_offset) / arms.true_gain);
+      for (int k = 0; k < d.n[a][s]; ++k) ASSERT_EQ(d.counts[a][s][k], counts) << "arm " << a << " stop " << s;
+    }
+  // both back in the middle of the travel (in the nominal angles the motion saw)
+  for (int a = 0; a < 2; ++a) EXPECT_DOUBLE_EQ(hold[a], 0.5 * (0.848 + 5.370));
+  // the fit of the readings recovers the true map to the pot's quantisation: each stop's counts
+  // are rounded by |delta| <= 1/2, so the gain is off by <= 1 count over the span between the
+  // stops and the offset by <= g (1/2 + (lower - offset) / (upper - lower))
+  for (int a = 0; a < 2; ++a)
+  {
+    std::vector<double> lo(d.counts[a][0].begin(), d.counts[a][0].begin() + d.n[a][0]);
+    std::vector<double> hi(d.counts[a][1].begin(), d.counts[a][1].begin() + d.n[a][1]);
+    const PotMap f = fitPotentiometer(lo, 0.848, hi, 5.370);
+    const double span = (5.370 - 0.848) / arms.true_gain;
+    EXPECT_NEAR(f.gain / arms.true_gain, 1.0, 1.0 / span);
+    EXPECT_NEAR(f.offset, arms.true_offset,
+                arms.true_gain * (0.5 + (0.848 - arms.true_offset) / (5.370 - 0.848)) + 1e-12);
+  }
+}
+
+TEST(CalibrationMotion, FailsWhenAStopIsNotFoundInTime)
+{
+  ModelArms arms;
+  CalibrationParams p;
+  p.timeout = 0.5;  // 0.4 rad/s: the lower stop is 1.6 rad (4 s) away
+  const double T = 4e-4;
+  CalibrationMotion m(p, arms.lim, T);
+  std::array<double, 2> hold = arms.seen();
+  m.start(3, 1.0, arms.seen());
+  int k = 0;
+  CalibrationMotion::Status st = CalibrationMotion::Status::kRunning;
+  for (; k < 10000 && st == CalibrationMotion::Status::kRunning; ++k)
+  {
+    Reference r;
+    std::array<double, 2> tau_max{ { 0.6, 0.6 } };
+    st = m.step(1.0 + k * T, arms.seen(), arms.pot(), hold, r, tau_max);
+    arms.follow(r, T);
+  }
+  EXPECT_EQ(st, CalibrationMotion::Status::kFailed);
+  EXPECT_NEAR((k - 1) * T, p.timeout, 1.5 * T) << "the first cycle after the timeout";
+}

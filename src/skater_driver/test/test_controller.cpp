@@ -155,6 +155,55 @@ TEST(Controller, MoveOutsideLimitsRejectedNoMotion)
   EXPECT_NEAR(L.box->q(1), q0(1), 2e-3);
 }
 
+TEST(Controller, MoveFeasibilityIsCheckMoves)
+{
+  // one rule for the node and the controller (move.h): the target inside the scripts' band
+  // (script/position_margin, wider than the fault band's safety/limit_margin) and the minimum-jerk
+  // profile's peaks within script/max_velocity and max_acceleration; nothing moves when refused
+  ClosedLoop L;
+  L.startHolding();
+  ASSERT_GT(L.params.script.position_margin, L.params.safety.limit_margin);
+  const double between = L.limit(0).lower + 0.5 * (L.params.script.position_margin + L.params.safety.limit_margin);
+  const auto code = [&](const Request& r) {
+    const uint32_t id = L.request(r);
+    for (const auto& e : L.events)
+      if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected)) return e.code;
+    return Event::kOk;
+  };
+  const Vec3 q0 = L.box->q;
+  Request m;
+  m.type = Request::kMove;
+  m.target = { { between, L.rec.q_d[1] } };
+  m.duration = 2.0;
+  EXPECT_EQ(code(m), Event::kBadTarget) << "inside the fault band, outside the scripts' band";
+  // 1 rad: the shortest duration is the larger of 15/8 d / v_max and sqrt(10/sqrt3 d / a_max)
+  const ScriptLimits& S = L.params.script;
+  const double T_min = std::max(MinJerk::kPeakVelocity * 1.0 / S.max_velocity,
+                                std::sqrt(MinJerk::peakAcceleration() * 1.0 / S.max_acceleration));
+  m.target = { { L.rec.q_d[0] + 1.0, L.rec.q_d[1] } };
+  m.duration = 0.99 * T_min;
+  EXPECT_EQ(code(m), Event::kMoveTooFast);
+  L.run(0.2);
+  EXPECT_EQ(L.ctl->mode(), Mode::kHold);
+  EXPECT_NEAR(L.box->q(0), q0(0), 2e-3);
+  m.duration = 1.01 * T_min;
+  EXPECT_EQ(code(m), Event::kOk);
+  EXPECT_EQ(L.ctl->mode(), Mode::kMove);
+}
+
+TEST(Controller, CalibrateWhileCalibratingIsRefused)
+{
+  ClosedLoop L;
+  L.startHolding();
+  Request c;
+  c.type = Request::kCalibrate;
+  ASSERT_EQ(L.reply(L.request(c)), Event::kAccepted);
+  L.run(0.2);
+  const uint32_t again = L.request(c);
+  EXPECT_EQ(L.reply(again), Event::kRejected) << "the readings of the first must not be restarted";
+  EXPECT_EQ(L.ctl->mode(), Mode::kCalibrate);
+}
+
 namespace
 {
 Script sine(double a1, double a2, double c1, double c2, double T, double f)

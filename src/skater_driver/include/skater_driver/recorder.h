@@ -51,4 +51,20 @@ private:
   bool in_script_ = false, have_script_ = false;
 };
 
+/// Where save_data writes (non-RT).
+struct SavePaths
+{
+  std::string bag;      ///< the samples (rosbag, written by the node)
+  std::string candump;  ///< the raw frames (candump log)
+};
+/// bag = bag_path, else DIR/skater_<wall_ms>.bag with DIR = data_dir, else $ROS_HOME, else
+/// $HOME/.ros (/tmp/.ros without HOME); candump = candump_path, else the bag's name with .log.
+SavePaths savePaths(const std::string& data_dir, const std::string& bag_path, const std::string& candump_path,
+                    uint64_t wall_ms);
+
+/// Writes the window's raw frames to `path` as a candump log ("(stamp) iface ID#DATA T|R"):
+/// transmitted frames carry their send time, received ones the kernel's receive time (both
+/// CLOCK_REALTIME). @throw std::runtime_error naming the file
+void writeCandump(const Recorder::Window& w, const std::string& path, const std::string& iface);
+
 }  // namespace skater_driver

@@ -132,6 +132,7 @@ public:
   /// CPU time consumed by the loop thread so far [s] (0 if not started).
   double threadCpuSeconds() const;
   const std::string& busDescription() const { return bus_desc_; }
+  const LoopConfig& config() const { return cfg_; }
   skater_can::BusStats busStats() const { return bus_->stats(); }
 
 private:
