@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 namespace skater_driver
@@ -104,5 +106,21 @@ struct TimingStats
     overruns = 0;
   }
 };
+
+/// One line: cycles, wake latency p50/p99/p99.9/max, late (skipped), overruns, compute
+/// p50/p99/max (for get_state; allocates).
+inline std::string timingSummary(const TimingStats& t)
+{
+  const auto w = t.wake_latency.snapshot();
+  const auto c = t.compute.snapshot();
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "cycles %llu, wake latency p50 %.0f p99 %.0f p99.9 %.0f max %.0f us, late %llu (skipped %llu), "
+                "overruns %llu, compute p50 %.0f p99 %.0f max %.0f us",
+                (unsigned long long)t.cycles.load(), w.percentile(0.5), w.percentile(0.99), w.percentile(0.999), w.max_us,
+                (unsigned long long)t.late.load(), (unsigned long long)t.skipped.load(),
+                (unsigned long long)t.overruns.load(), c.percentile(0.5), c.percentile(0.99), c.max_us);
+  return buf;
+}
 
 }  // namespace skater_driver

@@ -1,20 +1,27 @@
 // skater_driver node: the thin ROS shell around the ROS-free core. Reads the parameters once into
 // a validated DriverConfig, opens the bus, runs the real-time loop (RtLoop) and wires it to the
 // monitor's services, /joint_states, the controller-state and script-progress topics,
-// /diagnostics and the planner's script topic. No control computation happens here.
+// /diagnostics and the planner's script topic. Everything else lives in the core: the move check
+// (move.h), the loop's answers and the gated clock's advance (loop_client.h), script ownership
+// (script_store.h), the progress statistics (progress.h), the calibration procedure
+// (calibration_procedure.h), the save-data windows, file names and candump log (recorder.h).
 #include "driver_node.h"
 
+#include "driver_diagnostics.h"
+#include "ros_adapters.h"
+#include "skater_driver/calibration_procedure.h"
 #include "skater_driver/config.h"
+#include "skater_driver/loop_client.h"
+#include "skater_driver/progress.h"
 #include "skater_driver/recorder.h"
 #include "skater_driver/rt_loop.h"
+#include "skater_driver/script_store.h"
 #include "skater_driver/script_validator.h"
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
-#include <rosbag/bag.h>
 #include <sensor_msgs/JointState.h>
-#include <skater_can/candump_log.h>
 #include <skater_can/loopback_bus.h>
 #include <skater_msgs/ControllerState.h>
 #include <skater_msgs/DriverAdvance.h>
@@ -28,158 +35,27 @@
 #include <skater_msgs/JointScript.h>
 #include <skater_msgs/ScriptProgress.h>
 
-#include <sys/stat.h>
-
 #include <atomic>
-#include <cmath>
-#include <condition_variable>
-#include <cstdio>
-#include <deque>
-#include <fstream>
-#include <future>
-#include <map>
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <future>
 #include <list>
 #include <memory>
-#include <sstream>
 
 namespace skater_driver
 {
 namespace
 {
-/// ros::NodeHandle (private) as a ParamSource.
-class RosParamSource : public ParamSource
+constexpr bool sameStates()
 {
-public:
-  explicit RosParamSource(const ros::NodeHandle& nh) : nh_(nh) {}
-  bool getDouble(const std::string& key, double& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble) v = static_cast<double>(x);
-    else if (x.getType() == XmlRpc::XmlRpcValue::TypeInt) v = static_cast<int>(x);
-    else throw ConfigError("parameter '" + resolve(key) + "' must be a number");
-    return true;
-  }
-  bool getInt(const std::string& key, int& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeInt) throw ConfigError("parameter '" + resolve(key) + "' must be an integer");
-    v = static_cast<int>(x);
-    return true;
-  }
-  bool getBool(const std::string& key, bool& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeBoolean) throw ConfigError("parameter '" + resolve(key) + "' must be true or false");
-    v = static_cast<bool>(x);
-    return true;
-  }
-  bool getString(const std::string& key, std::string& v) const override
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x)) return false;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeString) throw ConfigError("parameter '" + resolve(key) + "' must be a string");
-    v = static_cast<std::string>(x);
-    return true;
-  }
-  std::string resolve(const std::string& key) const override { return nh_.resolveName(key); }
-
-private:
-  ros::NodeHandle nh_;
-};
-
-std::string timingSummary(const TimingStats& t)
-{
-  const auto w = t.wake_latency.snapshot();
-  const auto c = t.compute.snapshot();
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "cycles %llu, wake latency p50 %.0f p99 %.0f p99.9 %.0f max %.0f us, late %llu (skipped %llu), "
-                "overruns %llu, compute p50 %.0f p99 %.0f max %.0f us",
-                (unsigned long long)t.cycles.load(), w.percentile(0.5), w.percentile(0.99), w.percentile(0.999), w.max_us,
-                (unsigned long long)t.late.load(), (unsigned long long)t.skipped.load(),
-                (unsigned long long)t.overruns.load(), c.percentile(0.5), c.percentile(0.99), c.max_us);
-  return buf;
+  using P = ProgressReport;
+  using M = skater_msgs::ScriptProgress;
+  return int(P::kNone) == M::STATE_NONE && int(P::kLoaded) == M::STATE_LOADED && int(P::kWaiting) == M::STATE_WAITING &&
+         int(P::kRunning) == M::STATE_RUNNING && int(P::kDone) == M::STATE_DONE && int(P::kAborted) == M::STATE_ABORTED;
 }
-
-skater_msgs::ControllerState toMsg(const CycleRecord& r)
-{
-  skater_msgs::ControllerState m;
-  m.cycle = r.cycle;
-  m.loop_time = r.time;
-  m.mode = static_cast<uint8_t>(r.mode);
-  m.faults = r.faults;
-  m.have_sensor = r.have_sensor;
-  m.seq_sent = r.seq_sent;
-  m.seq_echo = r.seq_echo;
-  for (int j = 0; j < 2; ++j)
-  {
-    m.q_desired[j] = r.q_d[j];
-    m.qd_desired[j] = r.qd_d[j];
-    m.qdd_desired[j] = r.qdd_d[j];
-    m.q[j] = r.q[j];
-    m.qd[j] = r.qd[j];
-    m.error[j] = r.e[j];
-    m.s[j] = r.s[j];
-    m.tau_eq[j] = r.tau_eq[j];
-    m.tau[j] = r.tau[j];
-    m.dac[j] = r.dac[j];
-    m.quiet[j] = r.quiet[j];
-    m.pot[j] = r.pot[j];
-  }
-  m.encoder = r.encoder;
-  m.psi3 = r.psi3;
-  m.psi3_dot = r.psi3_dot;
-  m.script_time = r.script_time;
-  m.wake_latency_ns = r.wake_latency_ns;
-  m.compute_ns = r.compute_ns;
-  return m;
-}
-
-/// planner message -> core Script (no validation here). Velocities (accelerations) are passed on
-/// as given if any point has them, so that a row of the wrong length is rejected by the
-/// validator with its row number, never silently dropped with all the others.
-Script toScript(const skater_msgs::JointScript& js)
-{
-  Script s;
-  const auto& tr = js.trajectory;
-  s.joint_names = tr.joint_names;
-  bool any_v = false, any_a = false;
-  for (const auto& p : tr.points)
-  {
-    any_v = any_v || !p.velocities.empty();
-    any_a = any_a || !p.accelerations.empty();
-  }
-  for (const auto& p : tr.points)
-  {
-    s.times.push_back(p.time_from_start.toSec());
-    s.positions.push_back(p.positions);
-    if (any_v) s.velocities.push_back(p.velocities);
-    if (any_a) s.accelerations.push_back(p.accelerations);
-  }
-  return s;
-}
-
-const char* codeText(Event::Code c)
-{
-  switch (c)
-  {
-    case Event::kOk: return "ok";
-    case Event::kFaultLatched: return "a fault is latched (reset first)";
-    case Event::kCausepresent: return "the fault's cause is still present";
-    case Event::kStartMismatch: return "the script's start is farther than script/start_tolerance from the current reference";
-    case Event::kBusy: return "busy (calibrating, or no sensor data yet)";
-    case Event::kBadTarget: return "target outside the joint limits minus safety/limit_margin, or bad duration";
-    case Event::kNotCalibrated: return "no sensor data yet";
-    case Event::kCalibrationFailed: return "a hard stop was not found within calibration/timeout";
-    case Event::kScriptRunning: return "a script is running: abort (or disable) it first";
-  }
-  return "?";
-}
+static_assert(sameStates(), "ProgressReport's states are skater_msgs/ScriptProgress's");
 }  // namespace
 
 class DriverNode
@@ -190,20 +66,7 @@ public:
   /// @throw std::exception with a message naming the bad parameter/file.
   void init()
   {
-    std::string urdf;
-    std::string urdf_file;
-    if (pnh_.getParam("urdf_file", urdf_file) && !urdf_file.empty())
-      rig_ = skater_description::loadRig(urdf_file);
-    else if (nh_.getParam("robot_description", urdf))
-    {
-      // loadRig reads text that starts with '<' as XML, anything else as a path
-      const std::size_t first = urdf.find_first_not_of(" \t\r\n");
-      if (first == std::string::npos || urdf[first] != '<')
-        throw ConfigError("parameter '" + nh_.resolveName("robot_description") + "' is not URDF XML");
-      rig_ = skater_description::loadRig(urdf.substr(first));
-    }
-    else
-      throw ConfigError("no robot description: set 'robot_description' or '~urdf_file'");
+    rig_ = loadRig(nh_, pnh_);
     cfg_ = DriverConfig::load(RosParamSource(pnh_), rig_);
     pnh_.param<std::string>("script_topic", script_topic_, "/planner/script");
     pnh_.param("run_on_receive", run_on_receive_, true);
@@ -222,23 +85,10 @@ public:
     clock_epoch_ = ros::Time(ros::WallTime::now().sec, ros::WallTime::now().nsec);
     if (cfg_.loop.gated) clock_epoch_ = ros::Time(pnh_.param("clock_epoch", 1.0e9));
 
-    PotCalibration cal;
-    cal.arm = cfg_.nominal_pot;
-    cal.fitted = false;
-    struct stat st;
-    if (!cfg_.calibration_file.empty() && ::stat(cfg_.calibration_file.c_str(), &st) == 0)
-    {
-      cal = PotCalibration::loadYaml(cfg_.calibration_file);  // a bad file stops the node
-      ROS_INFO("potentiometer calibration loaded from %s", cfg_.calibration_file.c_str());
-    }
-    else
-    {
-      ROS_WARN("no calibration file (%s): using the nominal potentiometer map (gain %.6g rad/count, offset %.4g rad); "
-               "run the calibrate service",
-               cfg_.calibration_file.empty() ? "~calibration_file not set" : cfg_.calibration_file.c_str(),
-               cfg_.nominal_pot[0].gain, cfg_.nominal_pot[0].offset);
-    }
-    calibration_ = cal;
+    std::string note;
+    const PotCalibration cal = startupCalibration(cfg_.calibration_file, cfg_.nominal_pot, note);  // a bad file throws
+    if (cal.fitted) ROS_INFO("%s", note.c_str());
+    else ROS_WARN("%s", note.c_str());
 
     skater_can::BusOptions bo;
     bo.rx_ids = skater_can::driverRxIds();
@@ -256,6 +106,8 @@ public:
     recorder_.reset(new Recorder(static_cast<std::size_t>(cfg_.record_seconds * rate) + 16,
                                  static_cast<std::size_t>(cfg_.record_seconds * rate * 3) + 48));
     loop_.reset(new RtLoop(*controller_, std::move(bus), cfg_.loop));
+    client_.reset(new LoopClient(*loop_, scripts_));
+    calibration_.reset(new CalibrationProcedure(*client_, *controller_, cal, cfg_.controller.calibration.timeout));
 
     js_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 50);
     if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 50);
@@ -263,11 +115,11 @@ public:
     progress_pub_ = pnh_.advertise<skater_msgs::ScriptProgress>("script_progress", 10, true);
     srv_.push_back(pnh_.advertiseService("move", &DriverNode::move, this));
     srv_.push_back(pnh_.advertiseService("get_state", &DriverNode::getState, this));
-    srv_.push_back(pnh_.advertiseService("estop", &DriverNode::estop, this));
-    srv_.push_back(pnh_.advertiseService("reset", &DriverNode::reset, this));
+    srv_.push_back(command("estop", Request::kEstop));
+    srv_.push_back(command("reset", Request::kReset, 5.0));
+    srv_.push_back(command("hold", Request::kHold));
+    srv_.push_back(command("disable", Request::kDisable));
     srv_.push_back(pnh_.advertiseService("abort", &DriverNode::abort, this));
-    srv_.push_back(pnh_.advertiseService("hold", &DriverNode::hold, this));
-    srv_.push_back(pnh_.advertiseService("disable", &DriverNode::disable, this));
     srv_.push_back(pnh_.advertiseService("calibrate", &DriverNode::calibrate, this));
     srv_.push_back(pnh_.advertiseService("load_script", &DriverNode::loadScript, this));
     srv_.push_back(pnh_.advertiseService("run_script", &DriverNode::runScript, this));
@@ -276,39 +128,14 @@ public:
     script_sub_ = nh_.subscribe(script_topic_, 2, &DriverNode::scriptCallback, this);
 
     updater_.setHardwareID("skater interface box on " + cfg_.bus);
-    updater_.add("loop", this, &DriverNode::diagLoop);
-    updater_.add("can", this, &DriverNode::diagCan);
-    updater_.add("safety", this, &DriverNode::diagSafety);
-    updater_.add("calibration", this, &DriverNode::diagCalibration);
+    diagnostics_.reset(new DriverDiagnostics(updater_, cfg_, *loop_, *recorder_, *calibration_));
     diag_timer_ = nh_.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_.update(); });
 
     running_ = true;
-    if (in_process_hub_)
-      // in-process rig: the box is another endpoint of the hub (the simulator's nodelet, loaded in
-      // any order, maybe after this one returns: a nodelet manager loads one at a time); the first
-      // Command must find it, or lockstep would wait out a lost frame
-      starter_ = std::thread([this] {
-        const double wait_s = 60.0;
-        ROS_INFO("skater_driver: waiting for the box on %s (the simulator's nodelet in this manager)", cfg_.bus.c_str());
-        const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wait_s);
-        while (running_ && ros::WallTime::now() < end && !in_process_hub_->waitForEndpoints(2, std::chrono::milliseconds(100)))
-        {
-        }
-        if (!running_) return;
-        if (in_process_hub_->endpoints() < 2)
-        {
-          ROS_FATAL("skater_driver: no box on '%s' after %.0f s: load skater_sim/Sim with ~transport %s into the same "
-                    "nodelet manager",
-                    cfg_.bus.c_str(), wait_s, cfg_.bus.c_str());
-          ros::requestShutdown();
-          return;
-        }
-        if (running_) startLoop();
-      });
-    else
-      startLoop();
+    client_->start([this](const Event& e) { onEvent(e); });
+    if (in_process_hub_) starter_ = std::thread(&DriverNode::startWhenTheBoxIsThere, this);
+    else startLoop();
     pump_ = std::thread(&DriverNode::pumpThread, this);
-    events_thread_ = std::thread(&DriverNode::eventThread, this);
   }
 
   void shutdown()
@@ -319,13 +146,13 @@ public:
       std::lock_guard<std::mutex> l(saves_mutex_);
       for (auto& f : saves_) f.wait();
     }
+    if (client_) client_->stop();  // waiting service calls give up
     if (loop_) loop_->stop();
-    cv_.notify_all();
     if (pump_.joinable()) pump_.join();
-    if (events_thread_.joinable()) events_thread_.join();
   }
 
 private:
+  // ------------------------------------------------------------------------- start, threads
   void startLoop()
   {
     loop_->start();
@@ -338,88 +165,61 @@ private:
              loop_->memoryLocked() ? "granted" : "refused");
   }
 
-  // ---------------------------------------------------------------- plumbing
-  uint32_t submit(Request r)
+  /// The in-process rig: the box is another endpoint of the hub (the simulator's nodelet, loaded
+  /// in any order, maybe after this one returns: a nodelet manager loads one at a time); the first
+  /// Command must find it, or lockstep would wait out a lost frame.
+  void startWhenTheBoxIsThere()
   {
-    r.id = next_id_.fetch_add(1);
-    if (!loop_->request(r)) return 0;
-    return r.id;
+    const double wait_s = 60.0;
+    ROS_INFO("skater_driver: waiting for the box on %s (the simulator's nodelet in this manager)", cfg_.bus.c_str());
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wait_s);
+    while (running_ && ros::WallTime::now() < end && !in_process_hub_->waitForEndpoints(2, std::chrono::milliseconds(100)))
+    {
+    }
+    if (!running_) return;
+    if (in_process_hub_->endpoints() < 2)
+    {
+      ROS_FATAL("skater_driver: no box on '%s' after %.0f s: load skater_sim/Sim with ~transport %s into the same "
+                "nodelet manager",
+                cfg_.bus.c_str(), wait_s, cfg_.bus.c_str());
+      ros::requestShutdown();
+      return;
+    }
+    startLoop();
   }
 
-  /// Wait for the loop's answer to request `id` (accepted/rejected); false on timeout.
-  bool waitReply(uint32_t id, Event& out, double timeout, Event::Type want1 = Event::kAccepted,
-                 Event::Type want2 = Event::kRejected)
+  /// The loop's events (LoopClient's event thread): a fault or a script's end ends the progress
+  /// at once (a gated clock may stand still from now on).
+  void onEvent(const Event& e)
   {
-    std::unique_lock<std::mutex> l(ev_mutex_);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
-    while (running_ && ros::ok())
+    if (e.type == Event::kFault)
     {
-      for (auto it = replies_.begin(); it != replies_.end(); ++it)
-        if (it->id == id && (it->type == want1 || it->type == want2))
-        {
-          out = *it;
-          replies_.erase(it);
-          return true;
-        }
-      if (cv_.wait_until(l, deadline) == std::cv_status::timeout) return false;
+      ROS_ERROR("skater_driver: fault latched, motors off: %s", faultNames(e.faults).c_str());
+      if (progress_.abort("fault: " + faultNames(e.faults))) publishProgress();
     }
-    return false;
+    if (e.type == Event::kScriptDone)
+    {
+      progress_.done();
+      publishProgress();
+    }
   }
 
-  void eventThread()
+  /// Now, or at `stamp` (the cycle's it reports).
+  void publishProgress(const ros::Time& stamp = ros::Time())
   {
-    while (running_)
-    {
-      Event e;
-      bool any = false;
-      while (loop_->popEvent(e))
-      {
-        any = true;
-        if (e.type == Event::kRetired)
-        {
-          std::lock_guard<std::mutex> l(script_mutex_);
-          in_use_.erase(e.script);
-          continue;
-        }
-        if (e.type == Event::kFault)
-        {
-          ROS_ERROR("skater_driver: fault latched, motors off: %s", faultNames(e.faults).c_str());
-          std::lock_guard<std::mutex> l(progress_mutex_);
-          if (progress_.state == skater_msgs::ScriptProgress::STATE_RUNNING ||
-              progress_.state == skater_msgs::ScriptProgress::STATE_WAITING)
-          {
-            progress_.state = skater_msgs::ScriptProgress::STATE_ABORTED;
-            progress_.message = "fault: " + faultNames(e.faults);
-            progress_pub_.publish(progress_);  // at once: a gated clock may stand still from now on
-          }
-        }
-        if (e.type == Event::kScriptDone)
-        {
-          std::lock_guard<std::mutex> l(progress_mutex_);
-          progress_.state = skater_msgs::ScriptProgress::STATE_DONE;
-          progress_.message = "done";
-          progress_.fraction = 1.0;
-          progress_pub_.publish(progress_);  // at once: a gated clock may stand still from now on
-        }
-        std::lock_guard<std::mutex> l(ev_mutex_);
-        replies_.push_back(e);
-        while (replies_.size() > 256) replies_.pop_front();
-      }
-      if (any) cv_.notify_all();
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
+    skater_msgs::ScriptProgress m = toMsg(progress_.snapshot());
+    CycleRecord r;
+    m.header.stamp = !stamp.isZero() ? stamp : current(r) ? stampOf(r) : ros::Time::now();
+    progress_pub_.publish(m);
   }
 
   /// Drains the loop's records and frames: history, decimated topics, progress.
   void pumpThread()
   {
     const double rate = 1.0 / cfg_.loop.period;
-    const uint64_t js_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::lround(rate / cfg_.joint_states_rate)));
-    const uint64_t cs_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::lround(rate / cfg_.controller_state_rate)));
-    const uint64_t pr_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::lround(rate / cfg_.progress_rate)));
-    double se[2] = { 0, 0 }, me[2] = { 0, 0 };
-    uint64_t n = 0;
-    bool was_running = false;
+    const auto every = [rate](double hz) { return std::max<uint64_t>(1, static_cast<uint64_t>(std::lround(rate / hz))); };
+    const uint64_t js_every = every(cfg_.joint_states_rate), cs_every = every(cfg_.controller_state_rate),
+                   pr_every = every(cfg_.progress_rate);
     while (running_)
     {
       CycleRecord r;
@@ -430,68 +230,35 @@ private:
       {
         any = true;
         recorder_->add(r);
-        if (r.cycle % js_every == 0)
-        {
-          if (publish_clock_)
-          {
-            rosgraph_msgs::Clock c;
-            c.clock = stampOf(r);
-            clock_pub_.publish(c);
-          }
-          sensor_msgs::JointState js;
-          js.header.stamp = stampOf(r);
-          js.name = { "arm1_joint", "arm2_joint", "free_joint" };
-          js.position = { r.q[0], r.q[1], r.psi3 };
-          js.velocity = { r.qd[0], r.qd[1], r.psi3_dot };
-          js.effort = { r.tau[0], r.tau[1], 0.0 };
-          js_pub_.publish(js);
-        }
+        progress_.add(r);
+        if (r.cycle % js_every == 0) publishJointStates(r);
         if (r.cycle % cs_every == 0)
         {
           skater_msgs::ControllerState m = toMsg(r);
           m.header.stamp = stampOf(r);
           cs_pub_.publish(m);
         }
-        // script progress: RMS / max tracking error while the script runs
-        std::lock_guard<std::mutex> l(progress_mutex_);
-        if (r.script_time >= 0.0)
-        {
-          if (!was_running)
-          {
-            se[0] = se[1] = me[0] = me[1] = 0;
-            n = 0;
-            progress_.psi3_start = r.psi3;
-            progress_.state = skater_msgs::ScriptProgress::STATE_RUNNING;
-          }
-          was_running = true;
-          ++n;
-          for (int j = 0; j < 2; ++j)
-          {
-            se[j] += r.e[j] * r.e[j];
-            me[j] = std::max(me[j], std::abs(r.e[j]));
-          }
-          progress_.elapsed = r.script_time;
-        }
-        else
-        {
-          was_running = false;
-        }
-        if (n)
-          for (int j = 0; j < 2; ++j)
-          {
-            progress_.rms_error[j] = std::sqrt(se[j] / n);
-            progress_.max_error[j] = me[j];
-          }
-        progress_.psi3 = r.psi3;
-        if (r.cycle % pr_every == 0 && progress_.state != skater_msgs::ScriptProgress::STATE_NONE)
-        {
-          progress_.header.stamp = stampOf(r);
-          progress_.fraction = progress_.duration > 0 ? std::min(1.0, std::max(0.0, progress_.elapsed / progress_.duration)) : 0.0;
-          progress_pub_.publish(progress_);
-        }
+        if (r.cycle % pr_every == 0 && progress_.state() != ProgressReport::kNone) publishProgress(stampOf(r));
       }
       if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+  }
+
+  void publishJointStates(const CycleRecord& r)
+  {
+    if (publish_clock_)
+    {
+      rosgraph_msgs::Clock c;
+      c.clock = stampOf(r);
+      clock_pub_.publish(c);
+    }
+    sensor_msgs::JointState js;
+    js.header.stamp = stampOf(r);
+    js.name = { "arm1_joint", "arm2_joint", "free_joint" };
+    js.position = { r.q[0], r.q[1], r.psi3 };
+    js.velocity = { r.qd[0], r.qd[1], r.psi3_dot };
+    js.effort = { r.tau[0], r.tau[1], 0.0 };
+    js_pub_.publish(js);
   }
 
   bool current(CycleRecord& r) const { return recorder_->latest(r); }
@@ -502,115 +269,76 @@ private:
     return publish_clock_ ? clock_epoch_ + ros::Duration(r.time) : ros::Time::now();
   }
 
-  template <typename Res>
-  bool simple(Request::Type t, Res& res, double timeout = 2.0)
+  // ------------------------------------------------------------------------- services
+  /// A DriverCommand service that hands one request to the loop and answers with its reply.
+  ros::ServiceServer command(const std::string& name, Request::Type type, double timeout = 2.0)
+  {
+    return pnh_.advertiseService<skater_msgs::DriverCommand::Request, skater_msgs::DriverCommand::Response>(
+        name, [this, type, timeout](skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res) {
+          Request r;
+          r.type = type;
+          const Reply rep = client_->call(r, timeout);
+          res.success = rep.ok();
+          res.message = rep.text();
+          return true;
+        });
+  }
+
+  bool abort(skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res)
   {
     Request r;
-    r.type = t;
-    const uint32_t id = submit(r);
-    Event e;
-    if (!id)
-    {
-      res.success = false;
-      res.message = "request queue full";
-      return true;
-    }
-    if (!waitReply(id, e, timeout))
-    {
-      res.success = false;
-      res.message = "no answer from the real-time loop within " + std::to_string(timeout) + " s";
-      return true;
-    }
-    res.success = e.type == Event::kAccepted;
-    res.message = res.success ? "ok" : std::string(codeText(e.code)) + (e.faults ? ": " + faultNames(e.faults) : "");
+    r.type = Request::kAbort;
+    const Reply rep = client_->call(r);
+    res.success = rep.ok();
+    res.message = rep.text();
+    if (res.success) progress_.abort("aborted");
     return true;
   }
 
-  // ---------------------------------------------------------------- services
   bool move(skater_msgs::DriverMove::Request& req, skater_msgs::DriverMove::Response& res)
   {
-    const ScriptLimits& L = cfg_.script;
-    const char* names[2] = { "arm1_joint", "arm2_joint" };
+    res.success = false;
     CycleRecord cur;
     if (!current(cur) || !cur.have_sensor)
     {
-      res.success = false;
       res.message = "no sensor data from the box yet";
       return true;
     }
-    if (!(std::isfinite(req.duration) && req.duration > 0.0))
+    // the controller checks again, from where its reference is when the request arrives
+    const std::array<double, 2> from = cur.mode == Mode::kIdle ? cur.q : cur.q_d;
+    const std::array<double, 2> target{ { req.target[0], req.target[1] } };
+    const MoveCheck check = checkMove(cfg_.script, from, target, req.duration);
+    if (!check.ok())
     {
-      res.success = false;
-      res.message = "duration = " + std::to_string(req.duration) + " s must be finite and > 0";
+      res.message = describe(check, cfg_.script, req.duration);
       return true;
-    }
-    for (int j = 0; j < 2; ++j)
-    {
-      const double lo = L.joint[j].lower + L.position_margin, hi = L.joint[j].upper - L.position_margin;
-      char buf[256];
-      if (!(std::isfinite(req.target[j]) && req.target[j] >= lo && req.target[j] <= hi))
-      {
-        std::snprintf(buf, sizeof buf, "target %s = %g rad outside [lower + margin, upper - margin] = [%.4f, %.4f] rad",
-                      names[j], req.target[j], lo, hi);
-        res.success = false;
-        res.message = buf;
-        return true;
-      }
-      const double from = cur.mode == Mode::kIdle ? cur.q[j] : cur.q_d[j];
-      const double d = std::abs(req.target[j] - from);
-      const double vpk = 1.875 * d / req.duration, apk = 5.7735 * d / (req.duration * req.duration);
-      if (vpk > L.max_velocity || apk > L.max_acceleration)
-      {
-        std::snprintf(buf, sizeof buf,
-                      "move of %s by %.4f rad in %.3f s needs peak velocity %.3f rad/s (limit %.3f) and acceleration "
-                      "%.3f rad/s^2 (limit %.3f): make it longer",
-                      names[j], d, req.duration, vpk, L.max_velocity, apk, L.max_acceleration);
-        res.success = false;
-        res.message = buf;
-        return true;
-      }
     }
     Request r;
     r.type = Request::kMove;
-    r.target = { { req.target[0], req.target[1] } };
+    r.target = target;
     r.duration = req.duration;
-    const uint32_t id = submit(r);
-    Event e;
-    if (!id || !waitReply(id, e, 2.0))
+    const Reply rep = client_->call(r);
+    if (!rep.ok())
     {
-      res.success = false;
-      res.message = "no answer from the real-time loop";
-      return true;
-    }
-    if (e.type != Event::kAccepted)
-    {
-      res.success = false;
-      res.message = std::string(codeText(e.code)) + (e.faults ? ": " + faultNames(e.faults) : "");
+      res.message = rep.text();
       return true;
     }
     res.success = true;
     res.message = "moving";
-    if (req.wait)
+    if (!req.wait) return true;
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(req.duration * 10 + 10);
+    ros::WallDuration(0.01).sleep();
+    while (ros::ok() && ros::WallTime::now() < give_up && !(current(cur) && cur.mode != Mode::kMove))
+      ros::WallDuration(0.005).sleep();
+    if (cur.faults)
     {
-      const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(req.duration * 10 + 10);
-      ros::WallDuration(0.01).sleep();
-      while (ros::ok() && ros::WallTime::now() < give_up)
-      {
-        if (current(cur) && cur.mode != Mode::kMove) break;
-        ros::WallDuration(0.005).sleep();
-      }
-      if (cur.faults)
-      {
-        res.success = false;
-        res.message = "move stopped by a fault: " + faultNames(cur.faults);
-      }
-      else
-      {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "done: arm1 %.4f rad, arm2 %.4f rad", cur.q[0], cur.q[1]);
-        res.message = buf;
-      }
+      res.success = false;
+      res.message = "move stopped by a fault: " + faultNames(cur.faults);
+      return true;
     }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "done: arm1 %.4f rad, arm2 %.4f rad", cur.q[0], cur.q[1]);
+    res.message = buf;
     return true;
   }
 
@@ -628,136 +356,29 @@ private:
     res.faults = r.faults;
     res.fault_names = faultNames(r.faults);
     res.fault_causes = r.causes;
-    {
-      std::lock_guard<std::mutex> l(cal_mutex_);
-      res.calibrated = calibration_.fitted;
-      res.pot_gain = { calibration_.arm[0].gain, calibration_.arm[1].gain };
-      res.pot_offset = { calibration_.arm[0].offset, calibration_.arm[1].offset };
-    }
-    {
-      std::lock_guard<std::mutex> l(progress_mutex_);
-      static const char* st[] = { "none", "loaded", "waiting", "running", "done", "aborted" };
-      res.script_state = progress_.state < 6 ? st[progress_.state] : "?";
-    }
+    const PotCalibration cal = calibration_->current();
+    res.calibrated = cal.fitted;
+    res.pot_gain = { cal.arm[0].gain, cal.arm[1].gain };
+    res.pot_offset = { cal.arm[0].offset, cal.arm[1].offset };
+    res.script_state = progressStateName(progress_.state());
     res.cycles = loop_->cycles();
     res.timing = timingSummary(loop_->timing());
     return true;
   }
 
-  bool estop(skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res)
-  {
-    return simple(Request::kEstop, res);
-  }
-  bool reset(skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res)
-  {
-    return simple(Request::kReset, res, 5.0);
-  }
-  bool hold(skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res)
-  {
-    return simple(Request::kHold, res);
-  }
-  bool disable(skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res)
-  {
-    return simple(Request::kDisable, res);
-  }
-  bool abort(skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res)
-  {
-    simple(Request::kAbort, res);
-    std::lock_guard<std::mutex> l(progress_mutex_);
-    if (res.success && (progress_.state == skater_msgs::ScriptProgress::STATE_RUNNING ||
-                        progress_.state == skater_msgs::ScriptProgress::STATE_WAITING))
-    {
-      progress_.state = skater_msgs::ScriptProgress::STATE_ABORTED;
-      progress_.message = "aborted";
-    }
-    return true;
-  }
-
   bool calibrate(skater_msgs::DriverCalibrate::Request& req, skater_msgs::DriverCalibrate::Response& res)
   {
-    Request r;
-    r.type = Request::kCalibrate;
-    const uint32_t id = submit(r);
-    Event e;
-    if (!id || !waitReply(id, e, 2.0) || e.type != Event::kAccepted)
-    {
-      res.success = false;
-      res.message = std::string("calibration refused: ") + (id ? codeText(e.code) : "queue full");
-      return true;
-    }
-    const double timeout = 4 * cfg_.controller.calibration.timeout + 20.0;
-    if (!waitReply(id, e, timeout, Event::kCalibrationData, Event::kRejected))
-    {
-      res.success = false;
-      res.message = "calibration did not finish within " + std::to_string(timeout) + " s";
-      return true;
-    }
-    if (e.type == Event::kRejected)
-    {
-      res.success = false;
-      res.message = std::string("calibration failed: ") + codeText(e.code);
-      return true;
-    }
-    // the loop no longer writes the data (it is holding); fit both arms
-    const CalibrationData& d = controller_->calibrationData();
-    PotCalibration cal;
-    cal.fitted = true;
-    cal.stamp = "calibrated " + std::to_string(ros::WallTime::now().toSec());
-    try
-    {
-      for (int a = 0; a < 2; ++a)
-      {
-        std::vector<double> lo(d.counts[a][0].begin(), d.counts[a][0].begin() + d.n[a][0]);
-        std::vector<double> hi(d.counts[a][1].begin(), d.counts[a][1].begin() + d.n[a][1]);
-        const JointLimits& lim = controller_->dynamics().limit(a);
-        cal.arm[a] = fitPotentiometer(lo, lim.lower, hi, lim.upper);
-      }
-    }
-    catch (const std::exception& ex)
-    {
-      res.success = false;
-      res.message = std::string("calibration fit failed: ") + ex.what();
-      return true;
-    }
-    Request ap;
-    ap.type = Request::kApplyCalibration;
-    ap.maps = cal.arm;
-    const uint32_t aid = submit(ap);
-    if (!aid || !waitReply(aid, e, 2.0))
-    {
-      res.success = false;
-      res.message = "could not apply the calibration";
-      return true;
-    }
-    {
-      std::lock_guard<std::mutex> l(cal_mutex_);
-      calibration_ = cal;
-    }
+    const std::string stamp = "calibrated " + std::to_string(ros::WallTime::now().toSec());
+    const CalibrationOutcome out = calibration_->run(req.file.empty() ? cfg_.calibration_file : req.file, stamp);
+    res.success = out.success;
+    res.message = out.message;
+    res.saved_to = out.saved_to;
+    if (!out.applied) return true;
     for (int a = 0; a < 2; ++a)
     {
-      res.gain.push_back(cal.arm[a].gain);
-      res.offset.push_back(cal.arm[a].offset);
-      res.residual.push_back(cal.arm[a].residual);
-    }
-    const std::string file = req.file.empty() ? cfg_.calibration_file : req.file;
-    res.success = true;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "arm1 gain %.6g offset %.5f (residual %.2g rad), arm2 gain %.6g offset %.5f (residual %.2g rad)",
-                  cal.arm[0].gain, cal.arm[0].offset, cal.arm[0].residual, cal.arm[1].gain, cal.arm[1].offset,
-                  cal.arm[1].residual);
-    res.message = buf;
-    if (!file.empty())
-    {
-      try
-      {
-        cal.saveYaml(file);
-        res.saved_to = file;
-      }
-      catch (const std::exception& ex)
-      {
-        res.success = false;
-        res.message += std::string("; not saved: ") + ex.what();
-      }
+      res.gain.push_back(out.cal.arm[a].gain);
+      res.offset.push_back(out.cal.arm[a].offset);
+      res.residual.push_back(out.cal.arm[a].residual);
     }
     ROS_INFO("calibration: %s", res.message.c_str());
     return true;
@@ -774,17 +395,8 @@ private:
     std::unique_ptr<ScriptInterpolator> s(new ScriptInterpolator(v.normalized));
     duration = s->duration();
     knots = static_cast<uint32_t>(s->knots());
-    std::lock_guard<std::mutex> l(script_mutex_);
-    loaded_ = std::move(s);
-    loaded_id_ = id = next_script_id_++;
-    {
-      std::lock_guard<std::mutex> lp(progress_mutex_);
-      progress_ = skater_msgs::ScriptProgress();
-      progress_.state = skater_msgs::ScriptProgress::STATE_LOADED;
-      progress_.script_id = id;
-      progress_.duration = duration;
-      progress_.message = "loaded";
-    }
+    id = scripts_.load(std::move(s));
+    progress_.loaded(id, duration);
     return "";
   }
 
@@ -800,24 +412,12 @@ private:
   /// Run the loaded script at ROS time `start` (zero = now). "" on success.
   std::string run(const ros::Time& start, uint32_t& id)
   {
-    Request r;
-    r.type = Request::kRunScript;
-    {
-      std::lock_guard<std::mutex> l(script_mutex_);
-      if (!loaded_) return "no script loaded";
-      r.script = loaded_.get();
-      in_use_[loaded_.get()] = std::move(loaded_);  // owned until the loop retires it
-      id = loaded_id_;
-    }
     const double delay = start.isZero() ? 0.0 : (start - ros::Time::now()).toSec();
-    r.start_time = loop_->now() + std::max(0.0, delay) + 2 * cfg_.loop.period;
-    const uint32_t rid = submit(r);
-    Event e;
-    if (!rid || !waitReply(rid, e, 2.0)) return "no answer from the real-time loop";
-    if (e.type != Event::kAccepted) return std::string("run refused: ") + codeText(e.code) + (e.faults ? ": " + faultNames(e.faults) : "");
-    std::lock_guard<std::mutex> lp(progress_mutex_);
-    progress_.state = skater_msgs::ScriptProgress::STATE_WAITING;
-    progress_.message = delay > 0 ? "waiting for the start time" : "starting";
+    const Reply rep = client_->runScript(delay, id);
+    if (rep.status == Reply::kNoScript) return rep.text();
+    if (rep.status == Reply::kRejected) return "run refused: " + rep.text();
+    if (!rep.ok()) return rep.text();
+    progress_.starting(delay > 0);
     return "";
   }
 
@@ -837,11 +437,8 @@ private:
     if (!err.empty())
     {
       ROS_ERROR("script from %s: %s", script_topic_.c_str(), err.c_str());
-      std::lock_guard<std::mutex> lp(progress_mutex_);
-      progress_.state = skater_msgs::ScriptProgress::STATE_NONE;
-      progress_.message = err;
-      progress_.header.stamp = ros::Time::now();
-      progress_pub_.publish(progress_);
+      progress_.refused(err);
+      publishProgress();
       return;
     }
     ROS_INFO("script %u from %s loaded: %.3f s, %u knots", id, script_topic_.c_str(), duration, knots);
@@ -860,125 +457,45 @@ private:
   /// still), answer with the state where it stood still again.
   bool advance(skater_msgs::DriverAdvance::Request& req, skater_msgs::DriverAdvance::Response& res)
   {
-    res.success = false;
-    const double max_s = 1e9 * cfg_.loop.period;
-    const auto bad = [&](const char* name, double v, const std::string& range) {
-      res.message = std::string(name) + " = " + std::to_string(v) + " outside " + range;
-      return true;
-    };
-    if (!std::isfinite(req.seconds) || req.seconds < 0.0 || req.seconds > max_s)
-      return bad("seconds", req.seconds, "[0, " + std::to_string(max_s) + "]");
-    const bool until_still = req.still_velocity > 0.0;
-    if (!std::isfinite(req.still_velocity) || req.still_velocity < 0.0)
-      return bad("still_velocity", req.still_velocity, "[0, inf)");
-    if (until_still && !(std::isfinite(req.check_period) && req.check_period >= cfg_.loop.period && req.check_period <= max_s))
-      return bad("check_period", req.check_period, "[" + std::to_string(cfg_.loop.period) + ", " + std::to_string(max_s) + "] with still_velocity > 0");
-    if (until_still && !(std::isfinite(req.still_time) && req.still_time >= 0.0))
-      return bad("still_time", req.still_time, "[0, inf) with still_velocity > 0");
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(600.0);
-    // runs `cycles` and waits until the clock stands still again; the state of its last cycle
-    const auto run = [&](uint64_t cycles, CycleRecord& at) {
-      const uint64_t target = loop_->grant(cycles);
-      while (ros::ok() && ros::WallTime::now() < end)
-      {
-        if (loop_->reached(target) && loop_->stoppedRecord(at) && at.cycle >= target) return true;
-        ros::WallDuration(0.0001).sleep();
-      }
-      res.message = "the loop did not reach cycle " + std::to_string(target) + " within 600 s of wall time";
-      return false;
-    };
-    CycleRecord r;
-    res.start_time = loop_->stoppedRecord(r) ? r.time : 0.0;
-    if (!until_still)
-    {
-      if (!run(static_cast<uint64_t>(std::llround(req.seconds / cfg_.loop.period)), r)) return true;
-    }
-    else
-    {
-      // the experiment's settle rule (skater_bringup experiment, settle_still), evaluated by the
-      // loop at each step's last cycle
-      const uint64_t step = static_cast<uint64_t>(std::llround(req.check_period / cfg_.loop.period));
-      loop_->grantUntilStill(step, step * cfg_.loop.period, req.seconds, req.still_velocity, req.still_time);
-      bool done = false;
-      while (ros::ok() && ros::WallTime::now() < end)
-      {
-        if (!loop_->settling() && loop_->idle() && loop_->stoppedRecord(r) && r.cycle >= loop_->cycles())
-        {
-          done = true;
-          break;
-        }
-        ros::WallDuration(0.0001).sleep();
-      }
-      if (!done)
-      {
-        res.message = "the loop did not settle within 600 s of wall time";
-        return true;
-      }
-      res.still = loop_->settledStill();
-    }
-    // the recorder (save_data, the topics) has every cycle up to the stop before the answer
-    CycleRecord latest;
-    while (ros::ok() && ros::WallTime::now() < end && !(current(latest) && latest.cycle >= r.cycle))
-      ros::WallDuration(0.0002).sleep();
-    res.success = true;
-    res.message = "ok";
-    res.time = r.time;
-    res.cycle = r.cycle;
-    res.psi3 = r.psi3;
-    res.psi3_dot = r.psi3_dot;
-    res.q[0] = r.q[0];
-    res.q[1] = r.q[1];
+    const AdvanceResult a =
+        client_->advance(AdvanceRequest{ req.seconds, req.still_velocity, req.check_period, req.still_time }, *recorder_);
+    res.success = a.success;
+    res.message = a.message;
+    res.start_time = a.start_time;
+    res.time = a.time;
+    res.cycle = a.cycle;
+    res.psi3 = a.psi3;
+    res.psi3_dot = a.psi3_dot;
+    res.q[0] = a.q[0];
+    res.q[1] = a.q[1];
+    res.still = a.still;
     return true;
   }
 
-  /// Writes a window's samples (rosbag) and frames (candump log) as NAME.partial, then renames.
-  /// @throw std::runtime_error naming the file
-  void writeWindow(const Recorder::Window& w, const std::string& bag_file, const std::string& candump_file) const
+  /// Writes a window's samples (rosbag) and frames (candump log, on another thread: each takes
+  /// about as long; the gated clock stands still while an experiment saves) as NAME.partial, then
+  /// renames them. @throw std::runtime_error naming the file
+  void writeWindow(const Recorder::Window& w, const SavePaths& to) const
   {
+    const std::string candump_tmp = to.candump + ".partial", bag_tmp = to.bag + ".partial";
+    auto candump = std::async(std::launch::async, [&] { writeCandump(w, candump_tmp, iface_name_); });
+    try
     {
-      // the candump log beside the bag, on another thread (each takes about as long; the gated
-      // clock stands still while an experiment saves)
-      const std::string candump_tmp = candump_file + ".partial";
-      auto candump = std::async(std::launch::async, [&w, &candump_tmp, this] {
-        std::ofstream log(candump_tmp);
-        if (!log) throw std::runtime_error("cannot write " + candump_tmp);
-        skater_can::CandumpWriter wr(log, iface_name_);
-        for (const RawFrame& f : w.frames)
-        {
-          // transmitted frames carry their send time (CLOCK_REALTIME, RtLoop), received ones the
-          // kernel's receive time: one clock, the wall clock (the bag's is the ROS clock)
-          skater_can::Frame fr = f.frame;
-          if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
-          wr.write(fr, f.tx ? 'T' : 'R');
-        }
-        log.close();
-        if (!log) throw std::runtime_error("error writing " + candump_tmp);
+      // stamps: the loop's time on /clock with ~publish_clock, else the last sample is now
+      const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
+      writeSamplesBag(w, bag_tmp, [&](const CycleRecord& r) {
+        return publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
       });
-      try
-      {
-        rosbag::Bag bag(bag_file + ".partial", rosbag::bagmode::Write);
-        const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
-        for (const CycleRecord& r : w.records)
-        {
-          skater_msgs::ControllerState m = toMsg(r);
-          const ros::Time t = publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
-          m.header.stamp = t;
-          m.header.seq = static_cast<uint32_t>(r.cycle);
-          bag.write("/skater_driver/samples", t, m);
-        }
-        bag.close();
-      }
-      catch (...)
-      {
-        candump.wait();  // it reads the window: finish before it goes out of scope
-        throw;
-      }
-      candump.get();  // rethrows its error
-      // complete files appear under their names (a background save is waited for by name)
-      if (std::rename(candump_tmp.c_str(), candump_file.c_str()) != 0 ||
-          std::rename((bag_file + ".partial").c_str(), bag_file.c_str()) != 0)
-        throw std::runtime_error("cannot rename " + bag_file + ".partial: " + std::strerror(errno));
     }
+    catch (...)
+    {
+      candump.wait();  // it reads the window: finish before it goes out of scope
+      throw;
+    }
+    candump.get();  // rethrows its error
+    // complete files appear under their names (a background save is waited for by name)
+    if (std::rename(candump_tmp.c_str(), to.candump.c_str()) != 0 || std::rename(bag_tmp.c_str(), to.bag.c_str()) != 0)
+      throw std::runtime_error("cannot rename " + bag_tmp + ": " + std::strerror(errno));
   }
 
   bool saveData(skater_msgs::DriverSaveData::Request& req, skater_msgs::DriverSaveData::Response& res)
@@ -990,44 +507,22 @@ private:
       res.message = req.last_seconds > 0 ? "no samples recorded yet" : "no script run recorded (give last_seconds)";
       return true;
     }
-    std::string dir = cfg_.data_dir;
-    if (dir.empty())
-    {
-      const char* rh = std::getenv("ROS_HOME");
-      dir = rh ? rh : (std::string(std::getenv("HOME") ? std::getenv("HOME") : "/tmp") + "/.ros");
-    }
-    char stamp[64];
-    std::snprintf(stamp, sizeof stamp, "skater_%llu", (unsigned long long)(ros::WallTime::now().toNSec() / 1000000ULL));
-    res.bag_file = req.bag_path.empty() ? dir + "/" + stamp + ".bag" : req.bag_path;
-    if (req.candump_path.empty())
-    {
-      std::string b = res.bag_file;
-      if (b.size() > 4 && b.compare(b.size() - 4, 4, ".bag") == 0) b.resize(b.size() - 4);
-      res.candump_file = b + ".log";
-    }
-    else
-    {
-      res.candump_file = req.candump_path;
-    }
-    const auto write = [this](const Recorder::Window& w, const std::string& bag_file, const std::string& candump_file) {
-      writeWindow(w, bag_file, candump_file);
-    };
+    const SavePaths to = savePaths(cfg_.data_dir, req.bag_path, req.candump_path, ros::WallTime::now().toNSec() / 1000000ULL);
+    res.bag_file = to.bag;
+    res.candump_file = to.candump;
     if (req.background)
     {
       std::lock_guard<std::mutex> l(saves_mutex_);
-      saves_.remove_if([](std::future<void>& f) {
-        return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
-      });
+      saves_.remove_if([](std::future<void>& f) { return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready; });
       auto shared = std::make_shared<Recorder::Window>(w);
-      const std::string bag_file = res.bag_file, candump_file = res.candump_file;
-      saves_.push_back(std::async(std::launch::async, [write, shared, bag_file, candump_file] {
+      saves_.push_back(std::async(std::launch::async, [this, shared, to] {
         try
         {
-          write(*shared, bag_file, candump_file);
+          writeWindow(*shared, to);
         }
         catch (const std::exception& e)
         {
-          ROS_ERROR("save_data (background) %s: %s", bag_file.c_str(), e.what());
+          ROS_ERROR("save_data (background) %s: %s", to.bag.c_str(), e.what());
         }
       }));
     }
@@ -1035,7 +530,7 @@ private:
     {
       try
       {
-        write(w, res.bag_file, res.candump_file);
+        writeWindow(w, to);
       }
       catch (const std::exception& e)
       {
@@ -1056,88 +551,6 @@ private:
     return true;
   }
 
-  // ---------------------------------------------------------------- diagnostics
-  void diagLoop(diagnostic_updater::DiagnosticStatusWrapper& s)
-  {
-    const TimingStats& t = loop_->timing();
-    const auto w = t.wake_latency.snapshot();
-    const auto c = t.compute.snapshot();
-    if (!loop_->running()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "loop not running");
-    else if (!cfg_.loop.lockstep && (!loop_->rtGranted() || !loop_->memoryLocked()))
-      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "SCHED_FIFO or mlockall refused");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
-    s.add("mode", cfg_.loop.lockstep ? "lockstep" : "realtime");
-    s.add("sched_fifo", loop_->rtGranted());
-    s.add("mlockall", loop_->memoryLocked());
-    s.add("cycles", loop_->cycles());
-    s.add("wake latency p50 [us]", w.percentile(0.5));
-    s.add("wake latency p99 [us]", w.percentile(0.99));
-    s.add("wake latency p99.9 [us]", w.percentile(0.999));
-    s.add("wake latency max [us]", w.max_us);
-    s.add("late cycles", t.late.load());
-    s.add("skipped deadlines", t.skipped.load());
-    s.add("overruns", t.overruns.load());
-    s.add("compute p99 [us]", c.percentile(0.99));
-    s.add("compute max [us]", c.max_us);
-    s.add("records dropped", loop_->counters().records_dropped.load());
-    s.add("warnings", loop_->warnings());
-  }
-  void diagCan(diagnostic_updater::DiagnosticStatusWrapper& s)
-  {
-    const skater_can::BusStats b = loop_->busStats();
-    const LoopCounters& c = loop_->counters();
-    if (b.is_bus_off || b.is_down) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, b.is_bus_off ? "bus-off" : "interface down");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
-    s.add("bus", cfg_.bus);
-    s.add("tx frames", b.tx_frames);
-    s.add("tx ENOBUFS", b.tx_enobufs);
-    s.add("tx errors", b.tx_errors);
-    s.add("rx frames", b.rx_frames);
-    s.add("rx errors", b.rx_errors);
-    s.add("error frames", b.error_frames);
-    s.add("bus-off events", b.bus_off);
-    s.add("sensor frames", c.sensor_frames.load());
-    s.add("stale/out-of-sequence sensor frames", c.stale_frames.load());
-    s.add("decode errors", c.decode_errors.load());
-    s.add("heartbeats", c.heartbeats.load());
-    s.add("box state", int(c.box_state.load()));
-    s.add("box fault flags", int(c.box_fault_flags.load()));
-    s.add("box protocol version", int(c.box_version.load()));
-    s.add("box resets seen", c.box_resets.load());
-    s.add("foreign Commands on the bus", c.foreign_commands.load());
-    s.add("encoder jumps (re-homed)", c.encoder_jumps.load());
-    s.add("encoder counts re-homed", c.encoder_rehomed.load());
-    s.add("datagrams from strangers (dropped)", b.rx_foreign);
-    if (b.rx_foreign) s.add("last stranger", skater_can::foreignPeerName(b));
-  }
-  void diagSafety(diagnostic_updater::DiagnosticStatusWrapper& s)
-  {
-    CycleRecord r;
-    current(r);
-    if (r.faults & fault::kEstop) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "e-stop");
-    else if (r.faults) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "fault latched: " + faultNames(r.faults));
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, std::string("ok, ") + modeName(r.mode));
-    s.add("latched", faultNames(r.faults));
-    s.add("causes present", faultNames(r.causes));
-    s.add("estop", (r.faults & fault::kEstop) != 0);
-    s.add("sensor frame this cycle", r.have_sensor);
-    s.add("mode", modeName(r.mode));
-  }
-  void diagCalibration(diagnostic_updater::DiagnosticStatusWrapper& s)
-  {
-    std::lock_guard<std::mutex> l(cal_mutex_);
-    if (calibration_.fitted) s.summary(diagnostic_msgs::DiagnosticStatus::OK, "calibrated");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "nominal potentiometer map (not calibrated)");
-    for (int a = 0; a < 2; ++a)
-    {
-      const std::string p = a == 0 ? "arm1 " : "arm2 ";
-      s.add(p + "gain [rad/count]", calibration_.arm[a].gain);
-      s.add(p + "offset [rad]", calibration_.arm[a].offset);
-      s.add(p + "residual [rad]", calibration_.arm[a].residual);
-    }
-    s.add("file", cfg_.calibration_file);
-  }
-
   ros::NodeHandle nh_, pnh_;
   diagnostic_updater::Updater updater_;
   skater_description::Rig rig_;
@@ -1147,60 +560,49 @@ private:
   ros::Time start_stamp_;
   bool publish_clock_ = false;
   ros::Time clock_epoch_;
-  ros::Publisher clock_pub_;
+  // the core: the store outlives the loop (declared before it: destroyed after it)
+  ScriptStore scripts_;
+  ProgressTracker progress_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<RtLoop> loop_;
-  ros::Publisher js_pub_, cs_pub_, progress_pub_;
+  std::unique_ptr<LoopClient> client_;
+  std::unique_ptr<CalibrationProcedure> calibration_;
+  std::unique_ptr<DriverDiagnostics> diagnostics_;
+  std::shared_ptr<skater_can::LoopbackHub> in_process_hub_;  ///< loopback:// bus: the in-process rig
+  // ROS
+  ros::Publisher js_pub_, cs_pub_, progress_pub_, clock_pub_;
   std::vector<ros::ServiceServer> srv_;
   ros::Subscriber script_sub_;
   ros::Timer diag_timer_;
   std::atomic<bool> running_{ false };
-  std::thread pump_, events_thread_, starter_;
+  std::thread pump_, starter_;
   std::mutex saves_mutex_;
   std::list<std::future<void>> saves_;  ///< background save_data writes (waited for at shutdown)
-  std::shared_ptr<skater_can::LoopbackHub> in_process_hub_;  ///< loopback:// bus: the in-process rig
-  std::atomic<uint32_t> next_id_{ 1 };
-  std::mutex ev_mutex_;
-  std::condition_variable cv_;
-  std::deque<Event> replies_;
-  std::mutex script_mutex_;
-  std::unique_ptr<ScriptInterpolator> loaded_;
-  uint32_t loaded_id_ = 0, next_script_id_ = 1;
-  std::map<const ScriptInterpolator*, std::unique_ptr<ScriptInterpolator>> in_use_;
-  std::mutex progress_mutex_;
-  skater_msgs::ScriptProgress progress_;
-  std::mutex cal_mutex_;
-  PotCalibration calibration_;
 };
 
-}  // namespace skater_driver
-
-namespace skater_driver
-{
 const char* driverUsage()
 {
-  return
-      "usage: rosrun skater_driver driver [_PARAM:=VALUE ...] [__name:=NAME]\n"
-      "The skater monitor: 2500 Hz sliding-mode joint loops over CAN to the interface box.\n"
-      "Parameters (private, read once at start; defaults and ranges: config/driver.yaml, doc/driver.md):\n"
-      "  ~bus                 can0 | vcan0 | udp://HOST:PORT?local=PORT (the simulator's UDP pair) |\n"
-      "                       loopback://NAME (lockstep, the nodelet beside the simulator's: same process)\n"
-      "  ~clock               realtime | lockstep (one box cycle per command frame, simulator only)\n"
-      "  ~publish_clock       lockstep: publish the loop time on /clock (false)\n"
-      "  ~calibration_file    pot calibration YAML, loaded if it exists, written by ~calibrate (\"\" = nominal)\n"
-      "  ~script_topic        skater_msgs/JointScript topic to load scripts from (/planner/script)\n"
-      "  ~run_on_receive      run a script as soon as it arrives on ~script_topic (true)\n"
-      "  ~urdf_file           URDF file (else the robot_description parameter)\n"
-      "  ~interface_name      interface name written in the candump logs\n"
-      "  ~rate ~sched_fifo ~rt_priority ~cpu ~lock_memory ~spin_us ~lockstep_timeout   loop timing\n"
-      "  ~lockstep_gated      lockstep: the clock runs only for work and ~advance (false)\n"
-      "  ~clock_epoch         gated lockstep: /clock at cycle 0 [s since 1970] (1e9)\n"
-      "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
-      "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
-      "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"
-      "~save_data; topics /joint_states ~controller_state ~script_progress /diagnostics.\n"
-      "The CLI: rosrun skater_driver monitor.\n";
+  return "usage: rosrun skater_driver driver [_PARAM:=VALUE ...] [__name:=NAME]\n"
+         "The skater monitor: 2500 Hz sliding-mode joint loops over CAN to the interface box.\n"
+         "Parameters (private, read once at start; defaults and ranges: config/driver.yaml, doc/driver.md):\n"
+         "  ~bus                 can0 | vcan0 | udp://HOST:PORT?local=PORT (the simulator's UDP pair) |\n"
+         "                       loopback://NAME (lockstep, the nodelet beside the simulator's: same process)\n"
+         "  ~clock               realtime | lockstep (one box cycle per command frame, simulator only)\n"
+         "  ~publish_clock       lockstep: publish the loop time on /clock (false)\n"
+         "  ~calibration_file    pot calibration YAML, loaded if it exists, written by ~calibrate (\"\" = nominal)\n"
+         "  ~script_topic        skater_msgs/JointScript topic to load scripts from (/planner/script)\n"
+         "  ~run_on_receive      run a script as soon as it arrives on ~script_topic (true)\n"
+         "  ~urdf_file           URDF file (else the robot_description parameter)\n"
+         "  ~interface_name      interface name written in the candump logs\n"
+         "  ~rate ~sched_fifo ~rt_priority ~cpu ~lock_memory ~spin_us ~lockstep_timeout   loop timing\n"
+         "  ~lockstep_gated      lockstep: the clock runs only for work and ~advance (false)\n"
+         "  ~clock_epoch         gated lockstep: /clock at cycle 0 [s since 1970] (1e9)\n"
+         "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
+         "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
+         "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"
+         "~save_data; topics /joint_states ~controller_state ~script_progress /diagnostics.\n"
+         "The CLI: rosrun skater_driver monitor.\n";
 }
 
 DriverRosNode::DriverRosNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
