@@ -87,10 +87,8 @@ double RtLoop::now() const
 
 bool RtLoop::stoppedRecord(CycleRecord& out) const
 {
-  std::lock_guard<std::mutex> l(stopped_mutex_);
-  if (!have_stopped_record_) return false;
-  out = stopped_record_;
-  return true;
+  std::lock_guard<std::mutex> l(stopped_readers_);  // readers only: the loop writes lock-free
+  return stopped_.read(out);
 }
 
 void RtLoop::grantUntilStill(uint64_t step, double step_s, double max_s, double still_velocity, double still_time)
@@ -245,148 +243,52 @@ void RtLoop::processFrame(const skater_can::Frame& f, CycleInput& in)
 
 void RtLoop::run()
 {
-  using namespace skater_can;
   setupThread();
-  const int64_t period_ns = static_cast<int64_t>(cfg_.period * 1e9 + 0.5);
-  const int64_t spin_ns = static_cast<int64_t>(cfg_.spin_us * 1e3);
-  int64_t next = monotonicNs() + period_ns;
-  int64_t last_wake = 0;
-  bool sent_any = false;
-  bool bus_off = false;
+  Pacing pace;
+  pace.period_ns = static_cast<int64_t>(cfg_.period * 1e9 + 0.5);
+  pace.spin_ns = static_cast<int64_t>(cfg_.spin_us * 1e3);
+  pace.next = monotonicNs() + pace.period_ns;
+  bool sent_any = false, bus_off = false;
   double last_time = 0.0;
-  CommandFrame cmd;
+  skater_can::CommandFrame cmd;
   CycleRecord rec;
-  Frame frame;
   while (!stop_.load(std::memory_order_relaxed))
   {
+    // 1. wait for the cycle: the clock's deadline, or the box's answer (lockstep)
     CycleInput in;
-    int64_t wake;
-    int64_t late_ns = 0;
+    int64_t late_ns = 0, wake;
     if (!cfg_.lockstep)
     {
-      // real time: sleep to the absolute deadline (optionally wake early and spin the rest)
-      const timespec ts = toTimespec(next - spin_ns);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR)
-      {
-      }
-      wake = monotonicNs();
-      while (spin_ns > 0 && wake < next) wake = monotonicNs();
-      const int64_t late = wake - next;
-      late_ns = late;
-      timing_.wake_latency.record(late);
-      if (last_wake) timing_.period.record(wake - last_wake);
-      last_wake = wake;
-      if (late > period_ns)
-      {
-        // late by more than a period: skip the missed deadlines, never send a catch-up burst
-        const int64_t missed = late / period_ns;
-        timing_.late.fetch_add(1, std::memory_order_relaxed);
-        timing_.skipped.fetch_add(static_cast<uint64_t>(missed), std::memory_order_relaxed);
-        next += missed * period_ns;
-      }
+      wake = waitDeadline(pace, late_ns);
       in.time = (wake - t0_ns_.load(std::memory_order_relaxed)) * 1e-9;
       now_s_ = in.time;
-      // every frame that arrived since the last cycle; the answer to the last command wins
-      for (int k = 0; k < 16; ++k)
-      {
-        const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
-        if (rr.status == ReceiveStatus::kTimeout) break;
-        if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
-        else if (!noteBusEvent(rr, bus_off)) break;
-      }
+      receiveQueued(in, bus_off, 16, true);  // the answer to the last command wins
     }
     else
     {
-      if (cfg_.gated)
-      {
-        // the clock stands still until there is work: nothing another node does (planning,
-        // deciding, subscribing) turns into simulated time
-        bool waited = false;
-        while (!stop_.load(std::memory_order_relaxed) && !ctl_.busy() &&
-               cycle_.load(std::memory_order_relaxed) >= granted_.load(std::memory_order_acquire) &&
-               requests_.size() == 0)
-        {
-          if (!waited)
-          {
-            {
-              std::lock_guard<std::mutex> l(stopped_mutex_);
-              stopped_record_ = rec;  // the last cycle's
-              have_stopped_record_ = cycle_.load(std::memory_order_relaxed) > 0;
-            }
-            idle_.store(true, std::memory_order_release);
-          }
-          waited = true;
-          const timespec ts{ 0, 100000 };  // 0.1 ms: polled, the loop takes no lock
-          clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
-        }
-        idle_.store(false, std::memory_order_release);
-        if (stop_.load(std::memory_order_relaxed)) break;
-      }
-      // lockstep: wait for the box's answer to the last command; the cycle count is the clock
+      if (cfg_.gated && !waitForWork(rec)) break;
       wake = monotonicNs();
       in.time = double(cycle_.load(std::memory_order_relaxed)) * cfg_.period;
       now_s_ = in.time;
-      if (sent_any)
-      {
-        const int64_t deadline = wake + static_cast<int64_t>(cfg_.lockstep_timeout * 1e9);
-        // a stale answer (an earlier seq, e.g. after a timeout) is counted and skipped: keep
-        // waiting for the answer to this command, so one late frame cannot shift every later one
-        while (!in.have_sensor && !stop_.load(std::memory_order_relaxed))
-        {
-          const int64_t left = deadline - monotonicNs();
-          if (left <= 0) break;
-          const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(left));
-          if (rr.status == ReceiveStatus::kTimeout) break;
-          if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
-          else if (!noteBusEvent(rr, bus_off)) break;
-        }
-        // anything else already queued (heartbeats) without waiting
-        for (int k = 0; k < 8; ++k)
-        {
-          const ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
-          if (rr.status != ReceiveStatus::kFrame) break;
-          processFrame(frame, in);
-        }
-      }
+      if (sent_any) waitAnswer(wake, in, bus_off);
     }
+    // 2. the cycle: link rules, requests, controller, command
     const int64_t t_compute0 = monotonicNs();
     in.dt = in.time - last_time;
     if (!(in.dt > 0.0)) in.dt = cfg_.period;
     last_time = in.time;
     in.bus_off = bus_off;
     const std::chrono::nanoseconds now_ns(static_cast<int64_t>(in.time * 1e9));
-    link_.endCycle(now_ns);
-    const uint16_t lf = link_.faults();
-    in.box_fault = (lf & skater_can::link_fault::kBoxFault) != 0;
-    in.link_faults = linkFaultsToDriver(lf);
-    counters_.bus_off.store(bus_off, std::memory_order_relaxed);
-    const auto& lc = link_.counters();
-    counters_.foreign_commands.store(lc.foreign_commands, std::memory_order_relaxed);
-    counters_.box_resets.store(lc.box_resets, std::memory_order_relaxed);
-    counters_.encoder_jumps.store(lc.encoder_jumps, std::memory_order_relaxed);
-    counters_.box_version.store(link_.boxVersion(), std::memory_order_relaxed);
-    counters_.encoder_rehomed.store(link_.encoderRehomed(), std::memory_order_relaxed);
+    endLinkCycle(in, now_ns);
     Request req;
     for (int k = 0; k < 8 && requests_.pop(req); ++k) ctl_.handle(req);
     ctl_.step(in, cmd, rec);
+    skater_can::Frame frame;
     const bool encoded = link_.makeCommand(cmd.setpoint, cmd.enable, cmd.estop, cmd.clear_fault, now_ns, frame).ok();
     const int64_t t_compute1 = monotonicNs();
-    if (encoded)
-    {
-      CommandFrame sent;
-      decode(frame, sent);
-      rec.seq_sent = sent.seq;
-      if (!sent.enable)
-        rec.dac = { { 0, 0 } };  // the link withholds Enable (comm not up, version, box reset)
-      // the candump log's transmit stamp: when it was sent (CLOCK_REALTIME, like the kernel's
-      // receive stamps)
-      timespec rt;
-      clock_gettime(CLOCK_REALTIME, &rt);
-      frame.timestamp = std::chrono::nanoseconds(int64_t(rt.tv_sec) * 1000000000LL + rt.tv_nsec);
-      if (!bus_->send(frame)) counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
-      pushFrame(frame, true);
-    }
+    if (encoded) send(frame, rec);
     sent_any = true;
+    // 3. hand off: events, timing, the record; the gated clock's settle rule
     Event ev;
     while (ctl_.popEvent(ev)) events_.push(ev);
     const int64_t t_end = monotonicNs();
@@ -397,34 +299,147 @@ void RtLoop::run()
     timing_.cycles.fetch_add(1, std::memory_order_relaxed);
     if (!records_.push(rec)) counters_.records_dropped.fetch_add(1, std::memory_order_relaxed);
     const uint64_t done_cycles = cycle_.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (cfg_.gated && settle_active_.load(std::memory_order_acquire) && done_cycles > settle_from_ &&
-        (done_cycles - settle_from_) % settle_step_ == 0)
-    {
-      // the end of a settle step: the rule of DriverAdvance's still_velocity on this cycle's state
-      settle_waited_ += settle_step_s_;
-      settle_quiet_ = std::abs(rec.psi3_dot) < settle_velocity_ ? settle_quiet_ + settle_step_s_ : 0.0;
-      const bool still = settle_quiet_ >= settle_time_ - 1e-9;
-      if (still || !(settle_waited_ <= settle_max_s_))
-      {
-        settle_still_.store(still, std::memory_order_relaxed);
-        settle_active_.store(false, std::memory_order_release);
-      }
-      else
-      {
-        granted_.store(done_cycles + settle_step_, std::memory_order_release);
-      }
-    }
+    if (cfg_.gated) settleStep(done_cycles, rec);
     if (!cfg_.lockstep)
     {
-      next += period_ns;
-      if (t_end > next) timing_.overruns.fetch_add(1, std::memory_order_relaxed);
+      pace.next += pace.period_ns;
+      if (t_end > pace.next) timing_.overruns.fetch_add(1, std::memory_order_relaxed);
     }
   }
   // leave the motors off
+  skater_can::Frame frame;
   if (link_.makeCommand({ { 0, 0 } }, false, false, false, std::chrono::nanoseconds(static_cast<int64_t>(now_s_ * 1e9)),
                         frame)
           .ok())
     bus_->send(frame);
+}
+
+int64_t RtLoop::waitDeadline(Pacing& p, int64_t& late_ns)
+{
+  // real time: sleep to the absolute deadline (optionally wake early and spin the rest)
+  const timespec ts = toTimespec(p.next - p.spin_ns);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR)
+  {
+  }
+  int64_t wake = monotonicNs();
+  while (p.spin_ns > 0 && wake < p.next) wake = monotonicNs();
+  const int64_t late = wake - p.next;
+  late_ns = late;
+  timing_.wake_latency.record(late);
+  if (p.last_wake) timing_.period.record(wake - p.last_wake);
+  p.last_wake = wake;
+  if (late > p.period_ns)
+  {
+    // late by more than a period: skip the missed deadlines, never send a catch-up burst
+    const int64_t missed = late / p.period_ns;
+    timing_.late.fetch_add(1, std::memory_order_relaxed);
+    timing_.skipped.fetch_add(static_cast<uint64_t>(missed), std::memory_order_relaxed);
+    p.next += missed * p.period_ns;
+  }
+  return wake;
+}
+
+void RtLoop::receiveQueued(CycleInput& in, bool& bus_off, int max, bool note_events)
+{
+  using skater_can::ReceiveStatus;
+  skater_can::Frame frame;
+  for (int k = 0; k < max; ++k)
+  {
+    const skater_can::ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
+    if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
+    else if (!note_events || rr.status == ReceiveStatus::kTimeout || !noteBusEvent(rr, bus_off)) break;
+  }
+}
+
+bool RtLoop::waitForWork(const CycleRecord& last)
+{
+  // the clock stands still until there is work: nothing another node does (planning, deciding,
+  // subscribing) turns into simulated time
+  bool waited = false;
+  while (!stop_.load(std::memory_order_relaxed) && !ctl_.busy() &&
+         cycle_.load(std::memory_order_relaxed) >= granted_.load(std::memory_order_acquire) && requests_.size() == 0)
+  {
+    if (!waited)
+    {
+      if (cycle_.load(std::memory_order_relaxed) > 0) stopped_.write(last);  // the last cycle's, lock-free
+      idle_.store(true, std::memory_order_release);
+    }
+    waited = true;
+    const timespec ts{ 0, 100000 };  // 0.1 ms: polled, the loop takes no lock
+    clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
+  }
+  idle_.store(false, std::memory_order_release);
+  return !stop_.load(std::memory_order_relaxed);
+}
+
+void RtLoop::waitAnswer(int64_t wake, CycleInput& in, bool& bus_off)
+{
+  using skater_can::ReceiveStatus;
+  // lockstep: wait for the box's answer to the last command; the cycle count is the clock. A
+  // stale answer (an earlier seq, e.g. after a timeout) is counted and skipped: keep waiting for
+  // the answer to this command, so one late frame cannot shift every later one
+  const int64_t deadline = wake + static_cast<int64_t>(cfg_.lockstep_timeout * 1e9);
+  skater_can::Frame frame;
+  while (!in.have_sensor && !stop_.load(std::memory_order_relaxed))
+  {
+    const int64_t left = deadline - monotonicNs();
+    if (left <= 0) break;
+    const skater_can::ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(left));
+    if (rr.status == ReceiveStatus::kTimeout) break;
+    if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
+    else if (!noteBusEvent(rr, bus_off)) break;
+  }
+  receiveQueued(in, bus_off, 8, false);  // anything else already queued (heartbeats), without waiting
+}
+
+void RtLoop::endLinkCycle(CycleInput& in, std::chrono::nanoseconds now)
+{
+  link_.endCycle(now);
+  const uint16_t lf = link_.faults();
+  in.box_fault = (lf & skater_can::link_fault::kBoxFault) != 0;
+  in.link_faults = linkFaultsToDriver(lf);
+  counters_.bus_off.store(in.bus_off, std::memory_order_relaxed);
+  const auto& lc = link_.counters();
+  counters_.foreign_commands.store(lc.foreign_commands, std::memory_order_relaxed);
+  counters_.box_resets.store(lc.box_resets, std::memory_order_relaxed);
+  counters_.encoder_jumps.store(lc.encoder_jumps, std::memory_order_relaxed);
+  counters_.box_version.store(link_.boxVersion(), std::memory_order_relaxed);
+  counters_.encoder_rehomed.store(link_.encoderRehomed(), std::memory_order_relaxed);
+}
+
+void RtLoop::send(skater_can::Frame& frame, CycleRecord& rec)
+{
+  skater_can::CommandFrame sent;
+  skater_can::decode(frame, sent);
+  rec.seq_sent = sent.seq;
+  if (!sent.enable) rec.dac = { { 0, 0 } };  // the link withholds Enable (comm not up, version, box reset)
+  // the candump log's transmit stamp: when it was sent (CLOCK_REALTIME, like the kernel's receive
+  // stamps)
+  timespec rt;
+  clock_gettime(CLOCK_REALTIME, &rt);
+  frame.timestamp = std::chrono::nanoseconds(int64_t(rt.tv_sec) * 1000000000LL + rt.tv_nsec);
+  if (!bus_->send(frame)) counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
+  pushFrame(frame, true);
+}
+
+void RtLoop::settleStep(uint64_t done_cycles, const CycleRecord& rec)
+{
+  if (!settle_active_.load(std::memory_order_acquire) || done_cycles <= settle_from_ ||
+      (done_cycles - settle_from_) % settle_step_ != 0)
+    return;
+  // the end of a settle step: the rule of DriverAdvance's still_velocity on this cycle's state
+  settle_waited_ += settle_step_s_;
+  settle_quiet_ = std::abs(rec.psi3_dot) < settle_velocity_ ? settle_quiet_ + settle_step_s_ : 0.0;
+  const bool still = settle_quiet_ >= settle_time_ - 1e-9;
+  if (still || !(settle_waited_ <= settle_max_s_))
+  {
+    settle_still_.store(still, std::memory_order_relaxed);
+    settle_active_.store(false, std::memory_order_release);
+  }
+  else
+  {
+    granted_.store(done_cycles + settle_step_, std::memory_order_release);
+  }
 }
 
 }  // namespace skater_driver

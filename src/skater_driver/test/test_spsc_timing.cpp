@@ -80,3 +80,45 @@ TEST(Histogram, Percentiles)
   h.record(-5);  // negative clamps to bin 0
   EXPECT_EQ(h.snapshot().bins[0], 1u);
 }
+
+TEST(LatestValue, TheReaderGetsWholeValuesInOrderAndTheLast)
+{
+  // every field of value k is k: a value read while being written would mix two ks (a large value:
+  // a long copy, a wide window for a broken handoff to tear it)
+  struct Item
+  {
+    uint64_t k[512];
+  };
+  LatestValue<Item> v;
+  Item got;
+  EXPECT_FALSE(v.read(got)) << "nothing written yet";
+  const uint64_t kN = 200000;
+  std::atomic<bool> done{ false };
+  std::thread writer([&] {
+    Item it;
+    for (uint64_t k = 1; k <= kN; ++k)
+    {
+      for (auto& x : it.k) x = k;
+      v.write(it);
+    }
+    done = true;
+  });
+  uint64_t last = 0, torn = 0, backwards = 0, reads = 0;
+  while (true)
+  {
+    const bool finished = done.load();
+    if (v.read(got))
+    {
+      ++reads;
+      for (uint64_t x : got.k) torn += x != got.k[0];
+      backwards += got.k[0] < last;
+      last = got.k[0];
+    }
+    if (finished) break;
+  }
+  writer.join();
+  EXPECT_EQ(torn, 0u);
+  EXPECT_EQ(backwards, 0u);
+  EXPECT_EQ(last, kN) << "the last value once the writer is done";
+  EXPECT_GT(reads, 0u);
+}

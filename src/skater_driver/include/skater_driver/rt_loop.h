@@ -136,7 +136,28 @@ public:
   skater_can::BusStats busStats() const { return bus_->stats(); }
 
 private:
+  /// Real-time pacing state (the loop thread's).
+  struct Pacing
+  {
+    int64_t period_ns = 0, spin_ns = 0;
+    int64_t next = 0;       ///< the next deadline [ns, CLOCK_MONOTONIC]
+    int64_t last_wake = 0;
+  };
   void run();
+  /// Real time: sleep to the deadline (skipping missed ones, counted); @return the wake time.
+  int64_t waitDeadline(Pacing& p, int64_t& late_ns);
+  /// Up to `max` frames already received, without waiting (bus events noted if note_events).
+  void receiveQueued(CycleInput& in, bool& bus_off, int max, bool note_events);
+  /// Gated lockstep: stand still (publishing `last` once) until there is work; false if stopping.
+  bool waitForWork(const CycleRecord& last);
+  /// Lockstep: the answer to the last command (up to lockstep_timeout after `wake`), then anything queued.
+  void waitAnswer(int64_t wake, CycleInput& in, bool& bus_off);
+  /// The link's end-of-cycle rules into `in` and the counters.
+  void endLinkCycle(CycleInput& in, std::chrono::nanoseconds now);
+  /// Stamps, sends and logs the command frame; its seq (and a withheld Enable) into `rec`.
+  void send(skater_can::Frame& frame, CycleRecord& rec);
+  /// Gated lockstep: grantUntilStill's rule at the end of each of its steps.
+  void settleStep(uint64_t done_cycles, const CycleRecord& rec);
   void setupThread();
   void processFrame(const skater_can::Frame& f, CycleInput& in);
   /// Counts a bus event and tracks bus-off; false when receiving should stop this cycle.
@@ -167,9 +188,8 @@ private:
   uint64_t settle_from_ = 0, settle_step_ = 1;
   double settle_step_s_ = 0.0, settle_max_s_ = 0.0, settle_velocity_ = 0.0, settle_time_ = 0.0;
   double settle_waited_ = 0.0, settle_quiet_ = 0.0;  // loop thread only
-  mutable std::mutex stopped_mutex_;    // the loop takes it once per stop of the gated clock
-  CycleRecord stopped_record_;
-  bool have_stopped_record_ = false;
+  mutable LatestValue<CycleRecord> stopped_;  // written by the loop once per stop of the gated clock
+  mutable std::mutex stopped_readers_;         // ROS side only (stoppedRecord callers)
   std::atomic<int64_t> t0_ns_{ 0 };
   mutable std::mutex warn_mutex_;
   std::string warnings_;
