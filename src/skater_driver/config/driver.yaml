@@ -18,7 +18,7 @@ safety: {max_missed_frames: 5, max_sequence_errors: 3, tracking_error_max: 0.3, 
          pot_range_slack: 0.15, heartbeat_timeout: 0.3, max_free_speed: 30.0, pot_jump_counts: 8.0,
          stuck_counts: 16.0, stuck_torque_floor: 0.0, rest_velocity: 0.05}   # trusting the box: doc/driver.md
 script: {position_margin: 0.05, max_velocity: 6.0, max_acceleration: 100.0, start_tolerance: 0.05,
-         max_duration: 600.0}
+         max_duration: 600.0}   # scripts and moves (position_margin >= safety/limit_margin, the fault band)
 calibration: {speed: 0.4, torque: 0.12, stall_error: 0.15, stall_motion: 0.01, settle_cycles: 250,
               samples: 250, timeout: 30.0}
 joint_states_rate: 250.0
