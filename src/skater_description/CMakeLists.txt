@@ -12,27 +12,28 @@ get_filename_component(SKATER_PYDEPS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../../.dep
 catkin_add_env_hooks(10.skater_pydeps SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 
 # config/rig_physics.yaml (the rig physics outside the URDF, read by Python) becomes a C++ table
-# for skater_sim at configure time; editing the YAML re-runs CMake.
-set(SKATER_GEN_INCLUDE ${CATKIN_DEVEL_PREFIX}/include)
+# for skater_sim at configure time (include/<pkg>/rig_physics_table.h, generated, git-ignored);
+# editing the YAML re-runs CMake.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/config/rig_physics.yaml
   ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_rig_physics_header
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/skater_description/rig_physics.py)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/${PROJECT_NAME}/rig_physics.py)
 execute_process(COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_rig_physics_header
-    ${CMAKE_CURRENT_SOURCE_DIR}/config/rig_physics.yaml ${SKATER_GEN_INCLUDE}/${PROJECT_NAME}/rig_physics_table.h
+    ${CMAKE_CURRENT_SOURCE_DIR}/config/rig_physics.yaml
+    ${CMAKE_CURRENT_SOURCE_DIR}/include/${PROJECT_NAME}/rig_physics_table.h
   RESULT_VARIABLE SKATER_GEN_RC)
 if(NOT SKATER_GEN_RC EQUAL 0)
   message(FATAL_ERROR "config/rig_physics.yaml could not be turned into rig_physics_table.h (see above)")
 endif()
 
 catkin_package(
-  INCLUDE_DIRS include ${SKATER_GEN_INCLUDE}
+  INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_model
   DEPENDS EIGEN3 urdfdom)
 
 # ROS-free C++ twin of skater_description.model (urdfdom + Eigen), used by skater_sim/driver.
-include_directories(include ${SKATER_GEN_INCLUDE} SYSTEM ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
-add_library(${PROJECT_NAME}_model src/planar_model.cpp src/rig_dynamics.cpp src/motor.cpp src/rig_physics.cpp)
+include_directories(include SYSTEM ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+add_library(${PROJECT_NAME}_model src/motor.cpp src/planar_model.cpp src/rig_dynamics.cpp src/rig_physics.cpp)
 target_link_libraries(${PROJECT_NAME}_model ${urdfdom_LIBRARIES})
 target_compile_features(${PROJECT_NAME}_model PUBLIC cxx_std_17)
 
@@ -43,8 +44,6 @@ install(TARGETS ${PROJECT_NAME}_model
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
-  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(FILES ${SKATER_GEN_INCLUDE}/${PROJECT_NAME}/rig_physics_table.h
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config doc launch rviz urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
