@@ -37,7 +37,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_cli.py TIMEOUT 180)
   catkin_add_nosetests(test/test_friction.py)
   catkin_add_nosetests(test/test_min_effort.py TIMEOUT 240)
-  catkin_add_nosetests(test/test_friction_sweep.py TIMEOUT 1200)  # 8.5 min wall seen at load 8 on 2 cores
+  catkin_add_nosetests(test/test_friction_sweep.py TIMEOUT 1200)
   # issue 16 part 4: IPOPT solves (+90 deg, three loop counts; the sim test +90 and +180 deg)
   catkin_add_nosetests(test/test_time_optimal.py TIMEOUT 900)
   catkin_add_nosetests(test/test_time_optimal_sim.py TIMEOUT 1800)
