@@ -71,6 +71,13 @@ def _casadi():
 # Motor and limits
 
 
+def _motor(key: str) -> float:
+    """The motor constant `key` from skater_description.rig_physics (config/rig_physics.yaml)."""
+    from skater_description.rig_physics import load
+
+    return load().motor["motor/" + key]
+
+
 @dataclass(frozen=True)
 class MotorModel:
     """DC servo + voltage amplifier of one arm: skater_description's MotorParams (motor.h, the one
@@ -78,11 +85,12 @@ class MotorModel:
     skater_sim's ~physics options (`from_params`); the DAC's range is the box protocol's
     (box_protocol.setpoint_max_voltage: the DBC)."""
 
-    torque_constant: float = 0.0435  #: K_t [N m/A]
-    back_emf: float = 0.0435  #: K_e [V s/rad]
-    resistance: float = 2.0  #: [ohm]
-    amp_gain: float = 3.0  #: [V/V]
-    supply_voltage: float = 24.0  #: amplifier saturation [V]
+    # defaults: skater_description/config/rig_physics.yaml's motor: section (their one home)
+    torque_constant: float = field(default_factory=lambda: _motor("torque_constant"))  #: K_t [N m/A]
+    back_emf: float = field(default_factory=lambda: _motor("back_emf"))  #: K_e [V s/rad]
+    resistance: float = field(default_factory=lambda: _motor("resistance"))  #: [ohm]
+    amp_gain: float = field(default_factory=lambda: _motor("amp_gain"))  #: [V/V]
+    supply_voltage: float = field(default_factory=lambda: _motor("supply_voltage"))  #: amplifier saturation [V]
     dac_max_voltage: Optional[float] = None  #: largest set-point [V]; None: the box protocol's (DBC)
     gear_ratio: float = 1.0  #: motor turns per arm turn (1: direct drive, memo 4.1)
 
