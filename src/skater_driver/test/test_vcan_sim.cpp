@@ -119,6 +119,18 @@ TEST(VcanSim, MoveHoldEstopOverSocketCan)
       EXPECT_NEAR(x.q[1], 3.4, 8e-3);
     }
   }
+  // E-stop in the middle of a second move, where the motors are driven: in the quiet hold the
+  // command may round to zero counts, so an e-stop there would show nothing.
+  Request back;
+  back.type = Request::kMove;
+  back.id = 4;
+  back.target = { { 2.2, 3.0 } };
+  back.duration = 1.0;
+  ASSERT_TRUE(loop.request(back));
+  ASSERT_TRUE(reply(loop, 4, t));
+  ASSERT_EQ(t, Event::kAccepted);
+  const uint64_t c_back = loop.cycles();
+  ASSERT_TRUE(waitCycles(loop, c_back + 1000, &rec));  // 0.4 s into the 1 s move
   Request es;
   es.type = Request::kEstop;
   es.id = 2;
@@ -130,8 +142,11 @@ TEST(VcanSim, MoveHoldEstopOverSocketCan)
   std::size_t k = 0;
   for (std::size_t i = 1; i < w.records.size(); ++i)
     if ((w.records[i].faults & fault::kEstop) && !(w.records[i - 1].faults & fault::kEstop)) k = i;
-  ASSERT_GT(k, 0u);
-  EXPECT_NE(w.records[k - 1].dac[0] | w.records[k - 1].dac[1], 0);
+  ASSERT_GT(k, 250u);
+  // driven before it: the last 0.1 s before the e-stop commanded some nonzero counts
+  bool driven = false;
+  for (std::size_t i = k - 250; i < k; ++i) driven |= (w.records[i].dac[0] | w.records[i].dac[1]) != 0;
+  EXPECT_TRUE(driven);
   for (std::size_t i = k; i < w.records.size(); ++i)
   {
     EXPECT_EQ(w.records[i].dac[0], 0);
