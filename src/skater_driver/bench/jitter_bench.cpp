@@ -44,9 +44,10 @@ void printHeader()
 }
 void print(const Result& r)
 {
-  std::printf("%-30s %4s %7llu %5.0f %5.0f %7.0f %7.0f %6llu %6.3f %6.0f %7.0f %7.1f %7.0f %7.0f %5.1f\n", r.name.c_str(),
-              r.fifo ? "yes" : "no", (unsigned long long)r.cycles, r.p50, r.p99, r.p999, r.max, (unsigned long long)r.late,
-              r.late_pct, r.compute_p50, r.compute_p99, r.compute_max, r.work_p99, r.work_max, r.cpu_pct);
+  std::printf("%-30s %4s %7llu %5.0f %5.0f %7.0f %7.0f %6llu %6.3f %6.0f %7.0f %7.1f %7.0f %7.0f %5.1f\n",
+              r.name.c_str(), r.fifo ? "yes" : "no", (unsigned long long)r.cycles, r.p50, r.p99, r.p999, r.max,
+              (unsigned long long)r.late, r.late_pct, r.compute_p50, r.compute_p99, r.compute_max, r.work_p99,
+              r.work_max, r.cpu_pct);
   std::fflush(stdout);
 }
 
@@ -83,7 +84,8 @@ Result bareLoop(double seconds, double period, bool fifo, int prio, double spin_
       {
       }
       int64_t w = monotonicNs();
-      while (spin > 0 && w < next) w = monotonicNs();
+      while (spin > 0 && w < next)
+        w = monotonicNs();
       const int64_t l = w - next;
       h.record(l);
       ++cycles;
@@ -139,7 +141,8 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
     box.reset(new skater_sim::Box(rig, skater_sim::rigConfig(rig), bc));
     runner.reset(new skater_sim::BoxRunner(*box, *box_bus));
     runner->start(fifo);  // the box is hardware on the rig: give its thread priority too
-    if (!runner->warning().empty()) std::fprintf(stderr, "box: %s\n", runner->warning().c_str());
+    if (!runner->warning().empty())
+      std::fprintf(stderr, "box: %s\n", runner->warning().c_str());
     spec = "udp://127.0.0.1:" + a + "?local=" + b;
   }
   skater_can::BusOptions dro;
@@ -167,13 +170,18 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
   RawFrame f;
   while (std::chrono::steady_clock::now() < t_end)
   {
-    while (loop.popRecord(r)) {}
-    while (loop.popFrame(f)) {}
+    while (loop.popRecord(r))
+    {
+    }
+    while (loop.popFrame(f))
+    {
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   const double cpu = loop.threadCpuSeconds() - cpu0;
   loop.stop();
-  if (runner) runner->stop();
+  if (runner)
+    runner->stop();
   Result res{};
   res.name = name;
   res.fifo = loop.rtGranted();
@@ -196,7 +204,8 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
   res.work_p99 = wk.percentile(0.99);
   res.work_max = wk.max_us;
   res.cpu_pct = 100.0 * cpu / seconds;
-  if (ctl.faults()) std::printf("  (driver faults during the run: %s)\n", faultNames(ctl.faults()).c_str());
+  if (ctl.faults())
+    std::printf("  (driver faults during the run: %s)\n", faultNames(ctl.faults()).c_str());
   return res;
 }
 
@@ -213,7 +222,8 @@ struct Load
         {
           const int64_t t0 = monotonicNs();
           volatile double x = 1.0;
-          while (monotonicNs() - t0 < static_cast<int64_t>(duty * 1e7)) x = x * 1.0000001 + 1e-9;
+          while (monotonicNs() - t0 < static_cast<int64_t>(duty * 1e7))
+            x = x * 1.0000001 + 1e-9;
           std::this_thread::sleep_for(std::chrono::nanoseconds(static_cast<int64_t>((1 - duty) * 1e7)));
         }
       });
@@ -221,7 +231,8 @@ struct Load
   void end()
   {
     stop = true;
-    for (auto& t : th) t.join();
+    for (auto& t : th)
+      t.join();
     th.clear();
   }
 };
@@ -236,17 +247,29 @@ int main(int argc, char** argv)
   {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
-      if (i + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", a.c_str()); std::exit(2); }
+      if (i + 1 >= argc)
+      {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
       return argv[++i];
     };
-    if (a == "--seconds") seconds = std::atof(next().c_str());
-    else if (a == "--rate") rate = std::atof(next().c_str());
-    else if (a == "--priority") prio = std::atoi(next().c_str());
-    else if (a == "--load-threads") load_threads = std::atoi(next().c_str());
-    else if (a == "--load-duty") duty = std::atof(next().c_str());
-    else if (a == "--spin-us") spin_us = std::atof(next().c_str());
-    else if (a == "--bus") bus = next();
-    else if (a == "--only") only = next();
+    if (a == "--seconds")
+      seconds = std::atof(next().c_str());
+    else if (a == "--rate")
+      rate = std::atof(next().c_str());
+    else if (a == "--priority")
+      prio = std::atoi(next().c_str());
+    else if (a == "--load-threads")
+      load_threads = std::atoi(next().c_str());
+    else if (a == "--load-duty")
+      duty = std::atof(next().c_str());
+    else if (a == "--spin-us")
+      spin_us = std::atof(next().c_str());
+    else if (a == "--bus")
+      bus = next();
+    else if (a == "--only")
+      only = next();
     else
     {
       std::printf("usage: jitter_bench [--seconds S=60] [--rate HZ=2500] [--priority P=80] [--load-threads N=1]\n"
@@ -256,21 +279,27 @@ int main(int argc, char** argv)
     }
   }
   const double period = 1.0 / rate;
-  std::printf("jitter_bench: %.0f Hz, %.0f s per run, box: %s, %u CPUs, background load: %d thread(s) at %.0f %% duty\n",
+  std::printf("jitter_bench: %.0f Hz, %.0f s per run, box: %s, %u CPUs, background load: %d thread(s) at %.0f %% "
+              "duty\n",
               rate, seconds, bus.empty() ? "emulation over UDP loopback (in process)" : bus.c_str(),
               std::thread::hardware_concurrency(), load_threads, duty * 100);
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) std::printf("(mlockall refused: %s)\n", std::strerror(errno));
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    std::printf("(mlockall refused: %s)\n", std::strerror(errno));
   std::printf("latency = wake-up - deadline; late = woke more than one period (%.0f us) after the deadline;\n"
-              "all times in us; cmp = control computation per cycle (controller step + encode, 1 us bins: 1 = under 1 us);\n"
-              "work = whole cycle after wake-up incl. UDP receive/send syscalls; cpu%% = loop thread CPU time / wall time\n",
+              "all times in us; cmp = control computation per cycle (controller step + encode, 1 us bins: 1 = under 1 "
+              "us);\n"
+              "work = whole cycle after wake-up incl. UDP receive/send syscalls; cpu%% = loop thread CPU time / wall "
+              "time\n",
               period * 1e6);
   printHeader();
   int port = 21000;
   for (int with_load = 0; with_load < 2; ++with_load)
   {
-    if (!only.empty() && only != (with_load ? "load" : "idle")) continue;
+    if (!only.empty() && only != (with_load ? "load" : "idle"))
+      continue;
     Load load;
-    if (with_load) load.start(load_threads, duty);
+    if (with_load)
+      load.start(load_threads, duty);
     const std::string tag = with_load ? " +load" : "";
     for (int fifo = 1; fifo >= 0; --fifo)
     {
@@ -278,12 +307,15 @@ int main(int argc, char** argv)
       print(driverLoop(seconds, period, fifo, prio, 0.0, bus, std::string("driver") + tag, port));
       port += 2;
     }
-    if (with_load) load.end();
+    if (with_load)
+      load.end();
   }
   if (only.empty() || only == "spin")
   {
-    print(bareLoop(seconds, period, true, prio, spin_us, "bare sleep-early+spin " + std::to_string(int(spin_us)) + "us"));
-    print(driverLoop(seconds, period, true, prio, spin_us, bus, "driver sleep-early+spin " + std::to_string(int(spin_us)) + "us", port));
+    print(
+        bareLoop(seconds, period, true, prio, spin_us, "bare sleep-early+spin " + std::to_string(int(spin_us)) + "us"));
+    print(driverLoop(seconds, period, true, prio, spin_us, bus,
+                     "driver sleep-early+spin " + std::to_string(int(spin_us)) + "us", port));
   }
   return 0;
 }

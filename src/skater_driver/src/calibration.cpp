@@ -35,8 +35,10 @@ PotMap fitPotentiometer(const std::vector<double>& counts_at_lower, double lower
   m.gain = (n * sxy - sx * sy) / den;
   m.offset = (sy - m.gain * sx) / n;
   double ss = 0;
-  for (double x : counts_at_lower) ss += std::pow(lower - m.angle(x), 2);
-  for (double x : counts_at_upper) ss += std::pow(upper - m.angle(x), 2);
+  for (double x : counts_at_lower)
+    ss += std::pow(lower - m.angle(x), 2);
+  for (double x : counts_at_upper)
+    ss += std::pow(upper - m.angle(x), 2);
   m.residual = std::sqrt(ss / n);
   m.samples = n;
   return m;
@@ -49,7 +51,8 @@ std::string PotCalibration::check() const
     const PotMap& m = arm[i];
     if (!std::isfinite(m.gain) || m.gain == 0.0)
       return "arm" + std::to_string(i + 1) + ".gain = " + std::to_string(m.gain) + " must be finite and non-zero";
-    if (!std::isfinite(m.offset)) return "arm" + std::to_string(i + 1) + ".offset is not finite";
+    if (!std::isfinite(m.offset))
+      return "arm" + std::to_string(i + 1) + ".offset is not finite";
   }
   return "";
 }
@@ -70,7 +73,8 @@ PotCalibration PotCalibration::loadYaml(const std::string& path)
   {
     const std::string key = "arm" + std::to_string(i + 1) + "_joint";
     const YAML::Node n = root[key];
-    if (!n) throw std::runtime_error("calibration file '" + path + "': key '" + key + "' missing");
+    if (!n)
+      throw std::runtime_error("calibration file '" + path + "': key '" + key + "' missing");
     try
     {
       c.arm[i].gain = n["gain"].as<double>();
@@ -86,7 +90,8 @@ PotCalibration PotCalibration::loadYaml(const std::string& path)
   c.fitted = root["fitted"] ? root["fitted"].as<bool>() : true;
   c.stamp = root["stamp"] ? root["stamp"].as<std::string>() : "";
   const std::string err = c.check();
-  if (!err.empty()) throw std::runtime_error("calibration file '" + path + "': " + err);
+  if (!err.empty())
+    throw std::runtime_error("calibration file '" + path + "': " + err);
   return c;
 }
 
@@ -109,9 +114,11 @@ void PotCalibration::saveYaml(const std::string& path) const
   }
   out << YAML::EndMap;
   std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write calibration file '" + path + "'");
+  if (!f)
+    throw std::runtime_error("cannot write calibration file '" + path + "'");
   f << out.c_str() << "\n";
-  if (!f) throw std::runtime_error("error writing calibration file '" + path + "'");
+  if (!f)
+    throw std::runtime_error("error writing calibration file '" + path + "'");
 }
 
 }  // namespace skater_driver

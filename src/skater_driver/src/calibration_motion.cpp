@@ -14,7 +14,8 @@ void CalibrationMotion::start(uint32_t id, double t, const std::array<double, 2>
   t0_ = t;
   rest_ = 0;
   id_ = id;
-  for (auto& a : data_.n) a = { { 0, 0 } };
+  for (auto& a : data_.n)
+    a = { { 0, 0 } };
 }
 
 void CalibrationMotion::next(double t, double q)
@@ -30,7 +31,8 @@ void CalibrationMotion::seek(double t, double q, uint16_t pot, Reference& r, std
   const double dir = stop_ == 0 ? -1.0 : 1.0;
   // reference runs toward the stop at `speed`, never more than 1.5 stall_error ahead of the arm
   const double ahead = dir * (ref_ - q);
-  if (ahead < 1.5 * p_.stall_error) ref_ += dir * p_.speed * period_;
+  if (ahead < 1.5 * p_.stall_error)
+    ref_ += dir * p_.speed * period_;
   r.q[a] = ref_;
   r.qd[a] = ahead < 1.5 * p_.stall_error ? dir * p_.speed : 0.0;
   tau_max[a] = std::min(tau_max[a], p_.torque);
@@ -44,9 +46,11 @@ void CalibrationMotion::seek(double t, double q, uint16_t pot, Reference& r, std
   {
     ++rest_;
   }
-  if (rest_ <= p_.settle_cycles) return;
+  if (rest_ <= p_.settle_cycles)
+    return;
   int& n = data_.n[a][stop_];
-  if (n < kMaxCalSamples) data_.counts[a][stop_][n++] = pot;
+  if (n < kMaxCalSamples)
+    data_.counts[a][stop_][n++] = pot;
   if (n >= std::min(p_.samples, kMaxCalSamples))
   {
     ++stop_;
@@ -74,15 +78,18 @@ CalibrationMotion::Status CalibrationMotion::step(double t, const std::array<dou
   const int a = arm_;
   r = Reference();
   r.q = hold;
-  if (t - t0_ > p_.timeout) return Status::kFailed;
+  if (t - t0_ > p_.timeout)
+    return Status::kFailed;
   if (stop_ < 2)
   {
     seek(t, q[a], pot[a], r, tau_max);
     return Status::kRunning;
   }
-  if (!centre(q[a], r)) return Status::kRunning;
+  if (!centre(q[a], r))
+    return Status::kRunning;
   hold[a] = 0.5 * (limits_[a].lower + limits_[a].upper);
-  if (a == 1) return Status::kDone;
+  if (a == 1)
+    return Status::kDone;
   arm_ = 1;
   stop_ = 0;
   next(t, q[1]);

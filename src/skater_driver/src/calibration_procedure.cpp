@@ -71,12 +71,14 @@ CalibrationOutcome CalibrationProcedure::run(const std::string& file, const std:
   Event e;
   if (!id || !client_.waitReply(id, e, 2.0))
   {
-    out.message = std::string("calibration refused: ") + (id ? "no answer from the real-time loop" : "request queue full");
+    out.message =
+        std::string("calibration refused: ") + (id ? "no answer from the real-time loop" : "request queue full");
     return out;
   }
   if (e.type != Event::kAccepted)
   {
-    out.message = std::string("calibration refused: ") + codeText(e.code) + (e.faults ? ": " + faultNames(e.faults) : "");
+    out.message =
+        std::string("calibration refused: ") + codeText(e.code) + (e.faults ? ": " + faultNames(e.faults) : "");
     return out;
   }
   // each arm: two stops and the way back, each within the timeout
@@ -120,11 +122,12 @@ CalibrationOutcome CalibrationProcedure::run(const std::string& file, const std:
   const auto& a = out.cal.arm;
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "arm1 gain %.6g offset %.5f (residual %.2g rad), arm2 gain %.6g offset %.5f (residual %.2g rad)", a[0].gain,
-                a[0].offset, a[0].residual, a[1].gain, a[1].offset, a[1].residual);
+                "arm1 gain %.6g offset %.5f (residual %.2g rad), arm2 gain %.6g offset %.5f (residual %.2g rad)",
+                a[0].gain, a[0].offset, a[0].residual, a[1].gain, a[1].offset, a[1].residual);
   out.message = buf;
   out.success = true;
-  if (file.empty()) return out;
+  if (file.empty())
+    return out;
   try
   {
     out.cal.saveYaml(file);

@@ -12,7 +12,10 @@ namespace skater_driver
 {
 namespace
 {
-std::string num(double v) { return skater_params::formatNumber(v); }
+std::string num(double v)
+{
+  return skater_params::formatNumber(v);
+}
 }  // namespace
 
 DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skater_description::Rig& rig)
@@ -21,12 +24,15 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
   for (int j = 0; j < 2; ++j)
   {
     const auto it = rig.limits.find(rig.joint_names[j]);
-    if (it == rig.limits.end()) throw ConfigError("robot description has no limits for joint '" + rig.joint_names[j] + "'");
+    if (it == rig.limits.end())
+      throw ConfigError("robot description has no limits for joint '" + rig.joint_names[j] + "'");
     limits[j] = it->second;
   }
   DriverConfig c;
   c.bus = r.str("bus", c.bus);
-  if (c.bus.empty()) throw ConfigError("parameter '" + r.resolve("bus") + "' is empty; give e.g. vcan0 or udp://127.0.0.1:20001?local=20000");
+  if (c.bus.empty())
+    throw ConfigError("parameter '" + r.resolve("bus") +
+                      "' is empty; give e.g. vcan0 or udp://127.0.0.1:20001?local=20000");
   const std::string clock = r.str("clock", "realtime");
   if (clock != "realtime" && clock != "lockstep")
     throw ConfigError("parameter '" + r.resolve("clock") + "' = '" + clock + "' must be 'realtime' or 'lockstep'");
@@ -86,8 +92,8 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
   p.pot_range_slack = r.real("safety/pot_range_slack", p.pot_range_slack, 0.0, 1.0, "rad");
   // trusting the box (doc/driver.md): the link's heartbeat and encoder rules, the pot checks
   l.link.max_missed = std::max(1, s.max_missed_frames);
-  l.link.heartbeat_timeout = std::chrono::nanoseconds(
-      static_cast<int64_t>(r.real("safety/heartbeat_timeout", 0.3, 0.15, 10.0, "s") * 1e9));
+  l.link.heartbeat_timeout =
+      std::chrono::nanoseconds(static_cast<int64_t>(r.real("safety/heartbeat_timeout", 0.3, 0.15, 10.0, "s") * 1e9));
   const double free_speed = r.real("safety/max_free_speed", 30.0, 0.1, 1000.0, "rad/s");
   l.link.encoder_max_rate = free_speed * p.encoder_counts_per_rev / (2.0 * M_PI);
   SensorCheckParams& sc = p.sensor_checks;
@@ -98,7 +104,8 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
 
   ScriptLimits& sl = c.script;
   sl.joint = limits;
-  sl.position_margin = r.real("script/position_margin", sl.position_margin, s.limit_margin, 1.0, "rad (>= safety/limit_margin)");
+  sl.position_margin =
+      r.real("script/position_margin", sl.position_margin, s.limit_margin, 1.0, "rad (>= safety/limit_margin)");
   sl.max_velocity = r.real("script/max_velocity", std::min(6.0, limits[0].velocity), 1e-3,
                            std::min(limits[0].velocity, limits[1].velocity), "rad/s (URDF velocity)");
   sl.max_acceleration = r.real("script/max_acceleration", sl.max_acceleration, 1e-3, 1e5, "rad/s^2");
@@ -107,12 +114,14 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
   sl.sample_period = l.period;
   p.script = sl;  // moves and script starts: the same limits as the scripts (joint limits: the rig)
   p.hold.quiet_band = r.real("hold/quiet_band", p.hold.quiet_band, 0.0, 0.1, "rad (0: off)");
-  p.hold.wake_band = r.real("hold/wake_band", 2.0 * p.hold.quiet_band, p.hold.quiet_band, 0.2, "rad (>= hold/quiet_band)");
+  p.hold.wake_band =
+      r.real("hold/wake_band", 2.0 * p.hold.quiet_band, p.hold.quiet_band, 0.2, "rad (>= hold/quiet_band)");
   p.hold.quiet_velocity = r.real("hold/quiet_velocity", p.hold.quiet_velocity, 1e-5, 1.0, "rad/s");
   p.hold.stiffness = r.real("hold/stiffness", p.hold.stiffness, 0.0, 1e4, "1/s^2");
   p.hold.damping = r.real("hold/damping", p.hold.damping, 1e-3, 0.5 * rate, "1/s");
   p.hold.filter_hz = r.real("hold/filter_hz", p.hold.filter_hz, 0.1, 0.45 * rate, "Hz");
-  p.hold.settle_cycles = std::max(1, static_cast<int>(std::lround(r.real("hold/settle_time", 0.1, 1.0 / rate, 10.0, "s") * rate)));
+  p.hold.settle_cycles =
+      std::max(1, static_cast<int>(std::lround(r.real("hold/settle_time", 0.1, 1.0 / rate, 10.0, "s") * rate)));
   if (p.hold.quiet_band > 0.0)
   {
     // The soft PD acts on the low-passed angle and the twice-filtered velocity (w = 2 pi
@@ -121,10 +130,13 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
     const double w = 2.0 * M_PI * p.hold.filter_hz, k = p.hold.stiffness, c = p.hold.damping;
     const double b = w * w - 0.5 * k - 0.5 * c * w;
     if (!(b > 0.0 && b * (k + c * w) > 2.0 * k * w * w))
-      throw ConfigError("parameters '" + r.resolve("hold/stiffness") + "' = " + num(k) + ", '" + r.resolve("hold/damping") +
-                        "' = " + num(c) + " with '" + r.resolve("hold/filter_hz") + "' = " + num(p.hold.filter_hz) +
-                        " Hz make the quiet hold unstable (need w^2 - k/2 - c w/2 > 0 and (w^2 - k/2 - c w/2)(k + c w) > 2 k w^2, "
-                        "w = 2 pi filter_hz = " + num(w) + " rad/s): lower them or raise filter_hz");
+      throw ConfigError("parameters '" + r.resolve("hold/stiffness") + "' = " + num(k) + ", '" +
+                        r.resolve("hold/damping") + "' = " + num(c) + " with '" + r.resolve("hold/filter_hz") +
+                        "' = " + num(p.hold.filter_hz) +
+                        " Hz make the quiet hold unstable (need w^2 - k/2 - c w/2 > 0 and (w^2 - k/2 - c w/2)(k + c w) "
+                        "> 2 k w^2, "
+                        "w = 2 pi filter_hz = " +
+                        num(w) + " rad/s): lower them or raise filter_hz");
   }
 
   CalibrationParams& cp = p.calibration;
@@ -138,8 +150,9 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
   c.calibration_file = r.str("calibration_file", c.calibration_file);
 
   const double pg = r.real("pot/gain", 5.93 / skater_can::kAdcMax,  // nominal pot span over the 12-bit ADC (DBC)
-                            -1.0, 1.0, "rad/count");
-  if (pg == 0.0) throw ConfigError("parameter '" + r.resolve("pot/gain") + "' = 0 must be non-zero");
+                           -1.0, 1.0, "rad/count");
+  if (pg == 0.0)
+    throw ConfigError("parameter '" + r.resolve("pot/gain") + "' = 0 must be non-zero");
   const double po = r.real("pot/offset", 0.2, -10.0, 10.0, "rad");
   for (auto& m : c.nominal_pot)
   {
@@ -153,7 +166,8 @@ DriverConfig DriverConfig::load(const skater_params::ParamReader& r, const skate
   c.loop.record_queue = static_cast<std::size_t>(rate * 4.0);
   c.data_dir = r.str("data_dir", c.data_dir);
   c.script_topic = r.str("script_topic", c.script_topic);
-  if (c.script_topic.empty()) throw ConfigError("parameter '" + r.resolve("script_topic") + "' is empty");
+  if (c.script_topic.empty())
+    throw ConfigError("parameter '" + r.resolve("script_topic") + "' is empty");
   c.run_on_receive = r.boolean("run_on_receive", c.run_on_receive);
   return c;
 }

@@ -12,11 +12,16 @@ const char* modeName(Mode m)
 {
   switch (m)
   {
-    case Mode::kIdle: return "idle";
-    case Mode::kHold: return "hold";
-    case Mode::kMove: return "move";
-    case Mode::kScript: return "script";
-    case Mode::kCalibrate: return "calibrate";
+    case Mode::kIdle:
+      return "idle";
+    case Mode::kHold:
+      return "hold";
+    case Mode::kMove:
+      return "move";
+    case Mode::kScript:
+      return "script";
+    case Mode::kCalibrate:
+      return "calibrate";
   }
   return "?";
 }
@@ -70,7 +75,8 @@ Controller::Controller(const skater_description::Rig& rig, const ControllerParam
 void Controller::pushEvent(const Event& e)
 {
   const std::size_t n = (ev_head_ + 1) % ev_.size();
-  if (n == ev_tail_) return;  // full: the loop drains every cycle, cannot happen in practice
+  if (n == ev_tail_)
+    return;  // full: the loop drains every cycle, cannot happen in practice
   ev_[ev_head_] = e;
   ev_head_ = n;
 }
@@ -87,7 +93,8 @@ void Controller::pushEvent(Event::Type type, uint32_t id, Event::Code code, uint
 
 bool Controller::popEvent(Event& e)
 {
-  if (ev_tail_ == ev_head_) return false;
+  if (ev_tail_ == ev_head_)
+    return false;
   e = ev_[ev_tail_];
   ev_tail_ = (ev_tail_ + 1) % ev_.size();
   return true;
@@ -95,7 +102,8 @@ bool Controller::popEvent(Event& e)
 
 void Controller::retireScript()
 {
-  if (!script_.active()) return;
+  if (!script_.active())
+    return;
   Event re;
   re.type = Event::kRetired;
   re.id = script_.id();
@@ -111,16 +119,19 @@ void Controller::applyMaps(const std::array<PotMap, 2>& maps)
   {
     const double a = maps[j].counts(dyn_.limit(j).lower - p_.pot_range_slack);
     const double b = maps[j].counts(dyn_.limit(j).upper + p_.pot_range_slack);
-    c.pot_counts[j] = { { std::max(0.5, std::min(a, b)), std::min(double(skater_can::kAdcMax) - 0.5, std::max(a, b)) } };
+    c.pot_counts[j] = { { std::max(0.5, std::min(a, b)),
+                          std::min(double(skater_can::kAdcMax) - 0.5, std::max(a, b)) } };
   }
   safety_.configure(c);
   est_.setMaps(maps);
-  if (est_.ready()) quiet_.wake();  // settle again on the new map
+  if (est_.ready())
+    quiet_.wake();  // settle again on the new map
 }
 
 void Controller::enterHold()
 {
-  if (!tracking()) allowance_.allowFrom(est_.q());
+  if (!tracking())
+    allowance_.allowFrom(est_.q());
   hold_ = referenceStart();
   mode_ = Mode::kHold;
 }
@@ -135,10 +146,14 @@ void Controller::holdHere()
 // ------------------------------------------------------------------------------------ requests
 Event::Code Controller::refusal(bool needs_state) const
 {
-  if (safety_.latched()) return Event::kFaultLatched;
-  if (mode_ == Mode::kCalibrate) return Event::kBusy;
-  if (mode_ == Mode::kScript) return Event::kScriptRunning;
-  if (needs_state && !est_.ready()) return Event::kNotCalibrated;
+  if (safety_.latched())
+    return Event::kFaultLatched;
+  if (mode_ == Mode::kCalibrate)
+    return Event::kBusy;
+  if (mode_ == Mode::kScript)
+    return Event::kScriptRunning;
+  if (needs_state && !est_.ready())
+    return Event::kNotCalibrated;
   return Event::kOk;
 }
 
@@ -147,24 +162,42 @@ void Controller::handle(const Request& r)
   Event::Code refused = Event::kOk;
   switch (r.type)
   {
-    case Request::kNone: return;
-    case Request::kEstop: estop_request_ = true; break;  // latched (motors zeroed) in this cycle's step()
+    case Request::kNone:
+      return;
+    case Request::kEstop:
+      estop_request_ = true;
+      break;  // latched (motors zeroed) in this cycle's step()
     case Request::kReset:
-      if (onReset(r)) return;  // answered by step() once the latch clears or the attempt times out
+      if (onReset(r))
+        return;  // answered by step() once the latch clears or the attempt times out
       break;
     case Request::kDisable:
       retireScript();
       mode_ = Mode::kIdle;
       break;
-    case Request::kHold: refused = onHold(); break;
-    case Request::kAbort: onAbort(); break;
-    case Request::kMove: refused = onMove(r); break;
-    case Request::kRunScript: onRunScript(r); return;  // answers itself (and hands a refused script back)
-    case Request::kCalibrate: refused = onCalibrate(r); break;
-    case Request::kApplyCalibration: onApplyCalibration(r); break;
+    case Request::kHold:
+      refused = onHold();
+      break;
+    case Request::kAbort:
+      onAbort();
+      break;
+    case Request::kMove:
+      refused = onMove(r);
+      break;
+    case Request::kRunScript:
+      onRunScript(r);
+      return;  // answers itself (and hands a refused script back)
+    case Request::kCalibrate:
+      refused = onCalibrate(r);
+      break;
+    case Request::kApplyCalibration:
+      onApplyCalibration(r);
+      break;
   }
-  if (refused == Event::kOk) pushEvent(Event::kAccepted, r.id);
-  else pushEvent(Event::kRejected, r.id, refused, safety_.latched());
+  if (refused == Event::kOk)
+    pushEvent(Event::kAccepted, r.id);
+  else
+    pushEvent(Event::kRejected, r.id, refused, safety_.latched());
 }
 
 bool Controller::onReset(const Request& r)
@@ -181,27 +214,34 @@ bool Controller::onReset(const Request& r)
 Event::Code Controller::onHold()
 {
   const Event::Code c = refusal(false);
-  if (c == Event::kOk) enterHold();
+  if (c == Event::kOk)
+    enterHold();
   return c;
 }
 
 void Controller::onAbort()
 {
   retireScript();
-  if (mode_ == Mode::kCalibrate) holdHere();
-  else if (mode_ != Mode::kIdle) enterHold();
+  if (mode_ == Mode::kCalibrate)
+    holdHere();
+  else if (mode_ != Mode::kIdle)
+    enterHold();
 }
 
 Event::Code Controller::onMove(const Request& r)
 {
   const Event::Code c = refusal(true);
-  if (c != Event::kOk) return c;
+  if (c != Event::kOk)
+    return c;
   const std::array<double, 2> from = referenceStart();
   const MoveCheck m = checkMove(p_.script, from, r.target, r.duration);
-  if (m.code == MoveCheck::kTooFast) return Event::kMoveTooFast;
-  if (!m.ok()) return Event::kBadTarget;
+  if (m.code == MoveCheck::kTooFast)
+    return Event::kMoveTooFast;
+  if (!m.ok())
+    return Event::kBadTarget;
   retireScript();
-  if (!tracking()) allowance_.allowFrom(est_.q());
+  if (!tracking())
+    allowance_.allowFrom(est_.q());
   move_.start(from, r.target, last_ref_time_, r.duration);
   mode_ = Mode::kMove;
   return Event::kOk;
@@ -210,18 +250,21 @@ Event::Code Controller::onMove(const Request& r)
 void Controller::onRunScript(const Request& r)
 {
   Event::Code c = refusal(true);
-  if (c == Event::kOk && !r.script) c = Event::kBusy;
+  if (c == Event::kOk && !r.script)
+    c = Event::kBusy;
   if (c == Event::kOk)
   {
     const Reference s0 = r.script->evaluate(r.script->startTime());
     const std::array<double, 2>& from = referenceStart();
     for (int j = 0; j < 2; ++j)
-      if (!(std::abs(s0.q[j] - from[j]) <= p_.script.start_tolerance)) c = Event::kStartMismatch;
+      if (!(std::abs(s0.q[j] - from[j]) <= p_.script.start_tolerance))
+        c = Event::kStartMismatch;
   }
   if (c != Event::kOk)
   {
     pushEvent(Event::kRejected, r.id, c, safety_.latched());
-    if (!r.script) return;
+    if (!r.script)
+      return;
     Event re;  // never used: hand it straight back
     re.type = Event::kRetired;
     re.id = r.id;
@@ -239,7 +282,8 @@ void Controller::onRunScript(const Request& r)
 Event::Code Controller::onCalibrate(const Request& r)
 {
   const Event::Code c = refusal(true);
-  if (c != Event::kOk) return c;
+  if (c != Event::kOk)
+    return c;
   retireScript();
   hold_ = est_.q();
   cal_.start(r.id, last_ref_time_, est_.q());
@@ -251,7 +295,8 @@ void Controller::onApplyCalibration(const Request& r)
 {
   applyMaps(r.maps);
   calibrated_ = true;
-  if (mode_ == Mode::kIdle) return;
+  if (mode_ == Mode::kIdle)
+    return;
   retireScript();  // a running script is stopped and handed back (as by an abort)
   holdHere();
   last_ref_ = Reference();
@@ -301,8 +346,12 @@ void Controller::reference(double t, Reference& r, std::array<double, 2>& tau_ma
   r = Reference();
   switch (mode_)
   {
-    case Mode::kIdle: r.q = est_.q(); break;
-    case Mode::kHold: r.q = hold_; break;
+    case Mode::kIdle:
+      r.q = est_.q();
+      break;
+    case Mode::kHold:
+      r.q = hold_;
+      break;
     case Mode::kMove:
       if (move_.evaluate(t, r))
       {
@@ -322,7 +371,8 @@ void Controller::reference(double t, Reference& r, std::array<double, 2>& tau_ma
     case Mode::kCalibrate:
       switch (cal_.step(t, est_.q(), est_.pot(), hold_, r, tau_max))
       {
-        case CalibrationMotion::Status::kRunning: break;
+        case CalibrationMotion::Status::kRunning:
+          break;
         case CalibrationMotion::Status::kFailed:
           pushEvent(Event::kRejected, cal_.id(), Event::kCalibrationFailed);
           holdHere();
@@ -383,13 +433,17 @@ bool Controller::safety(const CycleInput& in, const Reference& r, uint32_t senso
   const uint32_t latched = safety_.update(si);
   switch (reset_.settle(in.box_fault, safety_))
   {
-    case ResetHandshake::Outcome::kNone: break;
-    case ResetHandshake::Outcome::kAccepted: pushEvent(Event::kAccepted, reset_.id()); break;
+    case ResetHandshake::Outcome::kNone:
+      break;
+    case ResetHandshake::Outcome::kAccepted:
+      pushEvent(Event::kAccepted, reset_.id());
+      break;
     case ResetHandshake::Outcome::kRejected:
       pushEvent(Event::kRejected, reset_.id(), Event::kCausepresent, reset_.causes());
       break;
   }
-  if (latched & ~last_faults_) pushEvent(Event::kFault, 0, Event::kOk, latched);
+  if (latched & ~last_faults_)
+    pushEvent(Event::kFault, 0, Event::kOk, latched);
   last_faults_ = safety_.latched();
   if (safety_.latched())
   {

@@ -10,8 +10,10 @@ namespace skater_driver
 StateEstimator::StateEstimator(const EstimatorParams& p, const std::array<PotMap, 2>& maps)
   : p_(p), maps_(maps), checks_(p.checks)
 {
-  for (auto& v : vel_) v = VelocityEstimator(p.velocity_cutoff_hz);
-  for (auto& v : vel_slow_) v = VelocityEstimator(p.slow_cutoff_hz);
+  for (auto& v : vel_)
+    v = VelocityEstimator(p.velocity_cutoff_hz);
+  for (auto& v : vel_slow_)
+    v = VelocityEstimator(p.slow_cutoff_hz);
   vel_free_ = VelocityEstimator(p.free_velocity_cutoff_hz);
 }
 
@@ -19,7 +21,8 @@ void StateEstimator::setMaps(const std::array<PotMap, 2>& maps)
 {
   maps_ = maps;
   checks_.reset();
-  if (ready_) restart();
+  if (ready_)
+    restart();
 }
 
 void StateEstimator::restart()
@@ -39,7 +42,8 @@ uint32_t StateEstimator::update(bool have_sensor, const std::array<uint16_t, 2>&
                                 const DriveState& d)
 {
   sensor_dt_ += dt;
-  if (!have_sensor) return 0;
+  if (!have_sensor)
+    return 0;
   bool jumped = false;
   if (ready_)
     for (int j = 0; j < 2; ++j)
@@ -59,10 +63,13 @@ uint32_t StateEstimator::update(bool have_sensor, const std::array<uint16_t, 2>&
   pot_ = pot;
   enc_count_ = encoder;
   const double psi3 = 2.0 * M_PI * static_cast<double>(enc_count_) / p_.encoder_counts_per_rev;
-  for (int j = 0; j < 2; ++j) q_[j] = maps_[j].angle(pot_[j]);
+  for (int j = 0; j < 2; ++j)
+    q_[j] = maps_[j].angle(pot_[j]);
   uint32_t causes = 0;
-  if (!ready_) initialise(psi3);
-  else causes = advance(psi3, d);
+  if (!ready_)
+    initialise(psi3);
+  else
+    causes = advance(psi3, d);
   psi3_ = psi3;
   sensor_dt_ = 0.0;
   return causes;
@@ -102,10 +109,10 @@ uint32_t StateEstimator::advance(double psi3, const DriveState& d)
   // stuck: the torque applied over this interval would have moved a healthy arm
   uint32_t causes = 0;
   for (int j = 0; j < 2; ++j)
-    if (d.driven &&
-        checks_.stuck(j, pot_[j], std::abs(maps_[j].gain), sensor_dt_, d.tau_net[j], qd_[j], d.inertia[j]))
+    if (d.driven && checks_.stuck(j, pot_[j], std::abs(maps_[j].gain), sensor_dt_, d.tau_net[j], qd_[j], d.inertia[j]))
       causes |= fault::kSensorStuck;
-  if (!d.driven) checks_.resetStuck();
+  if (!d.driven)
+    checks_.resetStuck();
   return causes;
 }
 

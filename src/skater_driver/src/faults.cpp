@@ -10,34 +10,53 @@ const char* faultName(uint32_t bit)
 {
   switch (bit)
   {
-    case fault::kMissingFrames: return "missing_frames";
-    case fault::kSequence: return "sequence_mismatch";
-    case fault::kPotRange: return "pot_out_of_range";
-    case fault::kTracking: return "tracking_error";
-    case fault::kCommandLimit: return "commanded_angle_limit";
-    case fault::kMeasuredLimit: return "measured_angle_limit";
-    case fault::kBoxFault: return "box_fault";
-    case fault::kBusOff: return "bus_off";
-    case fault::kEstop: return "estop";
-    case fault::kHeartbeatLost: return "heartbeat_lost";
-    case fault::kVersion: return "protocol_version";
-    case fault::kBoxReset: return "box_reset";
-    case fault::kForeignCommander: return "foreign_commander";
-    case fault::kSensorJump: return "sensor_jump";
-    case fault::kSensorStuck: return "sensor_stuck";
-    default: return "";
+    case fault::kMissingFrames:
+      return "missing_frames";
+    case fault::kSequence:
+      return "sequence_mismatch";
+    case fault::kPotRange:
+      return "pot_out_of_range";
+    case fault::kTracking:
+      return "tracking_error";
+    case fault::kCommandLimit:
+      return "commanded_angle_limit";
+    case fault::kMeasuredLimit:
+      return "measured_angle_limit";
+    case fault::kBoxFault:
+      return "box_fault";
+    case fault::kBusOff:
+      return "bus_off";
+    case fault::kEstop:
+      return "estop";
+    case fault::kHeartbeatLost:
+      return "heartbeat_lost";
+    case fault::kVersion:
+      return "protocol_version";
+    case fault::kBoxReset:
+      return "box_reset";
+    case fault::kForeignCommander:
+      return "foreign_commander";
+    case fault::kSensorJump:
+      return "sensor_jump";
+    case fault::kSensorStuck:
+      return "sensor_stuck";
+    default:
+      return "";
   }
 }
 
 std::string faultNames(uint32_t bits)
 {
-  if (bits == 0) return "none";
+  if (bits == 0)
+    return "none";
   std::string s;
   for (uint32_t i = 0; i < 32; ++i)
   {
     const uint32_t b = 1U << i;
-    if (!(bits & b)) continue;
-    if (!s.empty()) s += ",";
+    if (!(bits & b))
+      continue;
+    if (!s.empty())
+      s += ",";
     const char* n = faultName(b);
     s += *n ? n : ("bit" + std::to_string(i)).c_str();
   }
@@ -56,14 +75,17 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
   {
     ++missed_;
   }
-  if (missed_ > c_.max_missed_frames) cause |= fault::kMissingFrames;
-  if (seq_errors_ > c_.max_sequence_errors) cause |= fault::kSequence;
+  if (missed_ > c_.max_missed_frames)
+    cause |= fault::kMissingFrames;
+  if (seq_errors_ > c_.max_sequence_errors)
+    cause |= fault::kSequence;
   if (in.frame_received)
   {
     for (int j = 0; j < 2; ++j)
     {
       const double n = in.pot_counts[j];
-      if (!(n >= c_.pot_counts[j][0] && n <= c_.pot_counts[j][1])) cause |= fault::kPotRange;
+      if (!(n >= c_.pot_counts[j][0] && n <= c_.pot_counts[j][1]))
+        cause |= fault::kPotRange;
     }
   }
   else if (latched_ & fault::kPotRange)
@@ -74,8 +96,10 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
   {
     const double lo = c_.lower[j] + c_.limit_margin, hi = c_.upper[j] - c_.limit_margin;
     const double clo = std::min(lo, in.allow_lo[j]), chi = std::max(hi, in.allow_hi[j]);
-    if (in.tracking_active && !(in.q_d[j] >= clo && in.q_d[j] <= chi)) cause |= fault::kCommandLimit;
-    if (in.tracking_active && !(std::abs(in.q_d[j] - in.q[j]) <= c_.tracking_error_max)) cause |= fault::kTracking;
+    if (in.tracking_active && !(in.q_d[j] >= clo && in.q_d[j] <= chi))
+      cause |= fault::kCommandLimit;
+    if (in.tracking_active && !(std::abs(in.q_d[j] - in.q[j]) <= c_.tracking_error_max))
+      cause |= fault::kTracking;
     // arming needs the arm well inside (hysteresis of one more margin), so an arm just leaving
     // a stop is not tripped by its own noise at the band's edge
     const bool well_inside = in.q[j] >= lo + c_.limit_margin && in.q[j] <= hi - c_.limit_margin;
@@ -97,15 +121,20 @@ uint32_t SafetyMonitor::update(const SafetyInput& in)
       cause |= fault::kMeasuredLimit;
     }
   }
-  if (in.box_fault) cause |= fault::kBoxFault;
-  if (in.bus_off) cause |= fault::kBusOff;
-  if (in.estop_request) cause |= fault::kEstop;
+  if (in.box_fault)
+    cause |= fault::kBoxFault;
+  if (in.bus_off)
+    cause |= fault::kBusOff;
+  if (in.estop_request)
+    cause |= fault::kEstop;
   cause |= in.other_causes;
   causes_ = cause;
-  if (cause && !latched_) first_ = cause & (~cause + 1);  // lowest set bit
+  if (cause && !latched_)
+    first_ = cause & (~cause + 1);  // lowest set bit
   latched_ |= cause;
   // the measured-limit cause goes away with the latch: re-arm only once back inside the band
-  if (cause & fault::kMeasuredLimit) limit_armed_ = { { false, false } };
+  if (cause & fault::kMeasuredLimit)
+    limit_armed_ = { { false, false } };
   return latched_;
 }
 
@@ -113,9 +142,10 @@ bool SafetyMonitor::reset()
 {
   // one-shot events (an e-stop request, a sensor jump, a stranger's Command) are gone once
   // latched; a stuck sensor is re-judged with the motors off, i.e. not at all: reset clears it
-  constexpr uint32_t kEvents = fault::kEstop | fault::kMeasuredLimit | fault::kSensorJump | fault::kForeignCommander |
-                               fault::kSensorStuck;
-  if (causes_ & ~kEvents) return false;
+  constexpr uint32_t kEvents =
+      fault::kEstop | fault::kMeasuredLimit | fault::kSensorJump | fault::kForeignCommander | fault::kSensorStuck;
+  if (causes_ & ~kEvents)
+    return false;
   latched_ = 0;
   first_ = 0;
   causes_ = 0;

@@ -13,7 +13,8 @@ FeedForward rigFeedForward(const skater_description::RigDynamics& dyn, const std
 {
   FeedForward f;
   Eigen::Vector2d qdd_r;
-  for (int j = 0; j < 2; ++j) qdd_r(j) = r.qdd[j] + gains[j].lambda * (r.qd[j] - qd[j]);
+  for (int j = 0; j < 2; ++j)
+    qdd_r(j) = r.qdd[j] + gains[j].lambda * (r.qd[j] - qd[j]);
   Eigen::Vector2d red;
   const Vec3 q3(psi3, q[0], q[1]), qd3(psi3_dot, qd[0], qd[1]);  // (psi3, psi1, psi2)
   const Eigen::Vector2d tau_eq = dyn.armTorques(q3, qd3, qdd_r, 0.0, &red);

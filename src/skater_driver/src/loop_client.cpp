@@ -21,16 +21,26 @@ const char* codeText(Event::Code c)
 {
   switch (c)
   {
-    case Event::kOk: return "ok";
-    case Event::kFaultLatched: return "a fault is latched (reset first)";
-    case Event::kCausepresent: return "the fault's cause is still present";
-    case Event::kStartMismatch: return "the script's start is farther than script/start_tolerance from the current reference";
-    case Event::kBusy: return "busy (calibrating)";
-    case Event::kBadTarget: return "target outside the joint limits minus script/position_margin, or bad duration";
-    case Event::kNotCalibrated: return "no sensor data yet";
-    case Event::kCalibrationFailed: return "a hard stop was not found within calibration/timeout";
-    case Event::kScriptRunning: return "a script is running: abort (or disable) it first";
-    case Event::kMoveTooFast: return "the move exceeds script/max_velocity or script/max_acceleration: make it longer";
+    case Event::kOk:
+      return "ok";
+    case Event::kFaultLatched:
+      return "a fault is latched (reset first)";
+    case Event::kCausepresent:
+      return "the fault's cause is still present";
+    case Event::kStartMismatch:
+      return "the script's start is farther than script/start_tolerance from the current reference";
+    case Event::kBusy:
+      return "busy (calibrating)";
+    case Event::kBadTarget:
+      return "target outside the joint limits minus script/position_margin, or bad duration";
+    case Event::kNotCalibrated:
+      return "no sensor data yet";
+    case Event::kCalibrationFailed:
+      return "a hard stop was not found within calibration/timeout";
+    case Event::kScriptRunning:
+      return "a script is running: abort (or disable) it first";
+    case Event::kMoveTooFast:
+      return "the move exceeds script/max_velocity or script/max_acceleration: make it longer";
   }
   return "?";
 }
@@ -39,11 +49,16 @@ std::string Reply::text() const
 {
   switch (status)
   {
-    case kAccepted: return "ok";
-    case kRejected: return std::string(codeText(event.code)) + (event.faults ? ": " + faultNames(event.faults) : "");
-    case kQueueFull: return "request queue full";
-    case kNoAnswer: return "no answer from the real-time loop within " + seconds(timeout) + " s";
-    case kNoScript: return "no script loaded";
+    case kAccepted:
+      return "ok";
+    case kRejected:
+      return std::string(codeText(event.code)) + (event.faults ? ": " + faultNames(event.faults) : "");
+    case kQueueFull:
+      return "request queue full";
+    case kNoAnswer:
+      return "no answer from the real-time loop within " + seconds(timeout) + " s";
+    case kNoScript:
+      return "no script loaded";
   }
   return "?";
 }
@@ -56,8 +71,10 @@ std::string checkAdvance(const AdvanceRequest& a, double period)
   };
   if (!std::isfinite(a.seconds) || a.seconds < 0.0 || a.seconds > max_s)
     return bad("seconds", a.seconds, "[0, " + std::to_string(max_s) + "]");
-  if (!std::isfinite(a.still_velocity) || a.still_velocity < 0.0) return bad("still_velocity", a.still_velocity, "[0, inf)");
-  if (!(a.still_velocity > 0.0)) return "";
+  if (!std::isfinite(a.still_velocity) || a.still_velocity < 0.0)
+    return bad("still_velocity", a.still_velocity, "[0, inf)");
+  if (!(a.still_velocity > 0.0))
+    return "";
   if (!(std::isfinite(a.check_period) && a.check_period >= period && a.check_period <= max_s))
     return bad("check_period", a.check_period,
                "[" + std::to_string(period) + ", " + std::to_string(max_s) + "] with still_velocity > 0");
@@ -66,13 +83,19 @@ std::string checkAdvance(const AdvanceRequest& a, double period)
   return "";
 }
 
-LoopClient::LoopClient(RtLoop& loop, ScriptStore& store) : loop_(loop), store_(store) {}
+LoopClient::LoopClient(RtLoop& loop, ScriptStore& store) : loop_(loop), store_(store)
+{
+}
 
-LoopClient::~LoopClient() { stop(); }
+LoopClient::~LoopClient()
+{
+  stop();
+}
 
 void LoopClient::start(Listener listener)
 {
-  if (running_.exchange(true)) return;
+  if (running_.exchange(true))
+    return;
   listener_ = std::move(listener);
   thread_ = std::thread(&LoopClient::eventThread, this);
 }
@@ -84,7 +107,8 @@ void LoopClient::stop()
     running_ = false;
   }
   cv_.notify_all();
-  if (thread_.joinable()) thread_.join();
+  if (thread_.joinable())
+    thread_.join();
 }
 
 void LoopClient::eventThread()
@@ -101,12 +125,15 @@ void LoopClient::eventThread()
         continue;
       }
       any = true;
-      if (listener_) listener_(e);
+      if (listener_)
+        listener_(e);
       std::lock_guard<std::mutex> l(m_);
       replies_.push_back(e);
-      while (replies_.size() > 256) replies_.pop_front();
+      while (replies_.size() > 256)
+        replies_.pop_front();
     }
-    if (any) cv_.notify_all();
+    if (any)
+      cv_.notify_all();
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
@@ -114,7 +141,8 @@ void LoopClient::eventThread()
 uint32_t LoopClient::submit(Request r)
 {
   r.id = next_id_.fetch_add(1);
-  if (!loop_.request(r)) return 0;
+  if (!loop_.request(r))
+    return 0;
   return r.id;
 }
 
@@ -131,7 +159,8 @@ bool LoopClient::waitReply(uint32_t id, Event& out, double timeout_s, Event::Typ
         replies_.erase(it);
         return true;
       }
-    if (cv_.wait_until(l, deadline) == std::cv_status::timeout) return false;
+    if (cv_.wait_until(l, deadline) == std::cv_status::timeout)
+      return false;
   }
   return false;
 }
@@ -141,9 +170,12 @@ Reply LoopClient::call(const Request& r, double timeout_s)
   Reply rep;
   rep.timeout = timeout_s;
   const uint32_t id = submit(r);
-  if (!id) rep.status = Reply::kQueueFull;
-  else if (!waitReply(id, rep.event, timeout_s)) rep.status = Reply::kNoAnswer;
-  else rep.status = rep.event.type == Event::kAccepted ? Reply::kAccepted : Reply::kRejected;
+  if (!id)
+    rep.status = Reply::kQueueFull;
+  else if (!waitReply(id, rep.event, timeout_s))
+    rep.status = Reply::kNoAnswer;
+  else
+    rep.status = rep.event.type == Event::kAccepted ? Reply::kAccepted : Reply::kRejected;
   return rep;
 }
 
@@ -169,8 +201,10 @@ Reply LoopClient::runScript(double delay_s, uint32_t& script_id, double timeout_
     return rep;
   }
   // from here on the loop retires the script, answered or not
-  if (!waitReply(id, rep.event, timeout_s)) rep.status = Reply::kNoAnswer;
-  else rep.status = rep.event.type == Event::kAccepted ? Reply::kAccepted : Reply::kRejected;
+  if (!waitReply(id, rep.event, timeout_s))
+    rep.status = Reply::kNoAnswer;
+  else
+    rep.status = rep.event.type == Event::kAccepted ? Reply::kAccepted : Reply::kRejected;
   return rep;
 }
 
@@ -179,7 +213,8 @@ AdvanceResult LoopClient::advance(const AdvanceRequest& a, const Recorder& recor
   AdvanceResult res;
   const double period = loop_.config().period;
   res.message = checkAdvance(a, period);
-  if (!res.message.empty()) return res;
+  if (!res.message.empty())
+    return res;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wall_timeout_s);
   const auto waiting = [&] { return running() && std::chrono::steady_clock::now() < end; };
   const auto nap = [] { std::this_thread::sleep_for(std::chrono::microseconds(100)); };
@@ -193,7 +228,8 @@ AdvanceResult LoopClient::advance(const AdvanceRequest& a, const Recorder& recor
     while (!done && waiting())
     {
       done = loop_.reached(target) && loop_.stoppedRecord(r) && r.cycle >= target;
-      if (!done) nap();
+      if (!done)
+        nap();
     }
     if (!done)
     {
@@ -212,7 +248,8 @@ AdvanceResult LoopClient::advance(const AdvanceRequest& a, const Recorder& recor
     while (!done && waiting())
     {
       done = !loop_.settling() && loop_.idle() && loop_.stoppedRecord(r) && r.cycle >= loop_.cycles();
-      if (!done) nap();
+      if (!done)
+        nap();
     }
     if (!done)
     {

@@ -11,7 +11,8 @@ namespace skater_driver
 int16_t MotorOutput::dac(double tau, double w) const
 {
   double v = m_.resistance * tau / m_.torque_constant + m_.back_emf * w;
-  if (!std::isfinite(v)) return 0;
+  if (!std::isfinite(v))
+    return 0;
   v = std::max(-m_.supply_voltage, std::min(m_.supply_voltage, v));
   const double counts = std::round(v / (m_.amp_gain * skater_can::kDacVoltsPerCount));
   return static_cast<int16_t>(

@@ -19,7 +19,8 @@ bool MoveReference::evaluate(double t, Reference& r) const
     r.qd[j] = d * sv;
     r.qdd[j] = d * sa;
   }
-  if (x < 1.0) return false;
+  if (x < 1.0)
+    return false;
   r = Reference();
   r.q = to_;
   return true;
@@ -64,7 +65,8 @@ std::string describe(const MoveCheck& c, const ScriptLimits& lim, double duratio
   char buf[320];
   switch (c.code)
   {
-    case MoveCheck::kOk: return "";
+    case MoveCheck::kOk:
+      return "";
     case MoveCheck::kBadDuration:
       std::snprintf(buf, sizeof buf, "duration = %g s must be finite and > 0", duration);
       return buf;

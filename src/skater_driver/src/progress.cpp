@@ -10,12 +10,18 @@ const char* progressStateName(ProgressReport::State s)
 {
   switch (s)
   {
-    case ProgressReport::kNone: return "none";
-    case ProgressReport::kLoaded: return "loaded";
-    case ProgressReport::kWaiting: return "waiting";
-    case ProgressReport::kRunning: return "running";
-    case ProgressReport::kDone: return "done";
-    case ProgressReport::kAborted: return "aborted";
+    case ProgressReport::kNone:
+      return "none";
+    case ProgressReport::kLoaded:
+      return "loaded";
+    case ProgressReport::kWaiting:
+      return "waiting";
+    case ProgressReport::kRunning:
+      return "running";
+    case ProgressReport::kDone:
+      return "done";
+    case ProgressReport::kAborted:
+      return "aborted";
   }
   return "?";
 }
@@ -88,7 +94,8 @@ void ProgressTracker::done()
 bool ProgressTracker::abort(const std::string& why)
 {
   std::lock_guard<std::mutex> l(m_);
-  if (p_.state != ProgressReport::kRunning && p_.state != ProgressReport::kWaiting) return false;
+  if (p_.state != ProgressReport::kRunning && p_.state != ProgressReport::kWaiting)
+    return false;
   p_.state = ProgressReport::kAborted;
   p_.message = why;
   return true;
@@ -98,9 +105,9 @@ ProgressReport ProgressTracker::snapshot() const
 {
   std::lock_guard<std::mutex> l(m_);
   ProgressReport r = p_;
-  r.fraction = r.state == ProgressReport::kDone ? 1.0
-               : r.duration > 0 ? std::min(1.0, std::max(0.0, r.elapsed / r.duration))
-                                : 0.0;
+  r.fraction = r.state == ProgressReport::kDone ? 1.0 :
+               r.duration > 0                   ? std::min(1.0, std::max(0.0, r.elapsed / r.duration)) :
+                                                  0.0;
   return r;
 }
 

@@ -30,7 +30,8 @@ void QuietHold::apply(bool holding, const Reference& r, const std::array<double,
       count_[j] = settled ? count_[j] + 1 : 0;
       quiet_[j] = settled && count_[j] >= std::max(1, p_.settle_cycles);
     }
-    if (!quiet_[j]) continue;
+    if (!quiet_[j])
+      continue;
     out[j].tau_eq = 0.0;
     out[j].tau_fb = inertia[j] * (p_.stiffness * e_lp - p_.damping * v_slow[j]);
     out[j].tau = std::max(-tau_max[j], std::min(tau_max[j], out[j].tau_fb));

@@ -9,17 +9,21 @@
 
 namespace skater_driver
 {
-Recorder::Recorder(std::size_t max_records, std::size_t max_frames) : rec_(max_records), fr_(max_frames) {}
+Recorder::Recorder(std::size_t max_records, std::size_t max_frames) : rec_(max_records), fr_(max_frames)
+{
+}
 
 void Recorder::add(const CycleRecord& r)
 {
   std::lock_guard<std::mutex> l(m_);
   rec_[rec_head_] = r;
   rec_head_ = (rec_head_ + 1) % rec_.size();
-  if (rec_count_ < rec_.size()) ++rec_count_;
+  if (rec_count_ < rec_.size())
+    ++rec_count_;
   if (r.script_time >= 0.0)
   {
-    if (!in_script_) script_first_ = r.cycle;
+    if (!in_script_)
+      script_first_ = r.cycle;
     in_script_ = true;
     have_script_ = true;
     script_last_ = r.cycle;
@@ -35,13 +39,15 @@ void Recorder::addFrame(const RawFrame& f)
   std::lock_guard<std::mutex> l(m_);
   fr_[fr_head_] = f;
   fr_head_ = (fr_head_ + 1) % fr_.size();
-  if (fr_count_ < fr_.size()) ++fr_count_;
+  if (fr_count_ < fr_.size())
+    ++fr_count_;
 }
 
 bool Recorder::latest(CycleRecord& r) const
 {
   std::lock_guard<std::mutex> l(m_);
-  if (!rec_count_) return false;
+  if (!rec_count_)
+    return false;
   r = rec_[(rec_head_ + rec_.size() - 1) % rec_.size()];
   return true;
 }
@@ -80,13 +86,15 @@ Recorder::Window Recorder::cycles(uint64_t first, uint64_t last) const
     for (std::size_t k = 0; k < rec_count_; ++k)
     {
       const CycleRecord& r = rec_[(start + k) % rec_.size()];
-      if (r.cycle >= first && r.cycle <= last) w.records.push_back(r);
+      if (r.cycle >= first && r.cycle <= last)
+        w.records.push_back(r);
     }
     const std::size_t fs = (fr_head_ + fr_.size() - fr_count_) % fr_.size();
     for (std::size_t k = 0; k < fr_count_; ++k)
     {
       const RawFrame& f = fr_[(fs + k) % fr_.size()];
-      if (f.cycle >= first && f.cycle <= last) w.frames.push_back(f);
+      if (f.cycle >= first && f.cycle <= last)
+        w.frames.push_back(f);
     }
   }
   w.contiguous = contiguous(w.records, w.gap);
@@ -104,7 +112,8 @@ Recorder::Window Recorder::lastSeconds(double seconds) const
   uint64_t first = 0, last = 0;
   {
     std::lock_guard<std::mutex> l(m_);
-    if (!rec_count_) return Window();
+    if (!rec_count_)
+      return Window();
     const CycleRecord& newest = rec_[(rec_head_ + rec_.size() - 1) % rec_.size()];
     last = newest.cycle;
     const std::size_t start = (rec_head_ + rec_.size() - rec_count_) % rec_.size();
@@ -127,7 +136,8 @@ Recorder::Window Recorder::lastScript() const
   uint64_t first, last;
   {
     std::lock_guard<std::mutex> l(m_);
-    if (!have_script_) return Window();
+    if (!have_script_)
+      return Window();
     first = script_first_;
     last = script_last_;
   }
@@ -152,7 +162,8 @@ SavePaths savePaths(const std::string& data_dir, const std::string& bag_path, co
     return p;
   }
   std::string b = p.bag;
-  if (b.size() > 4 && b.compare(b.size() - 4, 4, ".bag") == 0) b.resize(b.size() - 4);
+  if (b.size() > 4 && b.compare(b.size() - 4, 4, ".bag") == 0)
+    b.resize(b.size() - 4);
   p.candump = b + ".log";
   return p;
 }
@@ -160,16 +171,19 @@ SavePaths savePaths(const std::string& data_dir, const std::string& bag_path, co
 void writeCandump(const Recorder::Window& w, const std::string& path, const std::string& iface)
 {
   std::ofstream log(path);
-  if (!log) throw std::runtime_error("cannot write " + path);
+  if (!log)
+    throw std::runtime_error("cannot write " + path);
   skater_can::CandumpWriter wr(log, iface);
   for (const RawFrame& f : w.frames)
   {
     skater_can::Frame fr = f.frame;
-    if (fr.timestamp.count() == 0) fr.timestamp = std::chrono::nanoseconds(1);
+    if (fr.timestamp.count() == 0)
+      fr.timestamp = std::chrono::nanoseconds(1);
     wr.write(fr, f.tx ? 'T' : 'R');
   }
   log.close();
-  if (!log) throw std::runtime_error("error writing " + path);
+  if (!log)
+    throw std::runtime_error("error writing " + path);
 }
 
 }  // namespace skater_driver

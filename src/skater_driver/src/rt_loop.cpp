@@ -26,11 +26,16 @@ uint32_t linkFaultsToDriver(uint16_t f)
 {
   namespace lf = skater_can::link_fault;
   uint32_t d = 0;
-  if (f & lf::kHeartbeatLost) d |= fault::kHeartbeatLost;
-  if (f & lf::kVersion) d |= fault::kVersion;
-  if (f & lf::kBoxReset) d |= fault::kBoxReset;
-  if (f & lf::kForeignCommand) d |= fault::kForeignCommander;
-  if (f & lf::kEncoderJump) d |= fault::kSensorJump;
+  if (f & lf::kHeartbeatLost)
+    d |= fault::kHeartbeatLost;
+  if (f & lf::kVersion)
+    d |= fault::kVersion;
+  if (f & lf::kBoxReset)
+    d |= fault::kBoxReset;
+  if (f & lf::kForeignCommand)
+    d |= fault::kForeignCommander;
+  if (f & lf::kEncoderJump)
+    d |= fault::kSensorJump;
   return d;
 }
 
@@ -56,10 +61,14 @@ RtLoop::RtLoop(Controller& controller, std::unique_ptr<skater_can::Bus> bus, con
   , frames_(cfg.record_queue * 3)
   , link_(cfg.link)
 {
-  if (!bus_) throw std::invalid_argument("RtLoop needs a bus");
+  if (!bus_)
+    throw std::invalid_argument("RtLoop needs a bus");
 }
 
-RtLoop::~RtLoop() { stop(); }
+RtLoop::~RtLoop()
+{
+  stop();
+}
 
 std::string RtLoop::warnings() const
 {
@@ -81,7 +90,8 @@ bool RtLoop::popEvent(Event& e)
 
 double RtLoop::now() const
 {
-  if (cfg_.lockstep) return double(cycle_.load()) * cfg_.period;
+  if (cfg_.lockstep)
+    return double(cycle_.load()) * cfg_.period;
   return (monotonicNs() - t0_ns_.load()) * 1e-9;
 }
 
@@ -118,7 +128,8 @@ uint64_t RtLoop::grant(uint64_t cycles)
 
 void RtLoop::start()
 {
-  if (running_) return;
+  if (running_)
+    return;
   stop_ = false;
   running_ = true;
   t0_ns_ = monotonicNs();
@@ -135,7 +146,8 @@ void RtLoop::start()
 
 double RtLoop::threadCpuSeconds() const
 {
-  if (!thread_.joinable()) return cpu_seconds_at_stop_;
+  if (!thread_.joinable())
+    return cpu_seconds_at_stop_;
   clockid_t id;
   timespec ts;
   if (pthread_getcpuclockid(const_cast<std::thread&>(thread_).native_handle(), &id) != 0 || clock_gettime(id, &ts) != 0)
@@ -145,9 +157,11 @@ double RtLoop::threadCpuSeconds() const
 
 void RtLoop::stop()
 {
-  if (thread_.joinable()) cpu_seconds_at_stop_ = threadCpuSeconds();
+  if (thread_.joinable())
+    cpu_seconds_at_stop_ = threadCpuSeconds();
   stop_ = true;
-  if (thread_.joinable()) thread_.join();
+  if (thread_.joinable())
+    thread_.join();
   running_ = false;
 }
 
@@ -156,8 +170,10 @@ void RtLoop::setupThread()
   std::string w;
   if (cfg_.lock_memory)
   {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) mem_locked_ = true;
-    else w += std::string("mlockall refused (") + std::strerror(errno) + "): page faults may delay the loop; ";
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+      mem_locked_ = true;
+    else
+      w += std::string("mlockall refused (") + std::strerror(errno) + "): page faults may delay the loop; ";
   }
   if (cfg_.cpu >= 0)
   {
@@ -172,14 +188,16 @@ void RtLoop::setupThread()
     sched_param sp{};
     sp.sched_priority = cfg_.priority;
     const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    if (rc == 0) rt_granted_ = true;
+    if (rc == 0)
+      rt_granted_ = true;
     else
       w += std::string("SCHED_FIFO priority ") + std::to_string(cfg_.priority) + " refused (" + std::strerror(rc) +
            "): running with the default scheduler, expect more jitter (needs CAP_SYS_NICE or rtprio limits)";
   }
   // pre-fault a stack region so the first cycles do not take page faults
   volatile char stack[64 * 1024];
-  for (std::size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
+  for (std::size_t i = 0; i < sizeof stack; i += 4096)
+    stack[i] = 0;
   std::lock_guard<std::mutex> l(warn_mutex_);  // before the first cycle; never taken afterwards
   warnings_ = w;
 }
@@ -190,15 +208,18 @@ void RtLoop::pushFrame(const skater_can::Frame& f, bool tx)
   r.frame = f;
   r.tx = tx;
   r.cycle = cycle_.load(std::memory_order_relaxed) + 1;  // = CycleRecord::cycle of this iteration
-  if (!frames_.push(r)) counters_.frames_dropped.fetch_add(1, std::memory_order_relaxed);
+  if (!frames_.push(r))
+    counters_.frames_dropped.fetch_add(1, std::memory_order_relaxed);
 }
 
 bool RtLoop::noteBusEvent(const skater_can::ReceiveResult& rr, bool& bus_off)
 {
   using skater_can::BusEvent;
   counters_.bus_events.fetch_add(1, std::memory_order_relaxed);
-  if (rr.event == BusEvent::kBusOff || rr.event == BusEvent::kInterfaceDown) bus_off = true;
-  if (rr.event == BusEvent::kRestarted || rr.event == BusEvent::kReopened) bus_off = false;
+  if (rr.event == BusEvent::kBusOff || rr.event == BusEvent::kInterfaceDown)
+    bus_off = true;
+  if (rr.event == BusEvent::kRestarted || rr.event == BusEvent::kReopened)
+    bus_off = false;
   return rr.status != skater_can::ReceiveStatus::kError;
 }
 
@@ -266,50 +287,60 @@ void RtLoop::run()
     }
     else
     {
-      if (cfg_.gated && !waitForWork(rec)) break;
+      if (cfg_.gated && !waitForWork(rec))
+        break;
       wake = monotonicNs();
       in.time = double(cycle_.load(std::memory_order_relaxed)) * cfg_.period;
       now_s_ = in.time;
-      if (sent_any) waitAnswer(wake, in, bus_off);
+      if (sent_any)
+        waitAnswer(wake, in, bus_off);
     }
     // 2. the cycle: link rules, requests, controller, command
     const int64_t t_compute0 = monotonicNs();
     in.dt = in.time - last_time;
-    if (!(in.dt > 0.0)) in.dt = cfg_.period;
+    if (!(in.dt > 0.0))
+      in.dt = cfg_.period;
     last_time = in.time;
     in.bus_off = bus_off;
     const std::chrono::nanoseconds now_ns(static_cast<int64_t>(in.time * 1e9));
     endLinkCycle(in, now_ns);
     Request req;
-    for (int k = 0; k < 8 && requests_.pop(req); ++k) ctl_.handle(req);
+    for (int k = 0; k < 8 && requests_.pop(req); ++k)
+      ctl_.handle(req);
     ctl_.step(in, cmd, rec);
     skater_can::Frame frame;
     const bool encoded = link_.makeCommand(cmd.setpoint, cmd.enable, cmd.estop, cmd.clear_fault, now_ns, frame).ok();
     const int64_t t_compute1 = monotonicNs();
-    if (encoded) send(frame, rec);
+    if (encoded)
+      send(frame, rec);
     sent_any = true;
     // 3. hand off: events, timing, the record; the gated clock's settle rule
     Event ev;
-    while (ctl_.popEvent(ev)) events_.push(ev);
+    while (ctl_.popEvent(ev))
+      events_.push(ev);
     const int64_t t_end = monotonicNs();
     rec.wake_latency_ns = static_cast<uint32_t>(std::max<int64_t>(0, late_ns));
     rec.compute_ns = static_cast<uint32_t>(t_compute1 - t_compute0);
     timing_.compute.record(t_compute1 - t_compute0);
     timing_.work.record(t_end - wake);
     timing_.cycles.fetch_add(1, std::memory_order_relaxed);
-    if (!records_.push(rec)) counters_.records_dropped.fetch_add(1, std::memory_order_relaxed);
+    if (!records_.push(rec))
+      counters_.records_dropped.fetch_add(1, std::memory_order_relaxed);
     const uint64_t done_cycles = cycle_.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (cfg_.gated) settleStep(done_cycles, rec);
+    if (cfg_.gated)
+      settleStep(done_cycles, rec);
     if (!cfg_.lockstep)
     {
       pace.next += pace.period_ns;
-      if (t_end > pace.next) timing_.overruns.fetch_add(1, std::memory_order_relaxed);
+      if (t_end > pace.next)
+        timing_.overruns.fetch_add(1, std::memory_order_relaxed);
     }
   }
   // leave the motors off
   skater_can::Frame frame;
-  if (link_.makeCommand({ { 0, 0 } }, false, false, false, std::chrono::nanoseconds(static_cast<int64_t>(now_s_ * 1e9)),
-                        frame)
+  if (link_
+          .makeCommand({ { 0, 0 } }, false, false, false, std::chrono::nanoseconds(static_cast<int64_t>(now_s_ * 1e9)),
+                       frame)
           .ok())
     bus_->send(frame);
 }
@@ -322,11 +353,13 @@ int64_t RtLoop::waitDeadline(Pacing& p, int64_t& late_ns)
   {
   }
   int64_t wake = monotonicNs();
-  while (p.spin_ns > 0 && wake < p.next) wake = monotonicNs();
+  while (p.spin_ns > 0 && wake < p.next)
+    wake = monotonicNs();
   const int64_t late = wake - p.next;
   late_ns = late;
   timing_.wake_latency.record(late);
-  if (p.last_wake) timing_.period.record(wake - p.last_wake);
+  if (p.last_wake)
+    timing_.period.record(wake - p.last_wake);
   p.last_wake = wake;
   if (late > p.period_ns)
   {
@@ -346,8 +379,10 @@ void RtLoop::receiveQueued(CycleInput& in, bool& bus_off, int max, bool note_eve
   for (int k = 0; k < max; ++k)
   {
     const skater_can::ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(0));
-    if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
-    else if (!note_events || rr.status == ReceiveStatus::kTimeout || !noteBusEvent(rr, bus_off)) break;
+    if (rr.status == ReceiveStatus::kFrame)
+      processFrame(frame, in);
+    else if (!note_events || rr.status == ReceiveStatus::kTimeout || !noteBusEvent(rr, bus_off))
+      break;
   }
 }
 
@@ -361,7 +396,8 @@ bool RtLoop::waitForWork(const CycleRecord& last)
   {
     if (!waited)
     {
-      if (cycle_.load(std::memory_order_relaxed) > 0) stopped_.write(last);  // the last cycle's, lock-free
+      if (cycle_.load(std::memory_order_relaxed) > 0)
+        stopped_.write(last);  // the last cycle's, lock-free
       idle_.store(true, std::memory_order_release);
     }
     waited = true;
@@ -383,11 +419,15 @@ void RtLoop::waitAnswer(int64_t wake, CycleInput& in, bool& bus_off)
   while (!in.have_sensor && !stop_.load(std::memory_order_relaxed))
   {
     const int64_t left = deadline - monotonicNs();
-    if (left <= 0) break;
+    if (left <= 0)
+      break;
     const skater_can::ReceiveResult rr = bus_->receive(frame, std::chrono::nanoseconds(left));
-    if (rr.status == ReceiveStatus::kTimeout) break;
-    if (rr.status == ReceiveStatus::kFrame) processFrame(frame, in);
-    else if (!noteBusEvent(rr, bus_off)) break;
+    if (rr.status == ReceiveStatus::kTimeout)
+      break;
+    if (rr.status == ReceiveStatus::kFrame)
+      processFrame(frame, in);
+    else if (!noteBusEvent(rr, bus_off))
+      break;
   }
   receiveQueued(in, bus_off, 8, false);  // anything else already queued (heartbeats), without waiting
 }
@@ -412,13 +452,15 @@ void RtLoop::send(skater_can::Frame& frame, CycleRecord& rec)
   skater_can::CommandFrame sent;
   skater_can::decode(frame, sent);
   rec.seq_sent = sent.seq;
-  if (!sent.enable) rec.dac = { { 0, 0 } };  // the link withholds Enable (comm not up, version, box reset)
+  if (!sent.enable)
+    rec.dac = { { 0, 0 } };  // the link withholds Enable (comm not up, version, box reset)
   // the candump log's transmit stamp: when it was sent (CLOCK_REALTIME, like the kernel's receive
   // stamps)
   timespec rt;
   clock_gettime(CLOCK_REALTIME, &rt);
   frame.timestamp = std::chrono::nanoseconds(int64_t(rt.tv_sec) * 1000000000LL + rt.tv_nsec);
-  if (!bus_->send(frame)) counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
+  if (!bus_->send(frame))
+    counters_.send_failures.fetch_add(1, std::memory_order_relaxed);
   pushFrame(frame, true);
 }
 

@@ -66,22 +66,28 @@ std::vector<double> clampedSplineM(const std::vector<double>& t, const std::vect
 ScriptInterpolator::ScriptInterpolator(const Script& s) : t_(s.times)
 {
   const std::size_t n = t_.size();
-  if (n < 2) throw std::invalid_argument("script needs at least 2 knots");
-  if (s.positions.size() != n) throw std::invalid_argument("positions and times differ in length");
+  if (n < 2)
+    throw std::invalid_argument("script needs at least 2 knots");
+  if (s.positions.size() != n)
+    throw std::invalid_argument("positions and times differ in length");
   for (std::size_t i = 1; i < n; ++i)
-    if (!(t_[i] > t_[i - 1])) throw std::invalid_argument("script times must strictly increase");
+    if (!(t_[i] > t_[i - 1]))
+      throw std::invalid_argument("script times must strictly increase");
   const bool has_v = !s.velocities.empty(), has_a = !s.accelerations.empty();
   c_.resize(n - 1);
   for (int j = 0; j < 2; ++j)
   {
     std::vector<double> p(n), v(n, 0.0), a(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) p[i] = s.positions[i].at(j);
+    for (std::size_t i = 0; i < n; ++i)
+      p[i] = s.positions[i].at(j);
     if (has_v)
     {
-      for (std::size_t i = 0; i < n; ++i) v[i] = s.velocities.at(i).at(j);
+      for (std::size_t i = 0; i < n; ++i)
+        v[i] = s.velocities.at(i).at(j);
       if (has_a)
       {
-        for (std::size_t i = 0; i < n; ++i) a[i] = s.accelerations.at(i).at(j);
+        for (std::size_t i = 0; i < n; ++i)
+          a[i] = s.accelerations.at(i).at(j);
       }
       else
       {
@@ -112,8 +118,10 @@ std::size_t ScriptInterpolator::segmentAt(double t) const
   const std::size_t nseg = c_.size();
   std::size_t i = std::min(cursor_, nseg - 1);
   // fast path: same or next segment (time moves forward in the loop)
-  if (t >= t_[i] && t < t_[i + 1]) return i;
-  if (i + 1 < nseg && t >= t_[i + 1] && t < t_[i + 2]) return i + 1;
+  if (t >= t_[i] && t < t_[i + 1])
+    return i;
+  if (i + 1 < nseg && t >= t_[i + 1] && t < t_[i + 2])
+    return i + 1;
   auto it = std::upper_bound(t_.begin(), t_.end(), t);
   std::size_t k = it == t_.begin() ? 0 : static_cast<std::size_t>(it - t_.begin()) - 1;
   return std::min(k, nseg - 1);
@@ -122,10 +130,12 @@ std::size_t ScriptInterpolator::segmentAt(double t) const
 Reference ScriptInterpolator::evaluate(double t) const
 {
   Reference r;
-  if (c_.empty()) return r;
+  if (c_.empty())
+    return r;
   if (t < t_.front())
   {
-    for (int j = 0; j < 2; ++j) r.q[j] = c_.front()[j][0];
+    for (int j = 0; j < 2; ++j)
+      r.q[j] = c_.front()[j][0];
     return r;
   }
   if (t >= t_.back())

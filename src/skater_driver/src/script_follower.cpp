@@ -13,7 +13,8 @@ ScriptFollower::Phase ScriptFollower::evaluate(double t, const std::array<double
   }
   started_ = true;
   r = script_->evaluate(script_->startTime() + (t - t0_));
-  if (t - t0_ < script_->duration()) return Phase::kRunning;
+  if (t - t0_ < script_->duration())
+    return Phase::kRunning;
   r.qd = { { 0, 0 } };
   r.qdd = { { 0, 0 } };
   return Phase::kDone;

@@ -14,7 +14,8 @@ uint32_t ScriptStore::load(std::unique_ptr<ScriptInterpolator> s)
 const ScriptInterpolator* ScriptStore::checkout(uint32_t& id)
 {
   std::lock_guard<std::mutex> l(m_);
-  if (!loaded_.script) return nullptr;
+  if (!loaded_.script)
+    return nullptr;
   const ScriptInterpolator* p = loaded_.script.get();
   id = loaded_.id;
   in_use_[p] = std::move(loaded_);
@@ -28,7 +29,8 @@ bool ScriptStore::retire(const ScriptInterpolator* s)
   {
     std::lock_guard<std::mutex> l(m_);
     const auto it = in_use_.find(s);
-    if (it == in_use_.end()) return false;
+    if (it == in_use_.end())
+      return false;
     freed = std::move(it->second.script);
     in_use_.erase(it);
   }
@@ -41,9 +43,12 @@ bool ScriptStore::giveBack(const ScriptInterpolator* s)
   {
     std::lock_guard<std::mutex> l(m_);
     const auto it = in_use_.find(s);
-    if (it == in_use_.end()) return false;
-    if (!loaded_.script) loaded_ = std::move(it->second);
-    else freed = std::move(it->second.script);
+    if (it == in_use_.end())
+      return false;
+    if (!loaded_.script)
+      loaded_ = std::move(it->second);
+    else
+      freed = std::move(it->second.script);
     in_use_.erase(it);
   }
   return true;
@@ -52,7 +57,8 @@ bool ScriptStore::giveBack(const ScriptInterpolator* s)
 bool ScriptStore::loaded(uint32_t* id) const
 {
   std::lock_guard<std::mutex> l(m_);
-  if (id) *id = loaded_.id;
+  if (id)
+    *id = loaded_.id;
   return loaded_.script != nullptr;
 }
 

@@ -68,26 +68,36 @@ ValidationResult validateScript(const Script& s, const ScriptLimits& lim, const 
   {
     int k = -1;
     for (int j = 0; j < 2; ++j)
-      if (s.joint_names[c] == kJoint[j]) k = j;
-    if (k < 0) return fail(fmt("joint_names[%d] = '%s' is not a driven joint (arm1_joint, arm2_joint)", c, s.joint_names[c].c_str()));
-    if (idx[k] >= 0) return fail(fmt("joint_names[%d] = '%s' appears twice", c, s.joint_names[c].c_str()));
+      if (s.joint_names[c] == kJoint[j])
+        k = j;
+    if (k < 0)
+      return fail(
+          fmt("joint_names[%d] = '%s' is not a driven joint (arm1_joint, arm2_joint)", c, s.joint_names[c].c_str()));
+    if (idx[k] >= 0)
+      return fail(fmt("joint_names[%d] = '%s' appears twice", c, s.joint_names[c].c_str()));
     idx[k] = c;
   }
   const std::size_t n = s.times.size();
-  if (n < 2) return fail(fmt("times has %zu knots; a script needs at least 2", n));
+  if (n < 2)
+    return fail(fmt("times has %zu knots; a script needs at least 2", n));
   std::string err;
-  if (!checkTable(s.positions, "positions", n, 2, err)) return fail(err);
-  if (!s.velocities.empty() && !checkTable(s.velocities, "velocities", n, 2, err)) return fail(err);
+  if (!checkTable(s.positions, "positions", n, 2, err))
+    return fail(err);
+  if (!s.velocities.empty() && !checkTable(s.velocities, "velocities", n, 2, err))
+    return fail(err);
   if (!s.accelerations.empty() && s.velocities.empty())
     return fail("accelerations given without velocities");
-  if (!s.accelerations.empty() && !checkTable(s.accelerations, "accelerations", n, 2, err)) return fail(err);
+  if (!s.accelerations.empty() && !checkTable(s.accelerations, "accelerations", n, 2, err))
+    return fail(err);
   for (std::size_t i = 0; i < n; ++i)
   {
-    if (!std::isfinite(s.times[i])) return fail(fmt("times[%zu] = %g is not finite", i, s.times[i]));
-    if (i == 0 && s.times[0] < 0.0) return fail(fmt("times[0] = %g s is negative", s.times[0]));
+    if (!std::isfinite(s.times[i]))
+      return fail(fmt("times[%zu] = %g is not finite", i, s.times[i]));
+    if (i == 0 && s.times[0] < 0.0)
+      return fail(fmt("times[0] = %g s is negative", s.times[0]));
     if (i > 0 && !(s.times[i] > s.times[i - 1]))
-      return fail(fmt("times[%zu] = %.6f s is not greater than times[%zu] = %.6f s (times must strictly increase)",
-                      i, s.times[i], i - 1, s.times[i - 1]));
+      return fail(fmt("times[%zu] = %.6f s is not greater than times[%zu] = %.6f s (times must strictly increase)", i,
+                      s.times[i], i - 1, s.times[i - 1]));
   }
   if (s.times.back() - s.times.front() > lim.max_duration)
     return fail(fmt("duration %.3f s exceeds max_duration %.3f s", s.times.back() - s.times.front(), lim.max_duration));
@@ -99,12 +109,15 @@ ValidationResult validateScript(const Script& s, const ScriptLimits& lim, const 
   auto reorder = [&](const std::vector<std::vector<double>>& in) {
     std::vector<std::vector<double>> out;
     out.reserve(in.size());
-    for (const auto& row : in) out.push_back({ row[idx[0]], row[idx[1]] });
+    for (const auto& row : in)
+      out.push_back({ row[idx[0]], row[idx[1]] });
     return out;
   };
   ns.positions = reorder(s.positions);
-  if (!s.velocities.empty()) ns.velocities = reorder(s.velocities);
-  if (!s.accelerations.empty()) ns.accelerations = reorder(s.accelerations);
+  if (!s.velocities.empty())
+    ns.velocities = reorder(s.velocities);
+  if (!s.accelerations.empty())
+    ns.accelerations = reorder(s.accelerations);
 
   double lo[2], hi[2], vmax[2];
   for (int j = 0; j < 2; ++j)
@@ -120,7 +133,8 @@ ValidationResult validateScript(const Script& s, const ScriptLimits& lim, const 
       const double p = ns.positions[i][j];
       if (p < lo[j] || p > hi[j])
         return fail(fmt("knot %zu (t = %.6f s): %s position %.6f rad outside [lower + margin, upper - margin] = "
-                        "[%.6f, %.6f] rad", i, ns.times[i], kJoint[j], p, lo[j], hi[j]));
+                        "[%.6f, %.6f] rad",
+                        i, ns.times[i], kJoint[j], p, lo[j], hi[j]));
     }
   // start matches the current position
   for (int j = 0; j < 2; ++j)
@@ -128,8 +142,8 @@ ValidationResult validateScript(const Script& s, const ScriptLimits& lim, const 
     const double d = ns.positions[0][j] - current[j];
     if (!(std::abs(d) <= lim.start_tolerance))
       return fail(fmt("start: %s script starts at %.6f rad but the arm is at %.6f rad (|difference| %.6f > "
-                      "start_tolerance %.6f rad)", kJoint[j], ns.positions[0][j], current[j], std::abs(d),
-                      lim.start_tolerance));
+                      "start_tolerance %.6f rad)",
+                      kJoint[j], ns.positions[0][j], current[j], std::abs(d), lim.start_tolerance));
   }
 
   // every interpolated sample
@@ -147,16 +161,20 @@ ValidationResult validateScript(const Script& s, const ScriptLimits& lim, const 
       const std::size_t seg = interp.segmentAt(t);
       if (ref.q[j] < lo[j] || ref.q[j] > hi[j])
         e = fmt("sample %zu (t = %.6f s, between knots %zu and %zu): %s position %.6f rad outside [lower + margin, "
-                "upper - margin] = [%.6f, %.6f] rad", k, t, seg, seg + 1, kJoint[j], ref.q[j], lo[j], hi[j]);
+                "upper - margin] = [%.6f, %.6f] rad",
+                k, t, seg, seg + 1, kJoint[j], ref.q[j], lo[j], hi[j]);
       else if (std::abs(ref.qd[j]) > vmax[j])
         e = fmt("sample %zu (t = %.6f s, between knots %zu and %zu): %s velocity %.6f rad/s exceeds the limit %.6f "
-                "rad/s", k, t, seg, seg + 1, kJoint[j], ref.qd[j], vmax[j]);
+                "rad/s",
+                k, t, seg, seg + 1, kJoint[j], ref.qd[j], vmax[j]);
       else if (std::abs(ref.qdd[j]) > lim.max_acceleration)
         e = fmt("sample %zu (t = %.6f s, between knots %zu and %zu): %s acceleration %.6f rad/s^2 exceeds the limit "
-                "%.6f rad/s^2", k, t, seg, seg + 1, kJoint[j], ref.qdd[j], lim.max_acceleration);
+                "%.6f rad/s^2",
+                k, t, seg, seg + 1, kJoint[j], ref.qdd[j], lim.max_acceleration);
       if (!e.empty())
       {
-        if (r.violations == 0) r.error = e;
+        if (r.violations == 0)
+          r.error = e;
         ++r.violations;
       }
     }

@@ -11,8 +11,7 @@ void SensorChecks::reset()
   have_prev_ = { { false, false } };
 }
 
-bool SensorChecks::jump(int j, double counts, double rad_per_count, double dt, double v, double tau_max,
-                        double inertia)
+bool SensorChecks::jump(int j, double counts, double rad_per_count, double dt, double v, double tau_max, double inertia)
 {
   const bool had = have_prev_[j];
   const double prev = prev_[j];
@@ -27,8 +26,7 @@ bool SensorChecks::jump(int j, double counts, double rad_per_count, double dt, d
   return !(dev <= accel + p_.jump_slack_counts);
 }
 
-bool SensorChecks::stuck(int j, double counts, double rad_per_count, double dt, double tau, double v,
-                         double inertia)
+bool SensorChecks::stuck(int j, double counts, double rad_per_count, double dt, double tau, double v, double inertia)
 {
   Window& w = w_[j];
   if (!(std::abs(v) <= p_.rest_velocity))

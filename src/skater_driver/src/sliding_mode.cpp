@@ -5,16 +5,21 @@ namespace skater_driver
 {
 const char* SlidingModeGains::check() const
 {
-  if (!(std::isfinite(lambda) && lambda > 0.0)) return "lambda must be finite and > 0 [1/s]";
-  if (!(std::isfinite(phi) && phi > 0.0)) return "phi must be finite and > 0 [rad/s]";
-  if (!(std::isfinite(k_switch) && k_switch >= 0.0)) return "k_switch must be finite and >= 0 [rad/s^2]";
-  if (!(std::isfinite(k_pe) && k_pe >= 0.0)) return "k_pe must be finite and >= 0 [1/s^2]";
-  if (!(std::isfinite(tau_max) && tau_max > 0.0)) return "tau_max must be finite and > 0 [N m]";
+  if (!(std::isfinite(lambda) && lambda > 0.0))
+    return "lambda must be finite and > 0 [1/s]";
+  if (!(std::isfinite(phi) && phi > 0.0))
+    return "phi must be finite and > 0 [rad/s]";
+  if (!(std::isfinite(k_switch) && k_switch >= 0.0))
+    return "k_switch must be finite and >= 0 [rad/s^2]";
+  if (!(std::isfinite(k_pe) && k_pe >= 0.0))
+    return "k_pe must be finite and >= 0 [1/s^2]";
+  if (!(std::isfinite(tau_max) && tau_max > 0.0))
+    return "tau_max must be finite and > 0 [N m]";
   return "";
 }
 
-SlidingModeOutput slidingModeLaw(const SlidingModeGains& g, double q_d, double qd_d, double q, double qd,
-                                 double tau_eq, double inertia)
+SlidingModeOutput slidingModeLaw(const SlidingModeGains& g, double q_d, double qd_d, double q, double qd, double tau_eq,
+                                 double inertia)
 {
   SlidingModeOutput o;
   o.e = q_d - q;

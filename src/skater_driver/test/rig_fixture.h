@@ -44,10 +44,19 @@ struct SimBox
     const auto& p = box.config().pots[j];
     return p.zero_angle - p.offset_error * trueGain(j);
   }
-  bool estopLatched() const { return (box.faultFlags() & (skater_can::fault::kEstopCommand | skater_can::fault::kEstopButton)) != 0; }
-  bool motorsOn() const { return box.motorsOn(); }
+  bool estopLatched() const
+  {
+    return (box.faultFlags() & (skater_can::fault::kEstopCommand | skater_can::fault::kEstopButton)) != 0;
+  }
+  bool motorsOn() const
+  {
+    return box.motorsOn();
+  }
   /// Last applied motor torques [N m].
-  double tau(int j) const { return box.physics().motorTorque(j); }
+  double tau(int j) const
+  {
+    return box.physics().motorTorque(j);
+  }
 
   /// One command frame in; the sensor answer (false: none).
   bool answer(const skater_can::CommandFrame& c, skater_can::SensorFrame& s)
@@ -64,10 +73,14 @@ struct SimBox
   }
 
 private:
-  static Vec3 toSim(const Vec3& v) { return Vec3(v(2), v(0), v(1)); }
+  static Vec3 toSim(const Vec3& v)
+  {
+    return Vec3(v(2), v(0), v(1));
+  }
   void push()
   {
-    if (q != q_seen_ || qd != qd_seen_) box.physics().reset(toSim(q), toSim(qd));
+    if (q != q_seen_ || qd != qd_seen_)
+      box.physics().reset(toSim(q), toSim(qd));
     skater_sim::FaultSettings f = box.faults();
     for (int j = 0; j < 2; ++j)
     {
@@ -112,7 +125,10 @@ struct ClosedLoop
     params.motor.rotor_inertia = 0.0;  // the box runs the memo-ideal physics
   }
   /// Limits of arm j (URDF).
-  const JointLimits& limit(int j) const { return ctl->dynamics().limit(j); }
+  const JointLimits& limit(int j) const
+  {
+    return ctl->dynamics().limit(j);
+  }
 
   /// Build with the nominal pot map = the box's nominal (or `cal` if given).
   void build(const PotCalibration* cal = nullptr)
@@ -136,24 +152,28 @@ struct ClosedLoop
     in.have_sensor = have && seq_offset == 0;
     in.stale_sensor = have && seq_offset != 0;
     in.sensor = last;
-    if (in.have_sensor) in.encoder_count = encoder.update(last.encoder);
+    if (in.have_sensor)
+      in.encoder_count = encoder.update(last.encoder);
     in.bus_off = bus_off;
     in.box_fault = last.fault_latched || last.estop_active;
     ctl->step(in, cmd, rec);
     Event e;
-    while (ctl->popEvent(e)) events.push_back(e);
+    while (ctl->popEvent(e))
+      events.push_back(e);
     cmd.seq = seq;  // numbered as skater_can::DriverLink does on the real link
     seq = skater_can::seqNext(seq);
     skater_can::SensorFrame s;
     const bool got = box->answer(cmd, s);
-    if (got) last = s;
+    if (got)
+      last = s;
     have = got && !drop;
     t += params.period;
   }
   void run(double seconds)
   {
     const int n = static_cast<int>(seconds / params.period + 0.5);
-    for (int i = 0; i < n; ++i) cycle();
+    for (int i = 0; i < n; ++i)
+      cycle();
   }
   uint32_t request(Request r)
   {
@@ -161,14 +181,16 @@ struct ClosedLoop
     r.id = ++id;
     ctl->handle(r);
     Event e;
-    while (ctl->popEvent(e)) events.push_back(e);
+    while (ctl->popEvent(e))
+      events.push_back(e);
     return r.id;
   }
   /// The reply to request id, or kNone.
   Event::Type reply(uint32_t id) const
   {
     for (const auto& e : events)
-      if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected)) return e.type;
+      if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected))
+        return e.type;
     return Event::kNone;
   }
   /// Request a run of `script` starting `delay` s from now; the reply (accepted/rejected).
@@ -180,7 +202,10 @@ struct ClosedLoop
     r.start_time = t + delay;
     return reply(request(r));
   }
-  bool motorsOff() const { return !cmd.enable && cmd.setpoint[0] == 0 && cmd.setpoint[1] == 0; }
+  bool motorsOff() const
+  {
+    return !cmd.enable && cmd.setpoint[0] == 0 && cmd.setpoint[1] == 0;
+  }
   /// Start-up, then hold where the arms are.
   void startHolding()
   {

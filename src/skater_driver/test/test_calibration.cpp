@@ -17,7 +17,8 @@ std::vector<double> readings(double angle, double gain, double offset, double no
 {
   std::normal_distribution<double> nd(0.0, noise_counts);
   std::vector<double> v;
-  for (int i = 0; i < n; ++i) v.push_back(std::round((angle - offset) / gain + nd(rng)));
+  for (int i = 0; i < n; ++i)
+    v.push_back(std::round((angle - offset) / gain + nd(rng)));
   return v;
 }
 }  // namespace
@@ -124,7 +125,8 @@ struct ModelArms
   }
   std::array<uint16_t, 2> pot() const
   {
-    return { { uint16_t(std::lround((q[0] - true_offset) / true_gain)), uint16_t(std::lround((q[1] - true_offset) / true_gain)) } };
+    return { { uint16_t(std::lround((q[0] - true_offset) / true_gain)),
+               uint16_t(std::lround((q[1] - true_offset) / true_gain)) } };
   }
   std::array<double, 2> seen() const
   {
@@ -169,7 +171,8 @@ TEST(CalibrationMotion, SamplesBothStopsOfEachArmAndTheFitRecoversThePot)
     if (!arm2_started)
     {
       ASSERT_EQ(r.q[1], hold0[1]) << "cycle " << cycles;
-      if (m.data().n[0][1] == 0) ASSERT_LE(tau_max[0], p.torque);
+      if (m.data().n[0][1] == 0)
+        ASSERT_LE(tau_max[0], p.torque);
     }
     arms.follow(r, T);
     t += T;
@@ -184,10 +187,12 @@ TEST(CalibrationMotion, SamplesBothStopsOfEachArmAndTheFitRecoversThePot)
       ASSERT_EQ(d.n[a][s], p.samples);
       const double stop = s == 0 ? arms.lim[a].lower : arms.lim[a].upper;
       const double counts = std::lround((stop - arms.true_offset) / arms.true_gain);
-      for (int k = 0; k < d.n[a][s]; ++k) ASSERT_EQ(d.counts[a][s][k], counts) << "arm " << a << " stop " << s;
+      for (int k = 0; k < d.n[a][s]; ++k)
+        ASSERT_EQ(d.counts[a][s][k], counts) << "arm " << a << " stop " << s;
     }
   // both back in the middle of the travel (in the nominal angles the motion saw)
-  for (int a = 0; a < 2; ++a) EXPECT_DOUBLE_EQ(hold[a], 0.5 * (0.848 + 5.370));
+  for (int a = 0; a < 2; ++a)
+    EXPECT_DOUBLE_EQ(hold[a], 0.5 * (0.848 + 5.370));
   // the fit of the readings recovers the true map to the pot's quantisation: each stop's counts
   // are rounded by |delta| <= 1/2, so the gain is off by <= 1 count over the span between the
   // stops and the offset by <= g (1/2 + (lower - offset) / (upper - lower))

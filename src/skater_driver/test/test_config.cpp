@@ -12,7 +12,10 @@ using namespace skater_driver;
 
 namespace
 {
-skater_description::Rig model() { return skater_description::loadRig(SKATER_URDF); }
+skater_description::Rig model()
+{
+  return skater_description::loadRig(SKATER_URDF);
+}
 
 /// DriverConfig from text values, as a user types them (skater_params::parseStrings).
 DriverConfig load(const std::map<std::string, std::string>& kv)
@@ -30,7 +33,8 @@ void expectError(const std::map<std::string, std::string>& kv, const std::vector
   }
   catch (const ConfigError& e)
   {
-    for (const auto& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
+    for (const auto& w : words)
+      EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
   }
 }
 }  // namespace
@@ -49,7 +53,8 @@ TEST(Config, DefaultsAreValidAndUseTheUrdf)
 
 TEST(Config, ValuesAreRead)
 {
-  const DriverConfig c = load({ { "clock", "lockstep" }, { "rate", "1000" }, { "gains/lambda", "25" }, { "bus", "vcan0" } });
+  const DriverConfig c =
+      load({ { "clock", "lockstep" }, { "rate", "1000" }, { "gains/lambda", "25" }, { "bus", "vcan0" } });
   EXPECT_TRUE(c.loop.lockstep);
   EXPECT_NEAR(c.loop.period, 1e-3, 1e-15);
   EXPECT_DOUBLE_EQ(c.controller.gains[1].lambda, 25.0);
@@ -85,7 +90,8 @@ TEST(Config, QuietHoldGainsAcceptedExactlyWhenTheLoopIsStable)
     for (double k : { 1.0, 25.0, 200.0, 1000.0, 3000.0, 20000.0 })
       for (double c : { 0.5, 10.0, 30.0, 60.0, 200.0 })
       {
-        if (k > 1e4) continue;  // outside the parameter's own range
+        if (k > 1e4)
+          continue;  // outside the parameter's own range
         const double w = 2.0 * M_PI * fh;
         Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
         m.block<3, 3>(1, 0).setIdentity();
@@ -94,10 +100,11 @@ TEST(Config, QuietHoldGainsAcceptedExactlyWhenTheLoopIsStable)
         m(0, 2) = -(k * w + c * w * w);
         m(0, 3) = -k * w * w;
         const double re = Eigen::EigenSolver<Eigen::Matrix4d>(m).eigenvalues().real().maxCoeff();
-        if (std::abs(re) < 1e-6 * w) continue;  // marginal: either answer is fair
+        if (std::abs(re) < 1e-6 * w)
+          continue;  // marginal: either answer is fair
         const std::map<std::string, std::string> kv = { { "hold/filter_hz", std::to_string(fh) },
-                                                         { "hold/stiffness", std::to_string(k) },
-                                                         { "hold/damping", std::to_string(c) } };
+                                                        { "hold/stiffness", std::to_string(k) },
+                                                        { "hold/damping", std::to_string(c) } };
         bool accepted = true;
         try
         {

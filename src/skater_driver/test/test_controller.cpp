@@ -84,7 +84,8 @@ TEST(Controller, QuietHoldLetsASettledArmGoAndWakesWhenPushed)
   bool woke = false;
   for (int i = 0; i < 2500; ++i)
   {
-    if (i < 40) L.box->q(0) += 0.0005;  // 1.25 rad/s for 16 ms: a push, not a teleport (a sensor jump)
+    if (i < 40)
+      L.box->q(0) += 0.0005;  // 1.25 rad/s for 16 ms: a push, not a teleport (a sensor jump)
     L.cycle();
     woke = woke || !L.ctl->quiet(0);
   }
@@ -166,7 +167,8 @@ TEST(Controller, MoveFeasibilityIsCheckMoves)
   const auto code = [&](const Request& r) {
     const uint32_t id = L.request(r);
     for (const auto& e : L.events)
-      if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected)) return e.code;
+      if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected))
+        return e.code;
     return Event::kOk;
   };
   const Vec3 q0 = L.box->q;
@@ -286,7 +288,8 @@ TEST(Controller, ApplyingACalibrationStopsAndHandsBackARunningScript)
   }
   ASSERT_EQ(L.reply(L.request(ap)), Event::kAccepted);
   bool retired = false;
-  for (const auto& e : L.events) retired = retired || (e.type == Event::kRetired && e.script == &interp);
+  for (const auto& e : L.events)
+    retired = retired || (e.type == Event::kRetired && e.script == &interp);
   EXPECT_TRUE(retired) << "the script must be handed back";
   EXPECT_EQ(L.ctl->mode(), Mode::kHold);
   L.run(0.5);
@@ -305,7 +308,8 @@ TEST(Controller, CommandsDuringAScriptAreRefusedAndAbortRetiresIt)
   L.run(0.3);
   auto code = [&](uint32_t id) {
     for (const auto& e : L.events)
-      if (e.id == id && e.type == Event::kRejected) return e.code;
+      if (e.id == id && e.type == Event::kRejected)
+        return e.code;
     return Event::kOk;
   };
   Request m;
@@ -325,7 +329,8 @@ TEST(Controller, CommandsDuringAScriptAreRefusedAndAbortRetiresIt)
   r.start_time = L.t;
   EXPECT_EQ(code(L.request(r)), Event::kScriptRunning);
   bool other_back = false;
-  for (const auto& e : L.events) other_back = other_back || (e.type == Event::kRetired && e.script == &other);
+  for (const auto& e : L.events)
+    other_back = other_back || (e.type == Event::kRetired && e.script == &other);
   EXPECT_TRUE(other_back) << "a refused script is handed straight back";
   EXPECT_EQ(L.ctl->mode(), Mode::kScript) << "the running script goes on";
   L.run(0.1);
@@ -334,7 +339,8 @@ TEST(Controller, CommandsDuringAScriptAreRefusedAndAbortRetiresIt)
   a.type = Request::kAbort;
   EXPECT_EQ(L.reply(L.request(a)), Event::kAccepted);
   bool back = false;
-  for (const auto& e : L.events) back = back || (e.type == Event::kRetired && e.script == &interp);
+  for (const auto& e : L.events)
+    back = back || (e.type == Event::kRetired && e.script == &interp);
   EXPECT_TRUE(back) << "abort retires the script (its progress ends)";
   EXPECT_EQ(L.ctl->mode(), Mode::kHold);
   EXPECT_EQ(L.reply(L.request(m)), Event::kAccepted) << "and commands are taken again";
@@ -349,7 +355,8 @@ TEST(Controller, ScriptWithBadStartRejectedNoMotion)
   ScriptInterpolator interp(s);
   EXPECT_EQ(L.startScript(&interp), Event::kRejected);
   bool retired = false;
-  for (const auto& e : L.events) retired = retired || (e.type == Event::kRetired && e.script == &interp);
+  for (const auto& e : L.events)
+    retired = retired || (e.type == Event::kRetired && e.script == &interp);
   EXPECT_TRUE(retired);
   L.run(1.0);
   EXPECT_NEAR(L.box->q(0), q0(0), 2e-3);
@@ -404,7 +411,8 @@ void expectLatchZeroes(ClosedLoop& L, uint32_t bit, int max_cycles)
       EXPECT_TRUE(L.motorsOff()) << faultName(bit) << ": motors not zeroed in the latching cycle";
       return;
     }
-    ASSERT_TRUE(L.cmd.enable) << faultName(bit) << ": motors off before the fault (" << faultNames(L.ctl->faults()) << ")";
+    ASSERT_TRUE(L.cmd.enable) << faultName(bit) << ": motors off before the fault (" << faultNames(L.ctl->faults())
+                              << ")";
   }
   FAIL() << faultName(bit) << " never latched";
 }
@@ -438,7 +446,8 @@ TEST(Controller, MissingFramesLatchAfterNAndZero)
   {
     L.cycle();
     ++cycles;
-    if (L.ctl->faults()) EXPECT_TRUE(L.motorsOff());
+    if (L.ctl->faults())
+      EXPECT_TRUE(L.motorsOff());
   }
   // the first cycle without a frame is the one after drop was set (1 cycle latency): N + 2
   EXPECT_EQ(cycles, 5 + 2);
@@ -522,7 +531,8 @@ TEST(Controller, CalibrationRecoversPotGainAndOffset)
   for (int i = 0; i < 60 * 2500 && !got; ++i)
   {
     L.cycle();
-    for (const auto& e : L.events) got = got || (e.type == Event::kCalibrationData && e.id == id);
+    for (const auto& e : L.events)
+      got = got || (e.type == Event::kCalibrationData && e.id == id);
     ASSERT_EQ(L.ctl->faults(), 0u) << faultNames(L.ctl->faults());
   }
   ASSERT_TRUE(got) << "calibration did not finish";
@@ -541,7 +551,8 @@ TEST(Controller, CalibrationRecoversPotGainAndOffset)
   }
   L.request(ap);
   L.run(0.2);
-  for (int a = 0; a < 2; ++a) EXPECT_NEAR(L.rec.q[a], L.box->q(a), 3e-3);
+  for (int a = 0; a < 2; ++a)
+    EXPECT_NEAR(L.rec.q[a], L.box->q(a), 3e-3);
   EXPECT_TRUE(L.ctl->calibrated());
   EXPECT_EQ(L.ctl->mode(), Mode::kHold);
 }

@@ -7,6 +7,7 @@ in the cycle they latch, latching, and resetting only once the cause is gone; ca
 recovering the simulator's potentiometer gain/offset errors. Each test starts from a known state
 (simulator reset, driver reset, hold), so the order does not matter.
 """
+
 import math
 import os
 import tempfile
@@ -19,8 +20,17 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 from skater_msgs.msg import ControllerState, JointScript, ScriptProgress, SimGroundTruth
-from skater_msgs.srv import (DriverCalibrate, DriverCommand, DriverGetState, DriverLoadScript, DriverMove,
-                             DriverRunScript, DriverSaveData, SimInjectFault, SimReset)
+from skater_msgs.srv import (
+    DriverCalibrate,
+    DriverCommand,
+    DriverGetState,
+    DriverLoadScript,
+    DriverMove,
+    DriverRunScript,
+    DriverSaveData,
+    SimInjectFault,
+    SimReset,
+)
 from trajectory_msgs.msg import JointTrajectoryPoint
 
 D = "/skater_driver/"
@@ -29,7 +39,7 @@ ADC_MAX = 4095.0
 # 4 mrad band on the low-passed angle + the pots' noise (0.6 count rms + the 1.45 mrad count: about
 # 3.5 mrad at most over 2500 samples).
 HOLD_ERROR = 8e-3
-SCRIPT_RMS = 0.01      # [rad] stated: RMS tracking error of the test script (1 Hz loops, 0.5 rad)
+SCRIPT_RMS = 0.01  # [rad] stated: RMS tracking error of the test script (1 Hz loops, 0.5 rad)
 FAULT_ESTOP, FAULT_BOX, FAULT_POT, FAULT_MISSING = 1 << 8, 1 << 6, 1 << 2, 1 << 0
 
 
@@ -113,8 +123,9 @@ class DriverSimTest(unittest.TestCase):
     def assert_zeroed_in_latching_cycle(self, bit):
         _, rows = self.saved(last_seconds=20.0)
         # the last transition into the fault (the window may reach back into an earlier test)
-        idx = next((i for i in range(len(rows) - 1, 0, -1)
-                    if rows[i].faults & bit and not rows[i - 1].faults & bit), None)
+        idx = next(
+            (i for i in range(len(rows) - 1, 0, -1) if rows[i].faults & bit and not rows[i - 1].faults & bit), None
+        )
         self.assertIsNotNone(idx, "no latching cycle in the saved window")
         self.assertEqual(rows[idx - 1].faults & bit, 0)
         self.assertEqual(tuple(rows[idx].dac), (0, 0), "motors not zeroed in the latching cycle")
@@ -174,13 +185,15 @@ class DriverSimTest(unittest.TestCase):
             t = i * 0.01
             env = math.sin(math.pi * t) ** 2 if t < 0.5 else 1.0
             denv = math.pi * math.sin(2 * math.pi * t) if t < 0.5 else 0.0
-            ddenv = 2 * math.pi ** 2 * math.cos(2 * math.pi * t) if t < 0.5 else 0.0
+            ddenv = 2 * math.pi**2 * math.cos(2 * math.pi * t) if t < 0.5 else 0.0
             s, c = math.sin(w * t), math.cos(w * t)
             p = JointTrajectoryPoint()
             p.positions = [c1 + amp * env * s, c2 + amp * env * (c - 1)]
             p.velocities = [amp * (denv * s + env * w * c), amp * (denv * (c - 1) - env * w * s)]
-            p.accelerations = [amp * (ddenv * s + 2 * denv * w * c - env * w * w * s),
-                               amp * (ddenv * (c - 1) - 2 * denv * w * s - env * w * w * c)]
+            p.accelerations = [
+                amp * (ddenv * s + 2 * denv * w * c - env * w * w * s),
+                amp * (ddenv * (c - 1) - 2 * denv * w * s - env * w * w * c),
+            ]
             p.time_from_start = rospy.Duration(t)
             js.trajectory.points.append(p)
         if bad_knot is not None:
@@ -195,8 +208,11 @@ class DriverSimTest(unittest.TestCase):
         self.assertAlmostEqual(r.duration, 3.0, places=6)
         self.assertTrue(self.run_script().success)
         deadline = time.time() + 60
-        while time.time() < deadline and not (self.progress and self.progress.state == ScriptProgress.STATE_DONE
-                                              and self.progress.script_id == r.script_id):
+        while time.time() < deadline and not (
+            self.progress
+            and self.progress.state == ScriptProgress.STATE_DONE
+            and self.progress.script_id == r.script_id
+        ):
             time.sleep(0.05)
         self.assertEqual(self.progress.state, ScriptProgress.STATE_DONE, self.progress.message)
         rms = list(self.progress.rms_error)
@@ -289,8 +305,11 @@ class DriverSimTest(unittest.TestCase):
         self.assert_cleared()
 
     def test_injected_pot_disconnect(self):
-        self.check_injected(FAULT_POT, lambda: self.sim_fault(pot2=SimInjectFault._request_class.POT_DISCONNECTED),
-                            lambda: self.sim_fault())
+        self.check_injected(
+            FAULT_POT,
+            lambda: self.sim_fault(pot2=SimInjectFault._request_class.POT_DISCONNECTED),
+            lambda: self.sim_fault(),
+        )
 
     def test_injected_missing_frames(self):
         self.check_injected(FAULT_MISSING, lambda: self.sim_fault(drop_tx=1.0), lambda: self.sim_fault())
@@ -309,8 +328,15 @@ class DriverSimTest(unittest.TestCase):
             # the box: counts = (psi - zero) / range * ADC_MAX * (1 + ge) + oe
             gain = rng / (ADC_MAX * (1 + ge))
             offset = zero - oe * gain
-            rospy.loginfo("arm%d: fitted gain %.6g offset %.5f residual %.2g; true %.6g %.5f", j + 1, r.gain[j],
-                          r.offset[j], r.residual[j], gain, offset)
+            rospy.loginfo(
+                "arm%d: fitted gain %.6g offset %.5f residual %.2g; true %.6g %.5f",
+                j + 1,
+                r.gain[j],
+                r.offset[j],
+                r.residual[j],
+                gain,
+                offset,
+            )
             self.assertLess(abs(r.gain[j] / gain - 1), 2e-3)
             self.assertLess(abs(r.offset[j] - offset), 5e-3)
             self.assertLess(r.residual[j], 3e-3)

@@ -78,7 +78,8 @@ TEST(StateEstimator, RampVelocityIsItsSlopeAndAMissedFrameIsNoSpike)
   EXPECT_NEAR(e.qd()[0], slope, 1e-6 * slope) << "2 counts over 2 periods";
   // the slow estimate (5 Hz, second order) follows the ramp's slope too, later
   // (1.2 s of ramp: ~40 of its time constants)
-  while (n < 4095) e.update(true, { { uint16_t(++n), 2000 } }, 0, kT, drive(false));
+  while (n < 4095)
+    e.update(true, { { uint16_t(++n), 2000 } }, 0, kT, drive(false));
   EXPECT_NEAR(e.qdSlow()[0], slope, 1e-6 * slope);
 }
 
@@ -88,7 +89,8 @@ TEST(StateEstimator, AJumpIsAFaultAndNeverReachesTheEstimates)
   // counts plus the slack (8 counts) in one sample: 8 counts is not a jump, 9 is
   const auto atRest = [] {
     StateEstimator e(EstimatorParams(), maps());
-    for (int k = 0; k < 10; ++k) e.update(true, { { 1000, 2000 } }, 0, kT, drive(true));
+    for (int k = 0; k < 10; ++k)
+      e.update(true, { { 1000, 2000 } }, 0, kT, drive(true));
     return e;
   };
   StateEstimator ok = atRest();
@@ -109,7 +111,8 @@ TEST(StateEstimator, StuckOnlyWhileDriven)
   e.update(true, { { 1000, 2000 } }, 0, kT, drive(true));
   int stuck_at = -1;
   for (int k = 0; k < 1000 && stuck_at < 0; ++k)
-    if (e.update(true, { { 1000, 2000 } }, 0, kT, drive(true, 0.05)) & fault::kSensorStuck) stuck_at = k;
+    if (e.update(true, { { 1000, 2000 } }, 0, kT, drive(true, 0.05)) & fault::kSensorStuck)
+      stuck_at = k;
   const double t = std::sqrt(2 * 16 * 0.00145 * 4e-3 / 0.05);
   EXPECT_NEAR(stuck_at, t / kT, 2.0);
   StateEstimator idle(EstimatorParams(), maps());
@@ -122,7 +125,8 @@ TEST(StateEstimator, NewMapsRestartTheEstimatesOnThem)
   StateEstimator e(EstimatorParams(), maps());
   int n = 1000;
   e.update(true, { { uint16_t(n), 2000 } }, 0, kT, drive(false));
-  for (int k = 0; k < 100; ++k) e.update(true, { { uint16_t(++n), 2000 } }, 0, kT, drive(false));
+  for (int k = 0; k < 100; ++k)
+    e.update(true, { { uint16_t(++n), 2000 } }, 0, kT, drive(false));
   ASSERT_GT(e.qd()[0], 1.0);
   e.setMaps(maps(0.0015, 0.1));
   EXPECT_DOUBLE_EQ(e.q()[0], 0.0015 * n + 0.1);

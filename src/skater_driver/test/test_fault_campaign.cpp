@@ -38,24 +38,40 @@ namespace
 class MitmBus : public sc::Bus
 {
 public:
-  explicit MitmBus(std::unique_ptr<sc::Bus> inner) : inner_(std::move(inner)) {}
+  explicit MitmBus(std::unique_ptr<sc::Bus> inner) : inner_(std::move(inner))
+  {
+  }
   std::atomic<bool> drop_heartbeats{ false };
   std::atomic<int> heartbeat_version{ sc::kProtocolVersion };
-  bool send(const sc::Frame& f) override { return inner_->send(f); }
+  bool send(const sc::Frame& f) override
+  {
+    return inner_->send(f);
+  }
   sc::ReceiveResult receive(sc::Frame& f, std::chrono::nanoseconds timeout) override
   {
     for (;;)
     {
       const sc::ReceiveResult r = inner_->receive(f, timeout);
-      if (r.status != sc::ReceiveStatus::kFrame || sc::kindOf(f) != sc::MessageKind::kHeartbeat) return r;
-      if (drop_heartbeats) continue;
+      if (r.status != sc::ReceiveStatus::kFrame || sc::kindOf(f) != sc::MessageKind::kHeartbeat)
+        return r;
+      if (drop_heartbeats)
+        continue;
       f.data[0] = static_cast<uint8_t>(heartbeat_version.load());
       return r;
     }
   }
-  sc::BusStats stats() const override { return inner_->stats(); }
-  std::string description() const override { return "mitm:" + inner_->description(); }
-  std::string lastError() const override { return inner_->lastError(); }
+  sc::BusStats stats() const override
+  {
+    return inner_->stats();
+  }
+  std::string description() const override
+  {
+    return "mitm:" + inner_->description();
+  }
+  std::string lastError() const override
+  {
+    return inner_->lastError();
+  }
 
 private:
   std::unique_ptr<sc::Bus> inner_;
@@ -69,8 +85,8 @@ struct Row
   long saturated;
 };
 /// DAC counts at the supply voltage (the controller's motor model: V / (amp_gain x volts per count))
-const int kDacSaturated = static_cast<int>(MotorParams().supply_voltage /
-                                           (MotorParams().amp_gain * sc::kDacVoltsPerCount));
+const int kDacSaturated =
+    static_cast<int>(MotorParams().supply_voltage / (MotorParams().amp_gain * sc::kDacVoltsPerCount));
 /// doc/driver.md: at most this many saturated cycles before a stuck pot latches (35 ms)
 constexpr long kStuckSaturatedBound = 88;
 std::vector<Row>& table()
@@ -100,7 +116,7 @@ struct Rig
     box.reset(new skater_sim::Box(rig, skater_sim::rigConfig(rig), bc));
     runner.reset(new skater_sim::BoxRunner(*box, *box_bus, 10));
     runner->start(false);
-      ControllerParams p;
+    ControllerParams p;
     p.clear_fault_cycles = 50;
     PotCalibration cal;
     for (auto& m : cal.arm)
@@ -130,8 +146,11 @@ struct Rig
   {
     CycleRecord r;
     RawFrame f;
-    while (loop->popRecord(r)) rec.add(r);
-    while (loop->popFrame(f)) {}
+    while (loop->popRecord(r))
+      rec.add(r);
+    while (loop->popFrame(f))
+    {
+    }
   }
   /// Runs the gated clock to cycle n (or on, while the controller is busy) and waits till it stands.
   bool waitCycles(uint64_t n)
@@ -201,9 +220,12 @@ struct Rig
     for (const auto& r : w.records)
     {
       const long k = static_cast<long>(r.cycle) - static_cast<long>(from);
-      if (latch < 0 && (r.faults & bit)) latch = k;
-      if (latch < 0) dac += std::abs(r.dac[0]) + std::abs(r.dac[1]);
-      if (latch < 0 && (std::abs(r.dac[0]) >= kDacSaturated || std::abs(r.dac[1]) >= kDacSaturated)) ++saturated;
+      if (latch < 0 && (r.faults & bit))
+        latch = k;
+      if (latch < 0)
+        dac += std::abs(r.dac[0]) + std::abs(r.dac[1]);
+      if (latch < 0 && (std::abs(r.dac[0]) >= kDacSaturated || std::abs(r.dac[1]) >= kDacSaturated))
+        ++saturated;
       if (latch >= 0)
       {
         EXPECT_EQ(r.dac[0], 0) << name << " cycle " << k;
@@ -250,7 +272,10 @@ struct Campaign : ::testing::Test
     r.reset(new Rig(loopBus(hub, true), loopBus(hub, false), lossy ? 0.2 : 30.0));
     r->start();
   }
-  void TearDown() override { r.reset(); }
+  void TearDown() override
+  {
+    r.reset();
+  }
 };
 }  // namespace
 
@@ -323,7 +348,8 @@ TEST_F(Campaign, StuckPotWhileHoldingIsFoundBeforeTheArmMovesFar)
   r->runner->takeGroundTruthSamples(gts);
   double moved = -1.0;
   for (const auto& g : gts)
-    if (g.cycle <= c0 + static_cast<uint64_t>(k)) moved = std::abs(g.q(1) - q0);
+    if (g.cycle <= c0 + static_cast<uint64_t>(k))
+      moved = std::abs(g.q(1) - q0);
   // (without the check the arm ran 2.5 rad onto its stop.) At the latch it has moved about what
   // the check allows: stuck_counts (16) plus the reading's +-1 and the window's start, 20 counts
   std::printf("fault campaign: stuck pot (hold): arm 1 had moved %.4f rad when it latched\n", moved);
@@ -366,11 +392,12 @@ TEST_F(Campaign, CorruptedAnswersLatchAtTheFirstImplausibleOne)
   // of a pot bit >= 4 (16 counts > the 8-count slack), an encoder bit >= 3, a flag bit
   // (FaultLatched, EstopActive, PowerUp) latches at once: >= 32 of 56, so p >= 0.2 x 0.5 x 32/56
   // = 0.057 per answer, and 250 cycles pass without one with probability < 1e-6.
-  constexpr uint32_t kAny = fault::kSensorJump | fault::kMissingFrames | fault::kBoxFault | fault::kBoxReset |
-                            fault::kSequence;
+  constexpr uint32_t kAny =
+      fault::kSensorJump | fault::kMissingFrames | fault::kBoxFault | fault::kBoxReset | fault::kSequence;
   // (corruption is switched off once a fault is seen: each lost answer costs the lockstep link
   // its timeout)
-  while (!(r->ctl->faults() & kAny) && r->loop->cycles() < c0 + 300) r->waitCycles(r->loop->cycles() + 1);
+  while (!(r->ctl->faults() & kAny) && r->loop->cycles() < c0 + 300)
+    r->waitCycles(r->loop->cycles() + 1);
   r->runner->requestFaults(skater_sim::FaultSettings());
   r->expectLatch("corrupted answers 20 %", kAny, c0, 250);
   r->waitCycles(r->loop->cycles() + 20);
@@ -419,7 +446,8 @@ TEST(CampaignUdp, AHostileLocalSenderMovesNothingAndIsNamed)
   };
   const uint16_t pd = freePort();
   uint16_t pb = freePort();
-  while (pb == pd) pb = freePort();
+  while (pb == pd)
+    pb = freePort();
   sc::BusOptions d, b;
   d.rx_ids = sc::driverRxIds();
   b.rx_ids = sc::boxRxIds();
@@ -432,7 +460,8 @@ TEST(CampaignUdp, AHostileLocalSenderMovesNothingAndIsNamed)
   ASSERT_EQ(rig.ask(disable), Event::kAccepted);  // idle: nobody should move the arms
   skater_sim::GroundTruth g0, g1;
   rig.waitCycles(rig.loop->cycles() + 50);
-  while (!rig.runner->takeGroundTruth(g0)) rig.waitCycles(rig.loop->cycles() + 5);
+  while (!rig.runner->takeGroundTruth(g0))
+    rig.waitCycles(rig.loop->cycles() + 5);
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in src{};
   src.sin_family = AF_INET;
@@ -455,11 +484,13 @@ TEST(CampaignUdp, AHostileLocalSenderMovesNothingAndIsNamed)
     const size_t n = sc::cannelloniPutFrame(sc::encode(c), buf, sc::kCannelloniHeaderSize, sizeof buf);
     sc::cannelloniPutHeader(buf, static_cast<uint8_t>(k), 1);
     sendto(fd, buf, n, 0, reinterpret_cast<sockaddr*>(&dst), sizeof dst);
-    if (k % 100 == 0) rig.waitCycles(rig.loop->cycles() + 20);
+    if (k % 100 == 0)
+      rig.waitCycles(rig.loop->cycles() + 20);
   }
   close(fd);
   rig.waitCycles(rig.loop->cycles() + 100);
-  while (!rig.runner->takeGroundTruth(g1)) rig.waitCycles(rig.loop->cycles() + 5);
+  while (!rig.runner->takeGroundTruth(g1))
+    rig.waitCycles(rig.loop->cycles() + 5);
   EXPECT_FALSE(g1.motors_enabled);
   EXPECT_LT(std::abs(g1.q(1) - g0.q(1)), 1e-3) << "arm 1 moved";
   EXPECT_LT(std::abs(g1.q(2) - g0.q(2)), 1e-3) << "arm 2 moved";

@@ -37,7 +37,8 @@ void checkLatchAndReset(SafetyMonitor& m, const SafetyInput& bad, uint32_t bit)
 {
   EXPECT_EQ(m.update(bad) & bit, bit) << faultName(bit);
   EXPECT_FALSE(m.reset() && (bit != fault::kEstop)) << faultName(bit) << " reset while the cause persists";
-  if (bit != fault::kEstop) EXPECT_EQ(m.latched() & bit, bit);
+  if (bit != fault::kEstop)
+    EXPECT_EQ(m.latched() & bit, bit);
   // cause gone, but still latched until reset
   m.update(healthy());
   m.update(healthy());
@@ -51,7 +52,8 @@ void checkLatchAndReset(SafetyMonitor& m, const SafetyInput& bad, uint32_t bit)
 TEST(Faults, HealthyRunsClean)
 {
   SafetyMonitor m(config());
-  for (int i = 0; i < 100; ++i) EXPECT_EQ(m.update(healthy()), 0u);
+  for (int i = 0; i < 100; ++i)
+    EXPECT_EQ(m.update(healthy()), 0u);
 }
 
 TEST(Faults, MissingFramesAfterMoreThanN)
@@ -60,10 +62,12 @@ TEST(Faults, MissingFramesAfterMoreThanN)
   m.update(healthy());
   SafetyInput none = healthy();
   none.frame_received = false;
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(m.update(none), 0u) << "cycle " << i;  // N = 3 tolerated
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(m.update(none), 0u) << "cycle " << i;  // N = 3 tolerated
   checkLatchAndReset(m, none, fault::kMissingFrames);
   // an intermittent loss never accumulates past N
-  for (int i = 0; i < 50; ++i) EXPECT_EQ(m.update(i % 2 ? none : healthy()), 0u);
+  for (int i = 0; i < 50; ++i)
+    EXPECT_EQ(m.update(i % 2 ? none : healthy()), 0u);
 }
 
 TEST(Faults, SequenceMismatchBeyondBound)
@@ -142,7 +146,8 @@ TEST(Faults, BoxFaultBusOffEstop)
   bad.estop_request = true;
   EXPECT_EQ(m.update(bad), fault::kEstop);
   EXPECT_EQ(m.firstFault(), fault::kEstop);
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(m.update(healthy()), fault::kEstop);  // latched
+  for (int i = 0; i < 10; ++i)
+    EXPECT_EQ(m.update(healthy()), fault::kEstop);  // latched
   EXPECT_TRUE(m.reset());
   EXPECT_EQ(m.update(healthy()), 0u);
 }
@@ -151,7 +156,8 @@ TEST(Faults, Names)
 {
   EXPECT_EQ(faultNames(0), "none");
   EXPECT_EQ(faultNames(fault::kEstop | fault::kTracking), "tracking_error,estop");
-  for (uint32_t i = 0; i < fault::kCount; ++i) EXPECT_STRNE(faultName(1U << i), "");
+  for (uint32_t i = 0; i < fault::kCount; ++i)
+    EXPECT_STRNE(faultName(1U << i), "");
 }
 
 TEST(Faults, CommandedLimitAllowanceForAMoveAwayFromAStop)
@@ -161,7 +167,7 @@ TEST(Faults, CommandedLimitAllowanceForAMoveAwayFromAStop)
   in.q = { { 0.85, 3.0 } };  // resting at the lower stop
   in.q_d = { { 0.85, 3.0 } };
   EXPECT_EQ(m.update(in) & fault::kCommandLimit, fault::kCommandLimit);  // no allowance: latches
-  EXPECT_FALSE(m.reset());  // the cause is still there
+  EXPECT_FALSE(m.reset());                                               // the cause is still there
   SafetyMonitor m2(config());
   in.allow_lo = { { 0.85, 1e300 } };
   EXPECT_EQ(m2.update(in), 0u);  // as far out as it started: allowed

@@ -21,7 +21,8 @@ using skater_description::Vec3;
 namespace
 {
 /// The arm torques for arm accelerations a at (q, qd): solve for (psi3'', tau_1, tau_2).
-Eigen::Vector2d solve(const skater_description::RigDynamics& dyn, const Vec3& q, const Vec3& qd, const Eigen::Vector2d& a)
+Eigen::Vector2d solve(const skater_description::RigDynamics& dyn, const Vec3& q, const Vec3& qd,
+                      const Eigen::Vector2d& a)
 {
   const Mat3 M = dyn.massMatrix(q);
   const Vec3 c = dyn.coriolis(q, qd);
@@ -63,7 +64,8 @@ TEST(FeedForward, IsTheRigsEquivalentControlWithTheFreeJointEliminated)
     for (int j = 0; j < 2; ++j)
     {
       EXPECT_NEAR(f.tau_eq[j], tau(j), 64 * eps * scale) << "sample " << n << " arm " << j;
-      EXPECT_NEAR(f.inertia[j], M(j + 1, j + 1) - M(j + 1, 0) * M(0, j + 1) / M(0, 0), 64 * eps * M.cwiseAbs().maxCoeff());
+      EXPECT_NEAR(f.inertia[j], M(j + 1, j + 1) - M(j + 1, 0) * M(0, j + 1) / M(0, 0),
+                  64 * eps * M.cwiseAbs().maxCoeff());
       // held still: its own velocity and acceleration zero, the other arm on its reference
       Vec3 still_v = qd3;
       still_v(j + 1) = 0.0;

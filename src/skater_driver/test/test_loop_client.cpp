@@ -76,26 +76,33 @@ struct Rig
       CycleRecord r;
       while (pumping)
       {
-        while (loop->popRecord(r)) recorder.add(r);
+        while (loop->popRecord(r))
+          recorder.add(r);
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     });
     runner->start();
-    if (start) loop->start();
+    if (start)
+      loop->start();
   }
   ~Rig()
   {
-    if (client) client->stop();
-    if (loop) loop->stop();
+    if (client)
+      client->stop();
+    if (loop)
+      loop->stop();
     pumping = false;
-    if (pump.joinable()) pump.join();
-    if (runner) runner->stop();
+    if (pump.joinable())
+      pump.join();
+    if (runner)
+      runner->stop();
   }
   bool heardType(Event::Type t)
   {
     std::lock_guard<std::mutex> l(heard_m);
     for (const Event& e : heard)
-      if (e.type == t) return true;
+      if (e.type == t)
+        return true;
     return false;
   }
   /// Waits (wall clock, generous) until the gated clock stands still.
@@ -170,7 +177,8 @@ TEST(LoopClient, AScriptRunsFromTheStoreAndIsRetiredAtItsEnd)
   EXPECT_EQ(id, loaded);
   r.untilIdle();  // the clock runs to the script's end
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (r.store.inUse() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (r.store.inUse() && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   EXPECT_EQ(r.store.inUse(), 0u) << "retired by the event thread";
   EXPECT_TRUE(r.heardType(Event::kScriptDone));
   EXPECT_FALSE(r.store.loaded());
@@ -179,7 +187,8 @@ TEST(LoopClient, AScriptRunsFromTheStoreAndIsRetiredAtItsEnd)
   const Reply far = r.client->runScript(0.0, id);
   EXPECT_EQ(far.event.code, Event::kStartMismatch) << far.text();
   const auto end2 = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (r.store.inUse() && std::chrono::steady_clock::now() < end2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (r.store.inUse() && std::chrono::steady_clock::now() < end2)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   EXPECT_EQ(r.store.inUse(), 0u);
 }
 
@@ -189,7 +198,9 @@ TEST(LoopClient, ARequestThatNeverReachesTheLoopGivesTheScriptBack)
   r.build("lc_full", false);  // the loop does not run: its request queue fills up
   Request h;
   h.type = Request::kHold;
-  while (r.client->submit(h)) {}
+  while (r.client->submit(h))
+  {
+  }
   r.store.load(line(2.5, 3.5));
   uint32_t id = 0;
   const Reply rep = r.client->runScript(0.0, id);

@@ -30,9 +30,10 @@ TEST(MonitorCommands, EveryDriverServiceHasACommand)
 {
   // the driver's services (driver_node.cpp) -> the command that calls them
   std::set<std::string> names;
-  for (const CommandInfo& c : commands()) names.insert(c.name);
-  for (const char* c : { "move", "pos", "status", "hold", "disable", "estop", "reset", "abort", "calibrate", "load", "run",
-                         "save" })
+  for (const CommandInfo& c : commands())
+    names.insert(c.name);
+  for (const char* c :
+       { "move", "pos", "status", "hold", "disable", "estop", "reset", "abort", "calibrate", "load", "run", "save" })
   {
     EXPECT_TRUE(names.count(c)) << "no command '" << c << "'";
     EXPECT_TRUE(contains(helpText(), std::string("  ") + c)) << "help does not list '" << c << "'";
@@ -58,7 +59,8 @@ TEST(MonitorCommands, MoveParsesAndNamesTheBadValue)
   const std::string e = parseLine("move 3.0 abc", r);
   EXPECT_TRUE(contains(e, "'abc' is not a number")) << e;
   EXPECT_TRUE(contains(e, "Q2")) << e;
-  EXPECT_TRUE(contains(parseLine("move 3.0 2.0 1.5x", r), "'1.5x' is not a number (DURATION")) << parseLine("move 3.0 2.0 1.5x", r);
+  EXPECT_TRUE(contains(parseLine("move 3.0 2.0 1.5x", r), "'1.5x' is not a number (DURATION"))
+      << parseLine("move 3.0 2.0 1.5x", r);
   EXPECT_TRUE(contains(parseLine("move nan 2", r), "'nan' is not finite")) << parseLine("move nan 2", r);
   EXPECT_TRUE(contains(parseLine("move 1 2 0", r), "DURATION '0' must be > 0")) << parseLine("move 1 2 0", r);
   EXPECT_TRUE(contains(parseLine("move 1", r), "needs Q1 and Q2")) << parseLine("move 1", r);
@@ -83,7 +85,8 @@ TEST(MonitorCommands, OtherArguments)
   EXPECT_DOUBLE_EQ(r.seconds, 0.0);
   EXPECT_EQ(r.file, "/tmp/x.bag");
   EXPECT_TRUE(contains(parseLine("save ten", r), "'ten' is not a number (SECONDS")) << parseLine("save ten", r);
-  EXPECT_TRUE(contains(parseLine("save ten /tmp/x.bag", r), "'ten' is not a number (SECONDS")) << parseLine("save ten /tmp/x.bag", r);
+  EXPECT_TRUE(contains(parseLine("save ten /tmp/x.bag", r), "'ten' is not a number (SECONDS"))
+      << parseLine("save ten /tmp/x.bag", r);
   EXPECT_TRUE(contains(parseLine("load", r), "needs a FILE")) << parseLine("load", r);
   ASSERT_EQ(parseLine("load a.yaml", r), "");
   EXPECT_EQ(r.file, "a.yaml");
@@ -225,5 +228,6 @@ TEST(MonitorCommands, HistoryPathFollowsRosHome)
   ::unsetenv("ROS_HOME");
   ::setenv("HOME", std::getenv("HOME") ? std::getenv("HOME") : "/home/x", 1);
   EXPECT_EQ(historyPath(), std::string(std::getenv("HOME")) + "/.ros/skater_monitor_history");
-  if (old_rh) ::setenv("ROS_HOME", keep.c_str(), 1);
+  if (old_rh)
+    ::setenv("ROS_HOME", keep.c_str(), 1);
 }

@@ -87,7 +87,8 @@ TEST(ProgressTracker, RmsAndMaxErrorOverTheRunningRecords)
     const double e0 = e(rng), e1 = 0.5 * e(rng) + 0.001;
     const bool running = k >= 100 && k < 7000;
     p.add(rec(running ? (k - 100) * 4e-4 : -1.0, e0, e1, 0.0));
-    if (!running) continue;
+    if (!running)
+      continue;
     ++n;
     sq[0] += e0 * e0;
     sq[1] += e1 * e1;

@@ -17,7 +17,10 @@ struct Arms
   Reference r;
   std::array<double, 2> q_lp{ { 2.0, 3.0 } }, v{ { 0, 0 } }, J{ { 4e-3, 5e-3 } }, tau_max{ { 0.6, 0.6 } };
   std::array<SlidingModeOutput, 2> out;
-  explicit Arms(const HoldParams& hp = HoldParams()) : p(hp), q(hp) { r.q = { { 2.0, 3.0 } }; }
+  explicit Arms(const HoldParams& hp = HoldParams()) : p(hp), q(hp)
+  {
+    r.q = { { 2.0, 3.0 } };
+  }
   void cycle(bool holding = true)
   {
     for (auto& o : out)
@@ -55,11 +58,13 @@ TEST(QuietHold, QuietAfterExactlySettleCyclesInsideTheBand)
 TEST(QuietHold, TooFastRestartsTheCount)
 {
   Arms a;
-  for (int k = 0; k < a.p.settle_cycles - 1; ++k) a.cycle();
+  for (int k = 0; k < a.p.settle_cycles - 1; ++k)
+    a.cycle();
   a.v[0] = 2 * a.p.quiet_velocity;
   a.cycle();
   a.v[0] = 0.0;
-  for (int k = 1; k < a.p.settle_cycles; ++k) a.cycle();
+  for (int k = 1; k < a.p.settle_cycles; ++k)
+    a.cycle();
   EXPECT_FALSE(a.q.quiet(0)) << "the count restarted at the fast cycle";
   EXPECT_TRUE(a.q.quiet(1));
   a.cycle();
@@ -69,7 +74,8 @@ TEST(QuietHold, TooFastRestartsTheCount)
 TEST(QuietHold, HysteresisThenWakesBeyondTheWakeBand)
 {
   Arms a;
-  for (int k = 0; k < a.p.settle_cycles; ++k) a.cycle();
+  for (int k = 0; k < a.p.settle_cycles; ++k)
+    a.cycle();
   ASSERT_TRUE(a.q.quiet(0));
   a.q_lp[0] = 2.0 - 0.99 * a.p.wake_band;  // beyond the quiet band, inside the wake band
   a.v[0] = 0.05;
@@ -100,19 +106,23 @@ TEST(QuietHold, PdIsClippedToTauMax)
 TEST(QuietHold, NeverWhileNotHoldingOrWhenOff)
 {
   Arms a;
-  for (int k = 0; k < 3 * a.p.settle_cycles; ++k) a.cycle(false);
+  for (int k = 0; k < 3 * a.p.settle_cycles; ++k)
+    a.cycle(false);
   EXPECT_FALSE(a.q.quiet(0) || a.q.quiet(1));
-  for (int k = 0; k < a.p.settle_cycles; ++k) a.cycle();
+  for (int k = 0; k < a.p.settle_cycles; ++k)
+    a.cycle();
   ASSERT_TRUE(a.q.quiet(0));
   a.cycle(false);  // a move: both wake at once
   EXPECT_FALSE(a.q.quiet(0) || a.q.quiet(1));
-  for (int k = 0; k < a.p.settle_cycles; ++k) a.cycle();
+  for (int k = 0; k < a.p.settle_cycles; ++k)
+    a.cycle();
   a.q.wake();
   EXPECT_FALSE(a.q.quiet(0) || a.q.quiet(1));
   HoldParams off;
   off.quiet_band = 0.0;
   Arms b(off);
   b.q_lp = b.r.q;
-  for (int k = 0; k < 3 * b.p.settle_cycles; ++k) b.cycle();
+  for (int k = 0; k < 3 * b.p.settle_cycles; ++k)
+    b.cycle();
   EXPECT_FALSE(b.q.quiet(0) || b.q.quiet(1));
 }

@@ -46,7 +46,8 @@ TEST(ResetHandshake, AcceptedAsSoonAsTheCauseIsGone)
 {
   SafetyMonitor s;
   ResetHandshake h(10);
-  for (int k = 0; k < 10; ++k) h.clearFaultBit(false, false);
+  for (int k = 0; k < 10; ++k)
+    h.clearFaultBit(false, false);
   SafetyInput in = healthy();
   in.bus_off = true;
   s.update(in);
@@ -76,7 +77,8 @@ TEST(ResetHandshake, RejectedNamingTheCausesWhenTheyOutlastTheClearing)
   c.pot_counts = { { { { 0.5, 4094.5 } }, { { 0.5, 4094.5 } } } };  // as the controller sets them
   SafetyMonitor s(c);
   ResetHandshake h(4);
-  for (int k = 0; k < 4; ++k) h.clearFaultBit(false, false);
+  for (int k = 0; k < 4; ++k)
+    h.clearFaultBit(false, false);
   SafetyInput in = healthy();
   in.pot_counts[1] = 0;  // a wire break
   s.update(in);

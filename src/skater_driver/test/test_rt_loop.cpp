@@ -76,7 +76,8 @@ struct LoopRig
     while (std::chrono::steady_clock::now() < end)
     {
       while (loop->popEvent(e))
-        if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected)) return true;
+        if (e.id == id && (e.type == Event::kAccepted || e.type == Event::kRejected))
+          return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     return false;
@@ -102,7 +103,8 @@ TEST(RtLoop, GatedLockstepClockRunsOnlyForWorkAndGrants)
   EXPECT_EQ(s.loop->cycles(), start) << "0.2 s of wall time is no simulated time";
   const uint64_t target = s.loop->grant(1000);
   EXPECT_EQ(target, start + 1000);
-  while (!s.loop->reached(target)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (!s.loop->reached(target))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   EXPECT_EQ(until_idle(), target) << "exactly the cycles granted";
   Event e;
   Request h;
@@ -168,10 +170,16 @@ TEST(RtLoop, LockstepContiguousAndEstopInNextFrame)
   auto drain = [&] {
     CycleRecord r;
     RawFrame f;
-    while (s.loop->popRecord(r)) rec.add(r);
-    while (s.loop->popFrame(f)) rec.addFrame(f);
+    while (s.loop->popRecord(r))
+      rec.add(r);
+    while (s.loop->popFrame(f))
+      rec.addFrame(f);
   };
-  while (s.loop->cycles() < 500) { drain(); std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+  while (s.loop->cycles() < 500)
+  {
+    drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   Request h;
   h.type = Request::kHold;
   h.id = 1;
@@ -179,13 +187,21 @@ TEST(RtLoop, LockstepContiguousAndEstopInNextFrame)
   Event e;
   ASSERT_TRUE(s.waitReply(1, e));
   EXPECT_EQ(e.type, Event::kAccepted);
-  while (s.loop->cycles() < 2000) { drain(); std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+  while (s.loop->cycles() < 2000)
+  {
+    drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   Request es;
   es.type = Request::kEstop;
   es.id = 2;
   ASSERT_TRUE(s.loop->request(es));
   ASSERT_TRUE(s.waitReply(2, e));
-  while (s.loop->cycles() < 3000) { drain(); std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+  while (s.loop->cycles() < 3000)
+  {
+    drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   s.loop->stop();
   drain();
   const Recorder::Window w = rec.lastSeconds(1e9);
@@ -195,9 +211,12 @@ TEST(RtLoop, LockstepContiguousAndEstopInNextFrame)
   std::size_t k_estop = 0;
   for (std::size_t i = 1; i < w.records.size(); ++i)
   {
-    if (!k_estop && (w.records[i].faults & fault::kEstop)) k_estop = i;
-    if (!k_estop) EXPECT_EQ(w.records[i].faults, 0u) << "cycle " << w.records[i].cycle;
-    if (!k_estop) EXPECT_TRUE(w.records[i].have_sensor) << "cycle " << w.records[i].cycle;
+    if (!k_estop && (w.records[i].faults & fault::kEstop))
+      k_estop = i;
+    if (!k_estop)
+      EXPECT_EQ(w.records[i].faults, 0u) << "cycle " << w.records[i].cycle;
+    if (!k_estop)
+      EXPECT_TRUE(w.records[i].have_sensor) << "cycle " << w.records[i].cycle;
   }
   ASSERT_GT(k_estop, 0u);
   // the command sent in the latching cycle has the motors off; the one before had them on
@@ -225,7 +244,8 @@ TEST(RtLoop, MutedBoxLatchesMissingFrames)
 {
   LoopRig s(true, "rt_mute");
   s.loop->start();
-  while (s.loop->cycles() < 100) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (s.loop->cycles() < 100)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   s.mute();
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (!(s.ctl->faults() & fault::kMissingFrames) && std::chrono::steady_clock::now() < end)

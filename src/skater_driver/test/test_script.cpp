@@ -19,8 +19,10 @@ Script sineScript(bool with_v, bool with_a, int n = 21)
     const double t = 0.1 * i + 0.01 * (i % 3);  // uneven spacing
     s.times.push_back(t);
     s.positions.push_back({ 2.5 + 0.5 * std::sin(3 * t), 3.0 + 0.4 * std::cos(2 * t) });
-    if (with_v) s.velocities.push_back({ 1.5 * std::cos(3 * t), -0.8 * std::sin(2 * t) });
-    if (with_a) s.accelerations.push_back({ -4.5 * std::sin(3 * t), -1.6 * std::cos(2 * t) });
+    if (with_v)
+      s.velocities.push_back({ 1.5 * std::cos(3 * t), -0.8 * std::sin(2 * t) });
+    if (with_a)
+      s.accelerations.push_back({ -4.5 * std::sin(3 * t), -1.6 * std::cos(2 * t) });
   }
   return s;
 }
@@ -36,10 +38,13 @@ void checkC2AndConsistent(const Script& s, bool exact_v, bool exact_a)
     for (int j = 0; j < 2; ++j)
     {
       EXPECT_NEAR(r.q[j], s.positions[i][j], 1e-12);
-      if (exact_v && i > 0 && i + 1 < s.times.size()) EXPECT_NEAR(r.qd[j], s.velocities[i][j], 1e-9);
-      if (exact_a && i > 0 && i + 1 < s.times.size()) EXPECT_NEAR(r.qdd[j], s.accelerations[i][j], 1e-8);
+      if (exact_v && i > 0 && i + 1 < s.times.size())
+        EXPECT_NEAR(r.qd[j], s.velocities[i][j], 1e-9);
+      if (exact_a && i > 0 && i + 1 < s.times.size())
+        EXPECT_NEAR(r.qdd[j], s.accelerations[i][j], 1e-8);
     }
-    if (i == 0 || i + 1 == s.times.size()) continue;
+    if (i == 0 || i + 1 == s.times.size())
+      continue;
     // continuity across the knot (left vs right limit)
     const Reference a = f.evaluate(t - eps), b = f.evaluate(t + eps);
     for (int j = 0; j < 2; ++j)
@@ -71,7 +76,8 @@ TEST(Script, QuinticHermiteEndpoints)
     for (int k = d; k < 6; ++k)
     {
       double f = 1;
-      for (int m = 0; m < d; ++m) f *= (k - m);
+      for (int m = 0; m < d; ++m)
+        f *= (k - m);
       p += f * c[k] * std::pow(x, k - d);
     }
     return p;
@@ -84,8 +90,14 @@ TEST(Script, QuinticHermiteEndpoints)
   EXPECT_NEAR(ev(0.7, 2), -4.0, 1e-10);
 }
 
-TEST(Script, FullStateIsC2AndExact) { checkC2AndConsistent(sineScript(true, true), true, true); }
-TEST(Script, PositionsAndVelocitiesC2) { checkC2AndConsistent(sineScript(true, false), true, false); }
+TEST(Script, FullStateIsC2AndExact)
+{
+  checkC2AndConsistent(sineScript(true, true), true, true);
+}
+TEST(Script, PositionsAndVelocitiesC2)
+{
+  checkC2AndConsistent(sineScript(true, false), true, false);
+}
 TEST(Script, PositionsOnlyClampedSplineC2)
 {
   const Script s = sineScript(false, false);

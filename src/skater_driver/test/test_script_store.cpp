@@ -20,11 +20,15 @@
 
 void operator delete(void* p) noexcept
 {
-  if (!p) return;
+  if (!p)
+    return;
   std::memset(p, 0xdd, malloc_usable_size(p));
   std::free(p);
 }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+void operator delete(void* p, std::size_t) noexcept
+{
+  operator delete(p);
+}
 
 using namespace skater_driver;
 
@@ -121,12 +125,15 @@ TEST(ScriptStore, TheLoopNeverSeesAFreedScript)
     while (!(node_done.load() && requests.size() == 0 && held.empty()))
     {
       Lent l;
-      if (held.size() < 3 && requests.pop(l)) held.push_back(l);
+      if (held.size() < 3 && requests.pop(l))
+        held.push_back(l);
       for (const Lent& h : held)
-        if (!isNumbered(h.script, h.n)) ++bad;
+        if (!isNumbered(h.script, h.n))
+          ++bad;
       if (!held.empty() && (++k % 7 == 0 || (node_done.load() && requests.size() == 0)))
       {
-        while (!retired.push(held.front())) std::this_thread::yield();
+        while (!retired.push(held.front()))
+          std::this_thread::yield();
         held.erase(held.begin());
         ++followed;
       }
@@ -139,8 +146,10 @@ TEST(ScriptStore, TheLoopNeverSeesAFreedScript)
     Lent l;
     while (!(loop_done.load() && retired.size() == 0))
     {
-      if (retired.pop(l)) retired_ok += st.retire(l.script) ? 1 : 0;
-      else std::this_thread::yield();
+      if (retired.pop(l))
+        retired_ok += st.retire(l.script) ? 1 : 0;
+      else
+        std::this_thread::yield();
     }
   });
   // the node: loads every script, runs two of three (the third is replaced unused)
@@ -148,12 +157,14 @@ TEST(ScriptStore, TheLoopNeverSeesAFreedScript)
   for (int n = 1; n <= kScripts; ++n)
   {
     st.load(numbered(n));
-    if (n % 3 == 0) continue;
+    if (n % 3 == 0)
+      continue;
     uint32_t id;
     const ScriptInterpolator* p = st.checkout(id);
     ASSERT_NE(p, nullptr);
     ASSERT_EQ(id, uint32_t(n));
-    while (!requests.push({ p, n })) std::this_thread::yield();
+    while (!requests.push({ p, n }))
+      std::this_thread::yield();
     ++lent;
   }
   node_done = true;

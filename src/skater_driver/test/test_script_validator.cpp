@@ -49,7 +49,8 @@ void expectReject(const Script& s, const std::vector<std::string>& words, const 
   l.max_acceleration = max_acceleration;
   const ValidationResult r = validateScript(s, l, at);
   EXPECT_FALSE(r.ok);
-  for (const auto& w : words) EXPECT_NE(r.error.find(w), std::string::npos) << "'" << w << "' not in: " << r.error;
+  for (const auto& w : words)
+    EXPECT_NE(r.error.find(w), std::string::npos) << "'" << w << "' not in: " << r.error;
 }
 }  // namespace
 
@@ -59,7 +60,8 @@ TEST(ScriptValidator, AcceptsGoodScriptAndReorders)
   ASSERT_TRUE(r.ok) << r.error;
   Script s = good();
   std::swap(s.joint_names[0], s.joint_names[1]);
-  for (auto& p : s.positions) std::swap(p[0], p[1]);
+  for (auto& p : s.positions)
+    std::swap(p[0], p[1]);
   r = validateScript(s, limits(), kAt);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.normalized.joint_names[0], "arm1_joint");
@@ -125,11 +127,14 @@ TEST(ScriptValidator, InterpolatedSampleOutsideLimits)
 TEST(ScriptValidator, VelocityAndAccelerationLimits)
 {
   Script s = good();
-  for (std::size_t i = 0; i < s.times.size(); ++i) s.times[i] *= 0.2;  // 5x faster: v = 7.85 rad/s
+  for (std::size_t i = 0; i < s.times.size(); ++i)
+    s.times[i] *= 0.2;  // 5x faster: v = 7.85 rad/s
   expectReject(s, { "velocity", "exceeds the limit 6.000000 rad/s" }, kAt, 1e6);
   s = good();
-  for (std::size_t i = 0; i < s.times.size(); ++i) s.times[i] *= 0.35;  // v ~ 4.5, a ~ 40 -> ok on v
-  for (auto& p : s.positions) p[1] = 3.0;
+  for (std::size_t i = 0; i < s.times.size(); ++i)
+    s.times[i] *= 0.35;  // v ~ 4.5, a ~ 40 -> ok on v
+  for (auto& p : s.positions)
+    p[1] = 3.0;
   ScriptLimits l = limits();
   l.max_acceleration = 20.0;
   const ValidationResult r = validateScript(s, l, kAt);
@@ -150,6 +155,7 @@ TEST(ScriptValidator, TooFewKnotsAndNegativeStart)
   s.positions.resize(1);
   expectReject(s, { "at least 2" });
   s = good();
-  for (auto& t : s.times) t -= 0.5;
+  for (auto& t : s.times)
+    t -= 0.5;
   expectReject(s, { "times[0]", "negative" });
 }

@@ -22,7 +22,8 @@ TEST(SensorChecks, StuckAfterTheDerivedTimeUnderConstantTorque)
   const double tau = 0.5, n = sc.params().stuck_counts;
   const double t_expected = std::sqrt(2.0 * n * kC * kJ / tau);
   int k = 0;
-  while (!sc.stuck(0, 2000.0, kC, kDt, tau, 0.0, kJ) && k < 100000) ++k;
+  while (!sc.stuck(0, 2000.0, kC, kDt, tau, 0.0, kJ) && k < 100000)
+    ++k;
   const double t = k * kDt;
   EXPECT_NEAR(t, t_expected, 2 * kDt) << "closed form sqrt(2 N c J / tau) = " << t_expected;
 }
@@ -41,7 +42,8 @@ TEST(SensorChecks, AHealthyArmUnderTorqueIsNeverStuck)
       ASSERT_FALSE(sc.stuck(0, counts, kC, kDt, tau, v, kJ)) << "v0 " << v0 << " cycle " << k;
       v += tau / kJ * kDt;
       x += v * kDt;
-      if (std::abs(v) > sc.params().rest_velocity) break;  // moving: no longer judged
+      if (std::abs(v) > sc.params().rest_velocity)
+        break;  // moving: no longer judged
     }
   }
 }
@@ -51,13 +53,14 @@ TEST(SensorChecks, NoTorqueNoVerdictAndFrictionFloor)
   SensorCheckParams p;
   p.stuck_torque_floor = 0.1;
   SensorChecks sc(p);
-  for (int k = 0; k < 100000; ++k) ASSERT_FALSE(sc.stuck(1, 1500.0, kC, kDt, 0.09, 0.0, kJ)) << k;
+  for (int k = 0; k < 100000; ++k)
+    ASSERT_FALSE(sc.stuck(1, 1500.0, kC, kDt, 0.09, 0.0, kJ)) << k;
 }
 
 TEST(SensorChecks, JumpBeyondVelocityAccelerationAndSlack)
 {
   SensorChecks sc;
-  const double v = 2.0;  // rad/s: 0.55 counts per cycle
+  const double v = 2.0;                                   // rad/s: 0.55 counts per cycle
   EXPECT_FALSE(sc.jump(0, 1000.0, kC, kDt, v, 0.6, kJ));  // first sample: no reference
   const double carried = v * kDt / kC, accel = 0.5 * 0.6 / kJ * kDt * kDt / kC;
   const double slack = sc.params().jump_slack_counts;

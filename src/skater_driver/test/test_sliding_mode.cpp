@@ -8,8 +8,8 @@
 #include <cmath>
 
 using skater_driver::sat;
-using skater_driver::slidingModeLaw;
 using skater_driver::SlidingModeGains;
+using skater_driver::slidingModeLaw;
 
 TEST(Sat, OddBoundedAndIdentityInside)
 {
@@ -17,8 +17,10 @@ TEST(Sat, OddBoundedAndIdentityInside)
   {
     EXPECT_DOUBLE_EQ(sat(-x), -sat(x)) << x;
     EXPECT_LE(std::abs(sat(x)), 1.0);
-    if (std::abs(x) <= 1.0) EXPECT_DOUBLE_EQ(sat(x), x);
-    else EXPECT_DOUBLE_EQ(sat(x), x > 0 ? 1.0 : -1.0);
+    if (std::abs(x) <= 1.0)
+      EXPECT_DOUBLE_EQ(sat(x), x);
+    else
+      EXPECT_DOUBLE_EQ(sat(x), x > 0 ? 1.0 : -1.0);
   }
   EXPECT_EQ(sat(std::nan("")), 0.0);
   EXPECT_EQ(sat(INFINITY), 1.0);
@@ -103,7 +105,8 @@ TEST(SlidingMode, ConvergesOnMotorInertiaModelIntoBoundaryLayer)
     const double e_dot = qdr - qd;
     const double tau_eq = J_hat * (qddr + g.lambda * e_dot);
     auto o = slidingModeLaw(g, qr, qdr, q, qd, tau_eq, J_hat);
-    if (k == 0) s0 = std::abs(o.s);
+    if (k == 0)
+      s0 = std::abs(o.s);
     if (t > 1.0)
     {
       max_s_late = std::max(max_s_late, std::abs(o.s));
@@ -117,8 +120,8 @@ TEST(SlidingMode, ConvergesOnMotorInertiaModelIntoBoundaryLayer)
       q += qd * T / 10;
     }
   }
-  EXPECT_GT(s0, 10.0);                  // started far outside the layer
-  EXPECT_LT(max_s_late, g.phi);         // reached and stays in the boundary layer
+  EXPECT_GT(s0, 10.0);                      // started far outside the layer
+  EXPECT_LT(max_s_late, g.phi);             // reached and stays in the boundary layer
   EXPECT_LT(max_e_late, g.phi / g.lambda);  // hence |e| <= Phi / lambda
 }
 
@@ -138,7 +141,8 @@ TEST(SlidingMode, FeedbackTermsAreNeeded)
     const double t = k * T;
     const double qr = 1.5;
     auto o = slidingModeLaw(g, qr, 0.0, q, qd, J_hat * g.lambda * (0.0 - qd), J_hat);
-    if (t > 1.0) max_e_late = std::max(max_e_late, std::abs(o.e));
+    if (t > 1.0)
+      max_e_late = std::max(max_e_late, std::abs(o.e));
     for (int i = 0; i < 10; ++i)
     {
       qd += (o.tau - b * qd + 0.05) / J * T / 10;

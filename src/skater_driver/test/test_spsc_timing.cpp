@@ -42,8 +42,10 @@ TEST(SpscQueue, TwoThreadsKeepOrderAndLoseNothing)
     for (uint64_t i = 0; i < kN;)
     {
       Item it{ i, { double(i), 0, 0, 0, 0, double(i) } };
-      if (q.push(it)) ++i;
-      else std::this_thread::yield();
+      if (q.push(it))
+        ++i;
+      else
+        std::this_thread::yield();
     }
   });
   uint64_t expect = 0;
@@ -66,8 +68,9 @@ TEST(SpscQueue, TwoThreadsKeepOrderAndLoseNothing)
 TEST(Histogram, Percentiles)
 {
   Histogram<100> h;
-  for (int i = 0; i < 1000; ++i) h.record(i % 100 * 1000 + 500);  // uniform 0.5..99.5 us
-  h.record(250000);                                                // one overflow at 250 us
+  for (int i = 0; i < 1000; ++i)
+    h.record(i % 100 * 1000 + 500);  // uniform 0.5..99.5 us
+  h.record(250000);                  // one overflow at 250 us
   const auto s = h.snapshot();
   EXPECT_EQ(s.count, 1001u);
   EXPECT_NEAR(s.percentile(0.5), 50.0, 1.0);
@@ -98,7 +101,8 @@ TEST(LatestValue, TheReaderGetsWholeValuesInOrderAndTheLast)
     Item it;
     for (uint64_t k = 1; k <= kN; ++k)
     {
-      for (auto& x : it.k) x = k;
+      for (auto& x : it.k)
+        x = k;
       v.write(it);
     }
     done = true;
@@ -110,11 +114,13 @@ TEST(LatestValue, TheReaderGetsWholeValuesInOrderAndTheLast)
     if (v.read(got))
     {
       ++reads;
-      for (uint64_t x : got.k) torn += x != got.k[0];
+      for (uint64_t x : got.k)
+        torn += x != got.k[0];
       backwards += got.k[0] < last;
       last = got.k[0];
     }
-    if (finished) break;
+    if (finished)
+      break;
   }
   writer.join();
   EXPECT_EQ(torn, 0u);

@@ -27,12 +27,15 @@ bool waitCycles(RtLoop& loop, uint64_t n, Recorder* rec = nullptr)
   {
     CycleRecord r;
     RawFrame f;
-    while (rec && loop.popRecord(r)) rec->add(r);
-    while (rec && loop.popFrame(f)) rec->addFrame(f);
+    while (rec && loop.popRecord(r))
+      rec->add(r);
+    while (rec && loop.popFrame(f))
+      rec->addFrame(f);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   CycleRecord r;
-  while (rec && loop.popRecord(r)) rec->add(r);
+  while (rec && loop.popRecord(r))
+    rec->add(r);
   return loop.cycles() >= n;
 }
 
@@ -141,11 +144,13 @@ TEST(VcanSim, MoveHoldEstopOverSocketCan)
   const Recorder::Window w = rec.lastSeconds(1.0);
   std::size_t k = 0;
   for (std::size_t i = 1; i < w.records.size(); ++i)
-    if ((w.records[i].faults & fault::kEstop) && !(w.records[i - 1].faults & fault::kEstop)) k = i;
+    if ((w.records[i].faults & fault::kEstop) && !(w.records[i - 1].faults & fault::kEstop))
+      k = i;
   ASSERT_GT(k, 250u);
   // driven before it: the last 0.1 s before the e-stop commanded some nonzero counts
   bool driven = false;
-  for (std::size_t i = k - 250; i < k; ++i) driven |= (w.records[i].dac[0] | w.records[i].dac[1]) != 0;
+  for (std::size_t i = k - 250; i < k; ++i)
+    driven |= (w.records[i].dac[0] | w.records[i].dac[1]) != 0;
   EXPECT_TRUE(driven);
   for (std::size_t i = k; i < w.records.size(); ++i)
   {

@@ -13,7 +13,8 @@ TEST(VelocityEstimator, RampIsExactInSteadyState)
 {
   VelocityEstimator f(150.0);
   const double T = 4e-4, r = 1.7;
-  for (int k = 0; k < 2000; ++k) f.update(0.3 + r * k * T, T);
+  for (int k = 0; k < 2000; ++k)
+    f.update(0.3 + r * k * T, T);
   EXPECT_NEAR(f.velocity(), r, 1e-9);
 }
 
@@ -22,7 +23,8 @@ TEST(VelocityEstimator, MissedSampleDoesNotSpike)
   VelocityEstimator f(150.0);
   const double T = 4e-4, r = -2.0;
   int k = 0;
-  for (; k < 2000; ++k) f.update(r * k * T, T);
+  for (; k < 2000; ++k)
+    f.update(r * k * T, T);
   k += 2;  // two frames lost: next sample 3 periods later, dt given accordingly
   f.update(r * k * T, 3 * T);
   EXPECT_NEAR(f.velocity(), r, 1e-9);
@@ -40,11 +42,13 @@ TEST(VelocityEstimator, GainMatchesClosedForm)
     for (int k = 0; k < n; ++k)
     {
       const double v = f.update(std::sin(w * k * T), T);
-      if (k > n - static_cast<int>(2.0 / fhz / T)) peak = std::max(peak, std::abs(v));
+      if (k > n - static_cast<int>(2.0 / fhz / T))
+        peak = std::max(peak, std::abs(v));
     }
     const double expect = VelocityEstimator::gain(f.cutoffRadPerSec(), w, T);
     EXPECT_NEAR(peak / expect, 1.0, 0.01) << fhz << " Hz";
-    if (fhz <= 2.0) EXPECT_NEAR(peak / w, 1.0, 0.01);  // a differentiator well below the cut-off
+    if (fhz <= 2.0)
+      EXPECT_NEAR(peak / w, 1.0, 0.01);  // a differentiator well below the cut-off
   }
 }
 

@@ -18,8 +18,14 @@ struct PotMap
   double residual = 0.0;  ///< RMS residual of the fit [rad] (0 for a nominal map)
   std::size_t samples = 0;
 
-  double angle(double counts) const { return gain * counts + offset; }
-  double counts(double angle) const { return (angle - offset) / gain; }
+  double angle(double counts) const
+  {
+    return gain * counts + offset;
+  }
+  double counts(double angle) const
+  {
+    return (angle - offset) / gain;
+  }
 };
 
 /// Both arms' maps, plus the counts range that a healthy potentiometer can produce.

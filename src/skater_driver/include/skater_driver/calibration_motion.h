@@ -57,12 +57,21 @@ public:
   /// One cycle at loop time t with the arms at q reading pot. The arm not being calibrated holds
   /// `hold`; an arm back in the middle has its middle written into `hold`. r is the reference,
   /// tau_max is lowered to params.torque for the arm seeking a stop.
-  Status step(double t, const std::array<double, 2>& q, const std::array<uint16_t, 2>& pot,
-              std::array<double, 2>& hold, Reference& r, std::array<double, 2>& tau_max);
+  Status step(double t, const std::array<double, 2>& q, const std::array<uint16_t, 2>& pot, std::array<double, 2>& hold,
+              Reference& r, std::array<double, 2>& tau_max);
 
-  const CalibrationData& data() const { return data_; }
-  uint32_t id() const { return id_; }
-  const CalibrationParams& params() const { return p_; }
+  const CalibrationData& data() const
+  {
+    return data_;
+  }
+  uint32_t id() const
+  {
+    return id_;
+  }
+  const CalibrationParams& params() const
+  {
+    return p_;
+  }
 
 private:
   /// Toward stop 0 (lower) or 1 (upper) of arm a: reference ahead of the arm, blocked = sampling.

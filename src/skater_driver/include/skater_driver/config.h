@@ -21,16 +21,16 @@ using ConfigError = skater_params::ParamError;
 struct DriverConfig
 {
   std::string bus = "udp://127.0.0.1:20001?local=20000";  ///< key "bus" (skater_can::openBus spec)
-  LoopConfig loop;                                       ///< "clock", "rate", "sched_fifo", ...
+  LoopConfig loop;                                        ///< "clock", "rate", "sched_fifo", ...
   ControllerParams controller;
   ScriptLimits script;
-  std::array<PotMap, 2> nominal_pot;    ///< "pot/gain", "pot/offset" (both arms alike)
-  std::string calibration_file;          ///< "calibration_file" ("" = nominal map)
-  double joint_states_rate = 250.0;      ///< [Hz]
-  double controller_state_rate = 50.0;   ///< [Hz]
-  double progress_rate = 10.0;           ///< [Hz]
-  double record_seconds = 60.0;          ///< history kept for save data [s]
-  std::string data_dir;                  ///< default directory for save data ("" = $ROS_HOME)
+  std::array<PotMap, 2> nominal_pot;             ///< "pot/gain", "pot/offset" (both arms alike)
+  std::string calibration_file;                  ///< "calibration_file" ("" = nominal map)
+  double joint_states_rate = 250.0;              ///< [Hz]
+  double controller_state_rate = 50.0;           ///< [Hz]
+  double progress_rate = 10.0;                   ///< [Hz]
+  double record_seconds = 60.0;                  ///< history kept for save data [s]
+  std::string data_dir;                          ///< default directory for save data ("" = $ROS_HOME)
   std::string script_topic = "/planner/script";  ///< JointScript input topic
   bool run_on_receive = true;  ///< run scripts from script_topic at once (not latched ones older than the driver)
 

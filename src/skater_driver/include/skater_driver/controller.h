@@ -60,7 +60,7 @@ struct ControllerParams
   SafetyConfig safety;
   double pot_range_slack = 0.15;  ///< pot counts may exceed the stops' counts by this [rad]
   int encoder_counts_per_rev = 2000;
-  int clear_fault_cycles = 250;   ///< cycles of clear_fault sent on reset / at start-up
+  int clear_fault_cycles = 250;  ///< cycles of clear_fault sent on reset / at start-up
   /// The moves' and the scripts' limits (script/*: position_margin, max_velocity,
   /// max_acceleration, start_tolerance); the joint limits are the rig's (set at construction).
   ScriptLimits script;
@@ -84,11 +84,11 @@ struct Request
   enum Type : uint8_t
   {
     kNone,
-    kMove,        ///< target, duration
-    kHold,        ///< hold where the reference (or the arm) is
-    kDisable,     ///< motors off (idle)
-    kRunScript,   ///< script (borrowed from the non-RT side's ScriptStore until kRetired), start_time
-    kAbort,       ///< stop a move/script/calibration, hold the current reference
+    kMove,       ///< target, duration
+    kHold,       ///< hold where the reference (or the arm) is
+    kDisable,    ///< motors off (idle)
+    kRunScript,  ///< script (borrowed from the non-RT side's ScriptStore until kRetired), start_time
+    kAbort,      ///< stop a move/script/calibration, hold the current reference
     kEstop,
     kReset,
     kCalibrate,
@@ -109,25 +109,25 @@ struct Event
   enum Type : uint8_t
   {
     kNone,
-    kAccepted,      ///< request id accepted
-    kRejected,      ///< request id rejected: code says why
-    kScriptDone,    ///< script finished (value = id of the run request)
-    kRetired,       ///< the loop no longer uses `script` (exactly one per kRunScript handled; id = its id)
+    kAccepted,         ///< request id accepted
+    kRejected,         ///< request id rejected: code says why
+    kScriptDone,       ///< script finished (value = id of the run request)
+    kRetired,          ///< the loop no longer uses `script` (exactly one per kRunScript handled; id = its id)
     kCalibrationData,  ///< the stops were sampled: call CalibrationData on the controller
-    kFault,         ///< a fault latched: bits in `faults`
+    kFault,            ///< a fault latched: bits in `faults`
   };
   enum Code : uint8_t
   {
     kOk,
-    kFaultLatched,      ///< refused: a fault is latched (faults)
-    kCausepresent,      ///< reset refused: cause still present (faults)
-    kStartMismatch,     ///< script start far from the current reference
-    kBusy,              ///< calibrating
-    kBadTarget,         ///< move target outside limits - margin
+    kFaultLatched,   ///< refused: a fault is latched (faults)
+    kCausepresent,   ///< reset refused: cause still present (faults)
+    kStartMismatch,  ///< script start far from the current reference
+    kBusy,           ///< calibrating
+    kBadTarget,      ///< move target outside limits - margin
     kNotCalibrated,
-    kCalibrationFailed, ///< a stop was not found within the timeout
-    kScriptRunning,     ///< refused: a script is running (abort or disable it first)
-    kMoveTooFast,       ///< move: peak velocity/acceleration over script/max_* (checkMove)
+    kCalibrationFailed,  ///< a stop was not found within the timeout
+    kScriptRunning,      ///< refused: a script is running (abort or disable it first)
+    kMoveTooFast,        ///< move: peak velocity/acceleration over script/max_* (checkMove)
   };
   Type type = kNone;
   Code code = kOk;
@@ -139,14 +139,14 @@ struct Event
 /// The inputs of one cycle.
 struct CycleInput
 {
-  double time = 0.0;   ///< loop time [s] (monotonic or lockstep cycle count x period)
+  double time = 0.0;                       ///< loop time [s] (monotonic or lockstep cycle count x period)
   double dt = skater_can::kCommandPeriod;  ///< time since the previous cycle [s]
-  bool have_sensor = false;  ///< a fresh Sensor (the answer to the last command) arrived
+  bool have_sensor = false;                ///< a fresh Sensor (the answer to the last command) arrived
   skater_can::SensorFrame sensor;
-  bool stale_sensor = false; ///< only an answer to an earlier command arrived (not used)
-  int64_t encoder_count = 0; ///< the link's continuous (re-homed) encoder count of `sensor`
+  bool stale_sensor = false;  ///< only an answer to an earlier command arrived (not used)
+  int64_t encoder_count = 0;  ///< the link's continuous (re-homed) encoder count of `sensor`
   bool bus_off = false;
-  bool box_fault = false;   ///< the fresh Sensor reports a latched fault or an e-stop
+  bool box_fault = false;  ///< the fresh Sensor reports a latched fault or an e-stop
   /// fault:: bits the link holds against the box this cycle (heartbeat, version, box reset,
   /// foreign Command, encoder jump); RtLoop maps them from skater_can::link_fault.
   uint32_t link_faults = 0;
@@ -164,7 +164,7 @@ struct CycleRecord
   uint8_t seq_sent = 0;
   uint8_t seq_echo = 0;
   std::array<uint16_t, 2> pot{ { 0, 0 } };
-  int64_t encoder = 0;          ///< continuous count
+  int64_t encoder = 0;  ///< continuous count
   std::array<double, 2> q{ { 0, 0 } }, qd{ { 0, 0 } };
   std::array<double, 2> q_d{ { 0, 0 } }, qd_d{ { 0, 0 } }, qdd_d{ { 0, 0 } };
   std::array<double, 2> e{ { 0, 0 } }, s{ { 0, 0 } }, tau_eq{ { 0, 0 } }, tau{ { 0, 0 } };
@@ -183,7 +183,10 @@ public:
   /// rotor inertia of p.motor. @param cal the potentiometer maps to start with.
   Controller(const skater_description::Rig& rig, const ControllerParams& p, const PotCalibration& cal);
   /// The rig's dynamics the feed-forward uses (limits included).
-  const RigDynamics& dynamics() const { return dyn_; }
+  const RigDynamics& dynamics() const
+  {
+    return dyn_;
+  }
 
   /// Hand in a request (RT thread, before step()). Replies go to the events (popEvent).
   void handle(const Request& r);
@@ -194,7 +197,10 @@ public:
   /// Pops the next event (RT thread side buffer, drained by RtLoop into its queue).
   bool popEvent(Event& e);
 
-  Mode mode() const { return mode_; }
+  Mode mode() const
+  {
+    return mode_;
+  }
   /// Work that needs the clock to run: a move, a script (also waiting for its start), a
   /// calibration, the start-up/reset fault clearing, an e-stop to latch. Idle and hold need
   /// none (the gated lockstep clock stands still then, rt_loop.h).
@@ -204,16 +210,37 @@ public:
            reset_.pending() || estop_request_;
   }
   /// Arm j is in the quiet hold (soft PD on filtered signals instead of the law).
-  bool quiet(int j) const { return quiet_.quiet(j); }
-  uint32_t faults() const { return safety_.latched(); }
-  const SafetyMonitor& safety() const { return safety_; }
+  bool quiet(int j) const
+  {
+    return quiet_.quiet(j);
+  }
+  uint32_t faults() const
+  {
+    return safety_.latched();
+  }
+  const SafetyMonitor& safety() const
+  {
+    return safety_;
+  }
   /// The stop readings of the last calibration (complete after Event::kCalibrationData; not
   /// written again until the next kCalibrate is accepted).
-  const CalibrationData& calibrationData() const { return cal_.data(); }
-  const std::array<PotMap, 2>& potMaps() const { return est_.maps(); }
-  bool calibrated() const { return calibrated_; }
+  const CalibrationData& calibrationData() const
+  {
+    return cal_.data();
+  }
+  const std::array<PotMap, 2>& potMaps() const
+  {
+    return est_.maps();
+  }
+  bool calibrated() const
+  {
+    return calibrated_;
+  }
   /// Torque [N m] -> DAC counts at joint speed w [rad/s] (clamped to the DAC range).
-  int16_t torqueToDac(double tau, double w) const { return motor_.dac(tau, w); }
+  int16_t torqueToDac(double tau, double w) const
+  {
+    return motor_.dac(tau, w);
+  }
 
 private:
   // requests (handle): the refusal code, kOk when taken
@@ -234,9 +261,15 @@ private:
   void record(const CycleInput& in, const Reference& r, const std::array<SlidingModeOutput, 2>& out,
               const skater_can::CommandFrame& cmd, bool enable, CycleRecord& rec) const;
   // helpers
-  bool tracking() const { return mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript; }
+  bool tracking() const
+  {
+    return mode_ == Mode::kHold || mode_ == Mode::kMove || mode_ == Mode::kScript;
+  }
   /// Where a new reference starts: the current one while tracking, else the arms.
-  const std::array<double, 2>& referenceStart() const { return tracking() ? last_ref_.q : est_.q(); }
+  const std::array<double, 2>& referenceStart() const
+  {
+    return tracking() ? last_ref_.q : est_.q();
+  }
   void pushEvent(const Event& e);
   void pushEvent(Event::Type type, uint32_t id, Event::Code code = Event::kOk, uint32_t faults = 0);
   /// Hands the followed script (if any) back to the non-RT side (Event::kRetired).
@@ -263,7 +296,7 @@ private:
   bool estop_request_ = false;
   uint32_t last_faults_ = 0;
   std::array<double, 2> hold_{ { 0, 0 } };  ///< the hold reference
-  Reference last_ref_;                       ///< last cycle's reference
+  Reference last_ref_;                      ///< last cycle's reference
   double last_ref_time_ = 0.0;
   std::array<double, 2> joint_inertia_{ { 0, 0 } };  ///< this cycle's reduced inertia
   std::array<double, 2> applied_tau_{ { 0, 0 } };    ///< torque sent last cycle (0 when disabled)

@@ -52,16 +52,46 @@ public:
   uint32_t update(bool have_sensor, const std::array<uint16_t, 2>& pot, int64_t encoder, double dt,
                   const DriveState& d);
 
-  bool ready() const { return ready_; }
-  const std::array<PotMap, 2>& maps() const { return maps_; }
-  const std::array<double, 2>& q() const { return q_; }         ///< [rad]
-  const std::array<double, 2>& qd() const { return qd_; }       ///< [rad/s]
-  const std::array<double, 2>& qLp() const { return q_lp_; }    ///< low-passed angles [rad]
-  const std::array<double, 2>& qdSlow() const { return qd_slow_; }  ///< [rad/s]
-  double psi3() const { return psi3_; }
-  double psi3Dot() const { return psi3_dot_; }
-  const std::array<uint16_t, 2>& pot() const { return pot_; }
-  int64_t encoder() const { return enc_count_; }
+  bool ready() const
+  {
+    return ready_;
+  }
+  const std::array<PotMap, 2>& maps() const
+  {
+    return maps_;
+  }
+  const std::array<double, 2>& q() const
+  {
+    return q_;
+  }  ///< [rad]
+  const std::array<double, 2>& qd() const
+  {
+    return qd_;
+  }  ///< [rad/s]
+  const std::array<double, 2>& qLp() const
+  {
+    return q_lp_;
+  }  ///< low-passed angles [rad]
+  const std::array<double, 2>& qdSlow() const
+  {
+    return qd_slow_;
+  }  ///< [rad/s]
+  double psi3() const
+  {
+    return psi3_;
+  }
+  double psi3Dot() const
+  {
+    return psi3_dot_;
+  }
+  const std::array<uint16_t, 2>& pot() const
+  {
+    return pot_;
+  }
+  int64_t encoder() const
+  {
+    return enc_count_;
+  }
 
 private:
   /// The first sample: everything starts there at rest.
@@ -76,12 +106,12 @@ private:
   std::array<VelocityEstimator, 2> vel_slow_;
   VelocityEstimator vel_free_;
   bool ready_ = false;
-  double sensor_dt_ = 0.0;                      ///< time since the last fresh sample [s]
+  double sensor_dt_ = 0.0;  ///< time since the last fresh sample [s]
   std::array<uint16_t, 2> pot_{ { 0, 0 } };
   int64_t enc_count_ = 0;
   std::array<double, 2> q_{ { 0, 0 } }, qd_{ { 0, 0 } };
   std::array<double, 2> q_lp_{ { 0, 0 } };
-  double lp_dt_ = -1.0, lp_a_ = 0.0;            ///< the low-pass's interval and coefficient
+  double lp_dt_ = -1.0, lp_a_ = 0.0;  ///< the low-pass's interval and coefficient
   std::array<double, 2> qd_slow_{ { 0, 0 } };
   double psi3_ = 0.0, psi3_dot_ = 0.0;
 };

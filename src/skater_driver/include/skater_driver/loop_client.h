@@ -38,7 +38,10 @@ struct Reply
   Status status = kNoAnswer;
   Event event;
   double timeout = 0.0;  ///< [s] waited
-  bool ok() const { return status == kAccepted; }
+  bool ok() const
+  {
+    return status == kAccepted;
+  }
   /// "ok", or why not ("a fault is latched (reset first): estop", "request queue full", ...).
   std::string text() const;
 };
@@ -96,11 +99,17 @@ public:
   /// wall_timeout_s of wall time.
   AdvanceResult advance(const AdvanceRequest& a, const Recorder& recorder, double wall_timeout_s = 600.0);
 
-  RtLoop& loop() { return loop_; }
+  RtLoop& loop()
+  {
+    return loop_;
+  }
 
 private:
   void eventThread();
-  bool running() const { return running_.load(); }
+  bool running() const
+  {
+    return running_.load();
+  }
 
   RtLoop& loop_;
   ScriptStore& store_;

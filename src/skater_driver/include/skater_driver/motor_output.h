@@ -12,13 +12,18 @@ namespace skater_driver
 class MotorOutput
 {
 public:
-  explicit MotorOutput(const skater_description::MotorParams& m) : m_(m) {}
+  explicit MotorOutput(const skater_description::MotorParams& m) : m_(m)
+  {
+  }
   /// Torque [N m] -> DAC counts at joint speed w [rad/s] (clamped; non-finite -> 0).
   int16_t dac(double tau, double w) const;
   /// What the motor gets from `counts` at speed w [N m]: Kt (V - Ke w) / R (the supply clamp is
   /// already in the counts).
   double torque(int16_t counts, double w) const;
-  const skater_description::MotorParams& params() const { return m_; }
+  const skater_description::MotorParams& params() const
+  {
+    return m_;
+  }
 
 private:
   skater_description::MotorParams m_;

@@ -22,13 +22,25 @@ namespace skater_driver
 /// The minimum-jerk shape s(x) and its derivatives in x (not in time).
 struct MinJerk
 {
-  static double position(double x) { return x * x * x * (10 - 15 * x + 6 * x * x); }
-  static double velocity(double x) { return 30 * x * x * (1 - x) * (1 - x); }
-  static double acceleration(double x) { return 60 * x * (1 - 3 * x + 2 * x * x); }
+  static double position(double x)
+  {
+    return x * x * x * (10 - 15 * x + 6 * x * x);
+  }
+  static double velocity(double x)
+  {
+    return 30 * x * x * (1 - x) * (1 - x);
+  }
+  static double acceleration(double x)
+  {
+    return 60 * x * (1 - 3 * x + 2 * x * x);
+  }
   /// max over [0, 1] of s'(x), at x = 1/2
   static constexpr double kPeakVelocity = 15.0 / 8.0;
   /// max over [0, 1] of |s''(x)|, at x = (3 -+ sqrt 3) / 6
-  static double peakAcceleration() { return 10.0 / std::sqrt(3.0); }
+  static double peakAcceleration()
+  {
+    return 10.0 / std::sqrt(3.0);
+  }
 };
 
 /// A move of both arms from `from` to `to` in T seconds, started at loop time t0.
@@ -45,7 +57,10 @@ public:
   /// The reference at loop time t [s]. @return true once the move has ended: r is then the
   /// target at rest.
   bool evaluate(double t, Reference& r) const;
-  const std::array<double, 2>& target() const { return to_; }
+  const std::array<double, 2>& target() const
+  {
+    return to_;
+  }
 
 private:
   std::array<double, 2> from_{ { 0, 0 } }, to_{ { 0, 0 } };
@@ -63,12 +78,15 @@ struct MoveCheck
     kTooFast,      ///< peak velocity or acceleration over the script limits
   };
   Code code = kOk;
-  int joint = -1;            ///< 0 arm1_joint, 1 arm2_joint (-1: both/none)
-  double target = 0.0;       ///< [rad]
-  double lo = 0.0, hi = 0.0; ///< the band [rad]
-  double distance = 0.0;     ///< |target - from| [rad]
+  int joint = -1;                                       ///< 0 arm1_joint, 1 arm2_joint (-1: both/none)
+  double target = 0.0;                                  ///< [rad]
+  double lo = 0.0, hi = 0.0;                            ///< the band [rad]
+  double distance = 0.0;                                ///< |target - from| [rad]
   double peak_velocity = 0.0, peak_acceleration = 0.0;  ///< the profile's [rad/s], [rad/s^2]
-  bool ok() const { return code == kOk; }
+  bool ok() const
+  {
+    return code == kOk;
+  }
 };
 
 /// Is a minimum-jerk move from `from` to `target` in `duration` s within `lim`: the target inside

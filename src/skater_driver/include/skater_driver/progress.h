@@ -26,13 +26,13 @@ struct ProgressReport
   };
   State state = kNone;
   uint32_t script_id = 0;
-  double duration = 0.0;  ///< [s]
-  double elapsed = 0.0;   ///< [s] into the script (its last running record)
-  double fraction = 0.0;  ///< elapsed / duration in [0, 1] (1 once done)
+  double duration = 0.0;                        ///< [s]
+  double elapsed = 0.0;                         ///< [s] into the script (its last running record)
+  double fraction = 0.0;                        ///< elapsed / duration in [0, 1] (1 once done)
   std::array<double, 2> rms_error{ { 0, 0 } };  ///< RMS of e = q_d - q over the run so far [rad]
   std::array<double, 2> max_error{ { 0, 0 } };  ///< max |e| [rad]
-  double psi3_start = 0.0;  ///< free joint at the first running record [rad]
-  double psi3 = 0.0;        ///< free joint at the last record [rad]
+  double psi3_start = 0.0;                      ///< free joint at the first running record [rad]
+  double psi3 = 0.0;                            ///< free joint at the last record [rad]
   std::string message;
 };
 

@@ -17,19 +17,21 @@ namespace skater_driver
 /// quiet_band = 0: off (the law always acts).
 struct HoldParams
 {
-  double quiet_band = 0.002;      ///< [rad]
-  double wake_band = 0.004;       ///< [rad] >= quiet_band
-  double quiet_velocity = 0.01;   ///< [rad/s] of the slow estimate
-  double stiffness = 25.0;        ///< [1/s^2] (times the joint's inertia -> N m/rad)
-  double damping = 10.0;          ///< [1/s] (times the joint's inertia -> N m s/rad)
-  double filter_hz = 5.0;         ///< cut-off of the low-passed angle and the slow velocity [Hz]
-  int settle_cycles = 250;        ///< cycles inside the band before the law is let go (>= 1)
+  double quiet_band = 0.002;     ///< [rad]
+  double wake_band = 0.004;      ///< [rad] >= quiet_band
+  double quiet_velocity = 0.01;  ///< [rad/s] of the slow estimate
+  double stiffness = 25.0;       ///< [1/s^2] (times the joint's inertia -> N m/rad)
+  double damping = 10.0;         ///< [1/s] (times the joint's inertia -> N m s/rad)
+  double filter_hz = 5.0;        ///< cut-off of the low-passed angle and the slow velocity [Hz]
+  int settle_cycles = 250;       ///< cycles inside the band before the law is let go (>= 1)
 };
 
 class QuietHold
 {
 public:
-  explicit QuietHold(const HoldParams& p = HoldParams()) : p_(p) {}
+  explicit QuietHold(const HoldParams& p = HoldParams()) : p_(p)
+  {
+  }
 
   /// One cycle of both arms. holding: the controller is in mode hold with reference r. q_lp, v_slow:
   /// the low-passed angles and their slow velocity [rad, rad/s]; inertia: the joints' reduced
@@ -39,8 +41,14 @@ public:
              std::array<SlidingModeOutput, 2>& out);
   /// Both arms awake (a fault, a new pot map).
   void wake();
-  bool quiet(int j) const { return quiet_[j]; }
-  const std::array<bool, 2>& quiet() const { return quiet_; }
+  bool quiet(int j) const
+  {
+    return quiet_[j];
+  }
+  const std::array<bool, 2>& quiet() const
+  {
+    return quiet_;
+  }
 
 private:
   HoldParams p_;

@@ -22,10 +22,15 @@ public:
   };
 
   /// Starts with the start-up clearing.
-  explicit ResetHandshake(int clear_fault_cycles) : cycles_(clear_fault_cycles), left_(clear_fault_cycles) {}
+  explicit ResetHandshake(int clear_fault_cycles) : cycles_(clear_fault_cycles), left_(clear_fault_cycles)
+  {
+  }
 
   /// A reset with nothing latched: only the box's latch is cleared.
-  void clearBox() { left_ = cycles_; }
+  void clearBox()
+  {
+    left_ = cycles_;
+  }
   /// A reset of a latched fault (request id): answered by settle().
   void request(uint32_t id)
   {
@@ -42,12 +47,27 @@ public:
   bool clearFaultBit(bool enable, bool estop);
 
   /// The box's fault report is believed: start-up clearing over and no clearing under way.
-  bool trustBox() const { return !startup_ && left_ == 0; }
-  bool pending() const { return pending_; }
-  bool clearing() const { return left_ > 0; }
-  uint32_t id() const { return id_; }
+  bool trustBox() const
+  {
+    return !startup_ && left_ == 0;
+  }
+  bool pending() const
+  {
+    return pending_;
+  }
+  bool clearing() const
+  {
+    return left_ > 0;
+  }
+  uint32_t id() const
+  {
+    return id_;
+  }
   /// The causes a rejection names (the monitor's and the box's).
-  uint32_t causes() const { return causes_; }
+  uint32_t causes() const
+  {
+    return causes_;
+  }
 
 private:
   int cycles_;

@@ -24,14 +24,15 @@ namespace skater_driver
 {
 struct LoopConfig
 {
-  bool lockstep = false;           ///< paced by the box's answer instead of the clock
+  bool lockstep = false;                       ///< paced by the box's answer instead of the clock
   double period = skater_can::kCommandPeriod;  ///< [s]
-  bool sched_fifo = true;          ///< request SCHED_FIFO
-  int priority = 80;               ///< SCHED_FIFO priority
-  int cpu = -1;                    ///< pin to this CPU (-1: no affinity)
-  bool lock_memory = true;         ///< mlockall(MCL_CURRENT | MCL_FUTURE)
-  double lockstep_timeout = 0.5;   ///< [s] wait for the box's answer in lockstep mode (virtual time: a wall-clock stall of the machine is not a lost frame)
-  double spin_us = 0.0;            ///< sleep to deadline - spin_us, then busy-wait (0 = off)
+  bool sched_fifo = true;                      ///< request SCHED_FIFO
+  int priority = 80;                           ///< SCHED_FIFO priority
+  int cpu = -1;                                ///< pin to this CPU (-1: no affinity)
+  bool lock_memory = true;                     ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  double lockstep_timeout =
+      0.5;  ///< [s] wait for the box's answer in lockstep mode (virtual time: a wall-clock stall of the machine is not a lost frame)
+  double spin_us = 0.0;              ///< sleep to deadline - spin_us, then busy-wait (0 = off)
   std::size_t record_queue = 16384;  ///< cycles buffered toward the ROS side
   /// Lockstep only: the clock is gated (doc/driver.md "Deterministic lockstep"). Simulated time
   /// advances only while the controller is busy() (move, script, calibration, fault clearing),
@@ -59,7 +60,7 @@ struct LoopCounters
 {
   std::atomic<uint64_t> sensor_frames{ 0 };
   std::atomic<uint64_t> decode_errors{ 0 };
-  std::atomic<uint64_t> stale_frames{ 0 };     ///< sensor frames answering an older command
+  std::atomic<uint64_t> stale_frames{ 0 };  ///< sensor frames answering an older command
   std::atomic<uint64_t> send_failures{ 0 };
   std::atomic<uint64_t> bus_events{ 0 };
   std::atomic<uint64_t> records_dropped{ 0 };  ///< record queue full (the ROS side is behind)
@@ -73,7 +74,7 @@ struct LoopCounters
   std::atomic<uint64_t> encoder_jumps{ 0 };     ///< implausible encoder steps (re-homed)
   std::atomic<uint64_t> emergencies{ 0 };
   std::atomic<uint8_t> box_version{ skater_can::kProtocolVersion };  ///< from the last heartbeat
-  std::atomic<int64_t> encoder_rehomed{ 0 };    ///< counts removed by re-homing
+  std::atomic<int64_t> encoder_rehomed{ 0 };                         ///< counts removed by re-homing
 };
 
 class RtLoop
@@ -89,7 +90,10 @@ public:
   void start();
   /// Stop and join (idempotent). The last command sent has enable = false.
   void stop();
-  bool running() const { return running_.load(); }
+  bool running() const
+  {
+    return running_.load();
+  }
 
   /// Any thread: queue a request (producers are serialised by an internal mutex that the RT
   /// thread never takes). @return false if the queue is full.
@@ -97,8 +101,14 @@ public:
   /// Any thread: next event from the loop (consumers serialised likewise).
   bool popEvent(Event& e);
   /// One consumer thread: the per-cycle records and raw frames.
-  bool popRecord(CycleRecord& r) { return records_.pop(r); }
-  bool popFrame(RawFrame& f) { return frames_.pop(f); }
+  bool popRecord(CycleRecord& r)
+  {
+    return records_.pop(r);
+  }
+  bool popFrame(RawFrame& f)
+  {
+    return frames_.pop(f);
+  }
 
   /// Loop time [s] now: CLOCK_MONOTONIC since start (real time) or cycles x period (lockstep).
   double now() const;
@@ -112,35 +122,74 @@ public:
   /// trip per step). Done when settling() is false and the clock stands still again; then
   /// settledStill() says which way it ended.
   void grantUntilStill(uint64_t step, double step_s, double max_s, double still_velocity, double still_time);
-  bool settling() const { return settle_active_.load(std::memory_order_acquire); }
-  bool settledStill() const { return settle_still_.load(std::memory_order_acquire); }
+  bool settling() const
+  {
+    return settle_active_.load(std::memory_order_acquire);
+  }
+  bool settledStill() const
+  {
+    return settle_still_.load(std::memory_order_acquire);
+  }
   /// True once the loop has run to `cycle` and the clock stands still again (or is not gated).
-  bool reached(uint64_t cycle) const { return cycle_.load() >= cycle && (!cfg_.gated || idle_.load()); }
+  bool reached(uint64_t cycle) const
+  {
+    return cycle_.load() >= cycle && (!cfg_.gated || idle_.load());
+  }
   /// Gated lockstep: the clock stands still (nothing to do, no grant left).
-  bool idle() const { return idle_.load(); }
+  bool idle() const
+  {
+    return idle_.load();
+  }
   /// Gated lockstep, while idle(): the record of the last cycle before the clock stood still
   /// (written once per stop, not per cycle). False if the clock has not stopped yet.
   bool stoppedRecord(CycleRecord& out) const;
-  const TimingStats& timing() const { return timing_; }
-  void clearTiming() { timing_.clear(); }
-  const LoopCounters& counters() const { return counters_; }
-  bool rtGranted() const { return rt_granted_.load(); }
-  bool memoryLocked() const { return mem_locked_.load(); }
+  const TimingStats& timing() const
+  {
+    return timing_;
+  }
+  void clearTiming()
+  {
+    timing_.clear();
+  }
+  const LoopCounters& counters() const
+  {
+    return counters_;
+  }
+  bool rtGranted() const
+  {
+    return rt_granted_.load();
+  }
+  bool memoryLocked() const
+  {
+    return mem_locked_.load();
+  }
   /// One-time warnings (SCHED_FIFO / mlockall refused); set before the loop's first cycle.
   std::string warnings() const;
-  uint64_t cycles() const { return cycle_.load(); }
+  uint64_t cycles() const
+  {
+    return cycle_.load();
+  }
   /// CPU time consumed by the loop thread so far [s] (0 if not started).
   double threadCpuSeconds() const;
-  const std::string& busDescription() const { return bus_desc_; }
-  const LoopConfig& config() const { return cfg_; }
-  skater_can::BusStats busStats() const { return bus_->stats(); }
+  const std::string& busDescription() const
+  {
+    return bus_desc_;
+  }
+  const LoopConfig& config() const
+  {
+    return cfg_;
+  }
+  skater_can::BusStats busStats() const
+  {
+    return bus_->stats();
+  }
 
 private:
   /// Real-time pacing state (the loop thread's).
   struct Pacing
   {
     int64_t period_ns = 0, spin_ns = 0;
-    int64_t next = 0;       ///< the next deadline [ns, CLOCK_MONOTONIC]
+    int64_t next = 0;  ///< the next deadline [ns, CLOCK_MONOTONIC]
     int64_t last_wake = 0;
   };
   void run();
@@ -188,8 +237,8 @@ private:
   uint64_t settle_from_ = 0, settle_step_ = 1;
   double settle_step_s_ = 0.0, settle_max_s_ = 0.0, settle_velocity_ = 0.0, settle_time_ = 0.0;
   double settle_waited_ = 0.0, settle_quiet_ = 0.0;  // loop thread only
-  mutable LatestValue<CycleRecord> stopped_;  // written by the loop once per stop of the gated clock
-  mutable std::mutex stopped_readers_;         // ROS side only (stoppedRecord callers)
+  mutable LatestValue<CycleRecord> stopped_;         // written by the loop once per stop of the gated clock
+  mutable std::mutex stopped_readers_;               // ROS side only (stoppedRecord callers)
   std::atomic<int64_t> t0_ns_{ 0 };
   mutable std::mutex warn_mutex_;
   std::string warnings_;

@@ -49,11 +49,26 @@ public:
   /// Reference at time t [s] from the script's start.
   Reference evaluate(double t) const;
 
-  double duration() const { return t_.empty() ? 0.0 : t_.back() - t_.front(); }
-  double startTime() const { return t_.empty() ? 0.0 : t_.front(); }
-  double endTime() const { return t_.empty() ? 0.0 : t_.back(); }
-  bool empty() const { return t_.empty(); }
-  std::size_t knots() const { return t_.size(); }
+  double duration() const
+  {
+    return t_.empty() ? 0.0 : t_.back() - t_.front();
+  }
+  double startTime() const
+  {
+    return t_.empty() ? 0.0 : t_.front();
+  }
+  double endTime() const
+  {
+    return t_.empty() ? 0.0 : t_.back();
+  }
+  bool empty() const
+  {
+    return t_.empty();
+  }
+  std::size_t knots() const
+  {
+    return t_.size();
+  }
   /// Index of the segment containing t (knot i..i+1), clamped to [0, knots-2].
   std::size_t segmentAt(double t) const;
 

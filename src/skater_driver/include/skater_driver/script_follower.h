@@ -17,7 +17,7 @@ public:
   {
     kWaiting,  ///< before the start time: the hold reference
     kRunning,
-    kDone,     ///< the last sample was reached this cycle: hand the script back
+    kDone,  ///< the last sample was reached this cycle: hand the script back
   };
 
   /// Follow `script` (borrowed until release()) from loop time t0 [s]; request id `id`.
@@ -38,10 +38,19 @@ public:
     script_ = nullptr;
     return s;
   }
-  bool active() const { return script_ != nullptr; }
+  bool active() const
+  {
+    return script_ != nullptr;
+  }
   /// Time into the script at loop time t [s]; -1 before it started.
-  double elapsed(double t) const { return started_ ? t - t0_ : -1.0; }
-  uint32_t id() const { return id_; }
+  double elapsed(double t) const
+  {
+    return started_ ? t - t0_ : -1.0;
+  }
+  uint32_t id() const
+  {
+    return id_;
+  }
 
 private:
   const ScriptInterpolator* script_ = nullptr;

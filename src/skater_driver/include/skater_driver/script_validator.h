@@ -17,20 +17,20 @@ namespace skater_driver
 struct ScriptLimits
 {
   std::array<skater_description::JointLimits, 2> joint;  ///< URDF limits of arm1_joint, arm2_joint
-  double position_margin = 0.05;    ///< [rad] kept from each limit
-  double max_velocity = 6.0;        ///< [rad/s] (also capped by the URDF velocity)
-  double max_acceleration = 100.0;   ///< [rad/s^2]
-  double start_tolerance = 0.05;    ///< [rad] |script(0) - current| allowed
-  double sample_period = skater_can::kCommandPeriod;  ///< [s] interpolated samples checked at this spacing
-  double max_duration = 600.0;      ///< [s]
+  double position_margin = 0.05;                         ///< [rad] kept from each limit
+  double max_velocity = 6.0;                             ///< [rad/s] (also capped by the URDF velocity)
+  double max_acceleration = 100.0;                       ///< [rad/s^2]
+  double start_tolerance = 0.05;                         ///< [rad] |script(0) - current| allowed
+  double sample_period = skater_can::kCommandPeriod;     ///< [s] interpolated samples checked at this spacing
+  double max_duration = 600.0;                           ///< [s]
 };
 
 struct ValidationResult
 {
   bool ok = false;
-  std::string error;         ///< first violation, naming the sample/knot and the limit
+  std::string error;           ///< first violation, naming the sample/knot and the limit
   std::size_t violations = 0;  ///< number of violating samples (first reported)
-  Script normalized;         ///< on success: joints reordered to (arm1_joint, arm2_joint)
+  Script normalized;           ///< on success: joints reordered to (arm1_joint, arm2_joint)
 };
 
 /// Check everything; never throws. `current` are the arms' measured positions [rad].

@@ -36,14 +36,25 @@ struct SensorCheckParams
 class SensorChecks
 {
 public:
-  explicit SensorChecks(const SensorCheckParams& p = SensorCheckParams()) : p_(p) {}
-  void configure(const SensorCheckParams& p) { p_ = p; }
-  const SensorCheckParams& params() const { return p_; }
+  explicit SensorChecks(const SensorCheckParams& p = SensorCheckParams()) : p_(p)
+  {
+  }
+  void configure(const SensorCheckParams& p)
+  {
+    p_ = p;
+  }
+  const SensorCheckParams& params() const
+  {
+    return p_;
+  }
 
   /// Forget the last samples and every window (new pot map, after a jump).
   void reset();
   /// Close the stuck windows only (motors not driven).
-  void resetStuck() { w_ = {}; }
+  void resetStuck()
+  {
+    w_ = {};
+  }
 
   /// One fresh sample of arm j. counts = the pot reading, rad_per_count = |d angle / d count|
   /// of its map, dt = time since the last fresh sample [s], v = velocity estimate [rad/s],
@@ -57,7 +68,10 @@ public:
   bool stuck(int j, double counts, double rad_per_count, double dt, double tau, double v, double inertia);
 
   /// Predicted displacement of arm j in its current window [rad] (for records and tests).
-  double predicted(int j) const { return w_[j].d; }
+  double predicted(int j) const
+  {
+    return w_[j].d;
+  }
 
 private:
   struct Window

@@ -20,14 +20,17 @@ class SpscQueue
 
 public:
   /// @param capacity usable slots (>= 1); storage is allocated here, once.
-  explicit SpscQueue(std::size_t capacity) : size_(capacity + 1), buf_(new T[capacity + 1]) {}
+  explicit SpscQueue(std::size_t capacity) : size_(capacity + 1), buf_(new T[capacity + 1])
+  {
+  }
 
   /// Producer only. @return false (and drops `v`) if the queue is full.
   bool push(const T& v) noexcept
   {
     const std::size_t h = head_.load(std::memory_order_relaxed);
     const std::size_t n = h + 1 == size_ ? 0 : h + 1;
-    if (n == tail_.load(std::memory_order_acquire)) return false;
+    if (n == tail_.load(std::memory_order_acquire))
+      return false;
     buf_[h] = v;
     head_.store(n, std::memory_order_release);
     return true;
@@ -36,7 +39,8 @@ public:
   bool pop(T& v) noexcept
   {
     const std::size_t t = tail_.load(std::memory_order_relaxed);
-    if (t == head_.load(std::memory_order_acquire)) return false;
+    if (t == head_.load(std::memory_order_acquire))
+      return false;
     v = buf_[t];
     tail_.store(t + 1 == size_ ? 0 : t + 1, std::memory_order_release);
     return true;
@@ -47,7 +51,10 @@ public:
     const std::size_t h = head_.load(std::memory_order_acquire), t = tail_.load(std::memory_order_acquire);
     return h >= t ? h - t : h + size_ - t;
   }
-  std::size_t capacity() const noexcept { return size_ - 1; }
+  std::size_t capacity() const noexcept
+  {
+    return size_ - 1;
+  }
 
 private:
   const std::size_t size_;
@@ -81,7 +88,8 @@ public:
       front_ = middle_.exchange(front_, std::memory_order_acq_rel) & kIndex;
       have_ = true;
     }
-    if (!have_) return false;
+    if (!have_)
+      return false;
     out = buf_[front_];
     return true;
   }
@@ -90,7 +98,7 @@ private:
   static constexpr uint8_t kIndex = 3, kFresh = 4;
   std::array<T, 3> buf_{};
   alignas(64) std::atomic<uint8_t> middle_{ 1 };
-  alignas(64) uint8_t back_ = 0;  // the writer's slot
+  alignas(64) uint8_t back_ = 0;   // the writer's slot
   alignas(64) uint8_t front_ = 2;  // the reader's slot
   bool have_ = false;
 };

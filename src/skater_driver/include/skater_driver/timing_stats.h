@@ -21,20 +21,22 @@ class Histogram
 public:
   void record(int64_t ns)
   {
-    if (ns < 0) ns = 0;
+    if (ns < 0)
+      ns = 0;
     const uint64_t us = static_cast<uint64_t>(ns) / 1000U;
     bins_[us < kBins ? us : kBins].fetch_add(1, std::memory_order_relaxed);
     count_.fetch_add(1, std::memory_order_relaxed);
     sum_ns_.fetch_add(static_cast<uint64_t>(ns), std::memory_order_relaxed);
     uint64_t m = max_ns_.load(std::memory_order_relaxed);
-    while (static_cast<uint64_t>(ns) > m && !max_ns_.compare_exchange_weak(m, static_cast<uint64_t>(ns),
-                                                                          std::memory_order_relaxed))
+    while (static_cast<uint64_t>(ns) > m &&
+           !max_ns_.compare_exchange_weak(m, static_cast<uint64_t>(ns), std::memory_order_relaxed))
     {
     }
   }
   void clear()
   {
-    for (auto& b : bins_) b.store(0, std::memory_order_relaxed);
+    for (auto& b : bins_)
+      b.store(0, std::memory_order_relaxed);
     count_.store(0);
     sum_ns_.store(0);
     max_ns_.store(0);
@@ -53,7 +55,8 @@ public:
   {
     Snapshot s;
     s.bins.resize(kBins + 1);
-    for (std::size_t i = 0; i <= kBins; ++i) s.bins[i] = bins_[i].load(std::memory_order_relaxed);
+    for (std::size_t i = 0; i <= kBins; ++i)
+      s.bins[i] = bins_[i].load(std::memory_order_relaxed);
     s.count = count_.load(std::memory_order_relaxed);
     s.max_us = max_ns_.load(std::memory_order_relaxed) / 1000.0;
     s.mean_us = s.count ? sum_ns_.load(std::memory_order_relaxed) / 1000.0 / s.count : 0.0;
@@ -70,7 +73,8 @@ private:
 template <std::size_t kBins>
 double Histogram<kBins>::Snapshot::percentile(double p) const
 {
-  if (count == 0) return 0.0;
+  if (count == 0)
+    return 0.0;
   const double target = p * static_cast<double>(count);
   uint64_t acc = 0;
   for (std::size_t i = 0; i < bins.size(); ++i)
@@ -90,9 +94,9 @@ struct TimingStats
   Histogram<1000> compute;       ///< control computation per cycle: step + encode (no syscalls)
   Histogram<2000> work;          ///< whole cycle after wake-up: receive, compute, send, handoff
   std::atomic<uint64_t> cycles{ 0 };
-  std::atomic<uint64_t> late{ 0 };           ///< woke more than one period after the deadline
-  std::atomic<uint64_t> skipped{ 0 };        ///< deadlines skipped (not caught up) after a late wake
-  std::atomic<uint64_t> overruns{ 0 };       ///< compute finished after the next deadline
+  std::atomic<uint64_t> late{ 0 };      ///< woke more than one period after the deadline
+  std::atomic<uint64_t> skipped{ 0 };   ///< deadlines skipped (not caught up) after a late wake
+  std::atomic<uint64_t> overruns{ 0 };  ///< compute finished after the next deadline
 
   void clear()
   {
@@ -117,8 +121,8 @@ inline std::string timingSummary(const TimingStats& t)
   std::snprintf(buf, sizeof buf,
                 "cycles %llu, wake latency p50 %.0f p99 %.0f p99.9 %.0f max %.0f us, late %llu (skipped %llu), "
                 "overruns %llu, compute p50 %.0f p99 %.0f max %.0f us",
-                (unsigned long long)t.cycles.load(), w.percentile(0.5), w.percentile(0.99), w.percentile(0.999), w.max_us,
-                (unsigned long long)t.late.load(), (unsigned long long)t.skipped.load(),
+                (unsigned long long)t.cycles.load(), w.percentile(0.5), w.percentile(0.99), w.percentile(0.999),
+                w.max_us, (unsigned long long)t.late.load(), (unsigned long long)t.skipped.load(),
                 (unsigned long long)t.overruns.load(), c.percentile(0.5), c.percentile(0.99), c.max_us);
   return buf;
 }

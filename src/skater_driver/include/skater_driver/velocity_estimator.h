@@ -21,7 +21,9 @@ class VelocityEstimator
 {
 public:
   /// @param cutoff_hz filter cut-off wc / (2 pi) [Hz], > 0.
-  explicit VelocityEstimator(double cutoff_hz = 150.0) : wc_(2.0 * M_PI * cutoff_hz) {}
+  explicit VelocityEstimator(double cutoff_hz = 150.0) : wc_(2.0 * M_PI * cutoff_hz)
+  {
+  }
 
   /// Start from position x [rad] at rest.
   void reset(double x)
@@ -41,15 +43,22 @@ public:
       reset(x);
       return v_;
     }
-    if (!(dt > 0.0) || !std::isfinite(x) || !std::isfinite(dt)) return v_;
+    if (!(dt > 0.0) || !std::isfinite(x) || !std::isfinite(dt))
+      return v_;
     const double a = wc_ * dt;
     v_ = ((2.0 - a) * v_ + 2.0 * wc_ * (x - x_prev_)) / (2.0 + a);
     x_prev_ = x;
     return v_;
   }
 
-  double velocity() const { return v_; }
-  double cutoffRadPerSec() const { return wc_; }
+  double velocity() const
+  {
+    return v_;
+  }
+  double cutoffRadPerSec() const
+  {
+    return wc_;
+  }
 
   /// Closed-form gain |H| of the discrete filter at angular frequency w [rad/s], period T [s].
   static double gain(double wc, double w, double T)

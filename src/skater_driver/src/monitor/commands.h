@@ -39,13 +39,13 @@ std::vector<std::string> suggestions(const std::string& word);
 /// A parsed command line. Fields not used by `name` keep their defaults.
 struct Request
 {
-  std::string name;       ///< canonical command name ("" for an empty line)
+  std::string name;                 ///< canonical command name ("" for an empty line)
   double target[2] = { 0.0, 0.0 };  ///< move: arm1/arm2 [rad]
-  double duration = 2.0;  ///< move [s]
-  double delay = 0.0;     ///< run: start in DELAY [s]
-  bool wait = true;       ///< run: follow the progress until the script ends (--no-wait: return)
-  double seconds = 0.0;   ///< save: last SECONDS (0 = the last script run)
-  std::string file;       ///< calibrate, load: FILE; save: BAG
+  double duration = 2.0;            ///< move [s]
+  double delay = 0.0;               ///< run: start in DELAY [s]
+  bool wait = true;                 ///< run: follow the progress until the script ends (--no-wait: return)
+  double seconds = 0.0;             ///< save: last SECONDS (0 = the last script run)
+  std::string file;                 ///< calibrate, load: FILE; save: BAG
 };
 
 /// Parses a command line (already split). Returns "" and fills `out`, or an error message that
@@ -104,9 +104,9 @@ struct SaveOutcome
   bool success = false;
   std::string message;
   bool contiguous = true;
-  double last_seconds = 0.0;   ///< as requested (0 = the last script run)
-  std::string script_state;    ///< get_state's script_state ("" = unknown)
-  double record_seconds = 0.0; ///< the driver's ~record_seconds (0 = unknown)
+  double last_seconds = 0.0;    ///< as requested (0 = the last script run)
+  std::string script_state;     ///< get_state's script_state ("" = unknown)
+  double record_seconds = 0.0;  ///< the driver's ~record_seconds (0 = unknown)
 };
 
 /// Lines to print after the driver's answer: why a script-run save found nothing or only part of

@@ -64,7 +64,8 @@ bool call(const std::string& name, S& srv)
 bool command(const std::string& name)
 {
   skater_msgs::DriverCommand s;
-  if (!call(name, s)) return false;
+  if (!call(name, s))
+    return false;
   std::printf("%s: %s\n", name.c_str(), s.response.message.c_str());
   return s.response.success;
 }
@@ -103,14 +104,19 @@ bool readScript(const std::string& file, skater_msgs::JointScript& out, std::str
     {
       trajectory_msgs::JointTrajectoryPoint pt;
       pt.positions = p["positions"].as<std::vector<double>>();
-      if (p["velocities"]) pt.velocities = p["velocities"].as<std::vector<double>>();
-      if (p["accelerations"]) pt.accelerations = p["accelerations"].as<std::vector<double>>();
+      if (p["velocities"])
+        pt.velocities = p["velocities"].as<std::vector<double>>();
+      if (p["accelerations"])
+        pt.accelerations = p["accelerations"].as<std::vector<double>>();
       const YAML::Node t = p["time_from_start"];
-      if (t.IsMap()) pt.time_from_start = ros::Duration(t["secs"].as<int>(), t["nsecs"].as<int>());
-      else pt.time_from_start = ros::Duration(t.as<double>());
+      if (t.IsMap())
+        pt.time_from_start = ros::Duration(t["secs"].as<int>(), t["nsecs"].as<int>());
+      else
+        pt.time_from_start = ros::Duration(t.as<double>());
       out.trajectory.points.push_back(pt);
     }
-    if (y["method"]) out.method = y["method"].as<std::string>();
+    if (y["method"])
+      out.method = y["method"].as<std::string>();
     return true;
   }
   catch (const std::exception& e)
@@ -158,10 +164,13 @@ bool runScript(const mon::Request& q)
                                                       last_msg = ros::WallTime::now();
                                                     });
   skater_msgs::DriverRunScript s;
-  if (q.delay > 0) s.request.start_time = ros::Time::now() + ros::Duration(q.delay);
-  if (!call("run_script", s)) return false;
+  if (q.delay > 0)
+    s.request.start_time = ros::Time::now() + ros::Duration(q.delay);
+  if (!call("run_script", s))
+    return false;
   std::printf("run: %s\n", s.response.message.c_str());
-  if (!s.response.success || !q.wait) return s.response.success;
+  if (!s.response.success || !q.wait)
+    return s.response.success;
   const bool tty = ::isatty(STDOUT_FILENO);
   const double kStall = 10.0;  // [s, wall] without a progress message: stop following
   g_interrupted = false;
@@ -186,18 +195,22 @@ bool runScript(const mon::Request& q)
       }
       stalled = (ros::WallTime::now() - last_msg).toSec() > kStall;
     }
-    if (done || stalled) break;
+    if (done || stalled)
+      break;
     if (mine && (ros::WallTime::now() - shown).toSec() >= 0.5)
     {
-      if (tty) std::printf("\r\x1b[2K%s", mon::progressLine(p).c_str());
-      else std::printf("%s\n", mon::progressLine(p).c_str());
+      if (tty)
+        std::printf("\r\x1b[2K%s", mon::progressLine(p).c_str());
+      else
+        std::printf("%s\n", mon::progressLine(p).c_str());
       std::fflush(stdout);
       shown = ros::WallTime::now();
     }
     ros::WallDuration(0.02).sleep();
   }
   std::signal(SIGINT, old);
-  if (tty && mine) std::printf("\r\x1b[2K");
+  if (tty && mine)
+    std::printf("\r\x1b[2K");
   if (done)
   {
     std::printf("%s", mon::runSummary(p).c_str());
@@ -209,7 +222,8 @@ bool runScript(const mon::Request& q)
     std::printf("run: no progress of script %u on %s/script_progress for %.0f s (wall); stopped following "
                 "(status shows the script's state)\n",
                 s.response.script_id, g_ns.c_str(), kStall);
-  if (mine) std::printf("  last: %s\n", mon::progressLine(p).c_str());
+  if (mine)
+    std::printf("  last: %s\n", mon::progressLine(p).c_str());
   return false;
 }
 
@@ -218,9 +232,11 @@ bool saveData(const mon::Request& q)
   skater_msgs::DriverSaveData s;
   s.request.last_seconds = q.seconds;
   s.request.bag_path = q.file;
-  if (!call("save_data", s)) return false;
+  if (!call("save_data", s))
+    return false;
   std::printf("save: %s\n", s.response.message.c_str());
-  if (s.response.success) std::printf("  %s\n  %s\n", s.response.bag_file.c_str(), s.response.candump_file.c_str());
+  if (s.response.success)
+    std::printf("  %s\n  %s\n", s.response.bag_file.c_str(), s.response.candump_file.c_str());
   if (!s.response.success || !s.response.contiguous)
   {
     mon::SaveOutcome o;
@@ -229,7 +245,8 @@ bool saveData(const mon::Request& q)
     o.contiguous = s.response.contiguous;
     o.last_seconds = q.seconds;
     skater_msgs::DriverGetState st;
-    if (ros::service::call(g_ns + "/get_state", st)) o.script_state = st.response.script_state;
+    if (ros::service::call(g_ns + "/get_state", st))
+      o.script_state = st.response.script_state;
     ros::param::get(g_ns + "/record_seconds", o.record_seconds);
     std::printf("%s", mon::explainSave(o).c_str());
   }
@@ -246,7 +263,8 @@ bool execute(const std::vector<std::string>& words)
     return false;
   }
   const std::string& c = q.name;
-  if (c.empty() || c == "quit") return true;
+  if (c.empty() || c == "quit")
+    return true;
   if (c == "help")
   {
     std::printf("%s", mon::helpText().c_str());
@@ -259,14 +277,16 @@ bool execute(const std::vector<std::string>& words)
     s.request.target[1] = q.target[1];
     s.request.duration = q.duration;
     s.request.wait = true;
-    if (!call("move", s)) return false;
+    if (!call("move", s))
+      return false;
     std::printf("move: %s\n", s.response.message.c_str());
     return s.response.success;
   }
   if (c == "pos" || c == "status")
   {
     skater_msgs::DriverGetState s;
-    if (!call("get_state", s)) return false;
+    if (!call("get_state", s))
+      return false;
     const auto& r = s.response;
     for (std::size_t i = 0; i < r.joint_names.size() && i < r.position.size(); ++i)
       std::printf("%-11s pos %9.5f rad  vel %9.5f rad/s%s\n", r.joint_names[i].c_str(), r.position[i], r.velocity[i],
@@ -286,13 +306,15 @@ bool execute(const std::vector<std::string>& words)
     }
     return true;
   }
-  if (c == "estop" || c == "reset" || c == "abort" || c == "hold" || c == "disable") return command(c);
+  if (c == "estop" || c == "reset" || c == "abort" || c == "hold" || c == "disable")
+    return command(c);
   if (c == "calibrate")
   {
     skater_msgs::DriverCalibrate s;
     s.request.file = q.file;
     std::printf("calibrating (the arms go to their hard stops slowly)...\n");
-    if (!call("calibrate", s)) return false;
+    if (!call("calibrate", s))
+      return false;
     std::printf("calibrate: %s%s%s\n", s.response.message.c_str(), s.response.saved_to.empty() ? "" : ", saved to ",
                 s.response.saved_to.c_str());
     return s.response.success;
@@ -301,20 +323,25 @@ bool execute(const std::vector<std::string>& words)
   {
     skater_msgs::DriverLoadScript s;
     std::string e = mon::checkReadable(q.file);
-    if (e.empty() && !readScript(q.file, s.request.script, e) && e.empty()) e = "cannot read " + q.file;
+    if (e.empty() && !readScript(q.file, s.request.script, e) && e.empty())
+      e = "cannot read " + q.file;
     if (!e.empty())
     {
       std::printf("load: %s\n", e.c_str());
       return false;
     }
-    if (!call("load_script", s)) return false;
+    if (!call("load_script", s))
+      return false;
     if (s.response.success)
       std::printf("load: script %u, %.3f s, %u knots\n", s.response.script_id, s.response.duration, s.response.knots);
-    else std::printf("load: %s refused: %s\n", q.file.c_str(), s.response.message.c_str());
+    else
+      std::printf("load: %s refused: %s\n", q.file.c_str(), s.response.message.c_str());
     return s.response.success;
   }
-  if (c == "run") return runScript(q);
-  if (c == "save") return saveData(q);
+  if (c == "run")
+    return runScript(q);
+  if (c == "save")
+    return saveData(q);
   std::printf("%s: not implemented\n", c.c_str());
   return false;
 }
@@ -329,10 +356,12 @@ bool readLine(bool tty, std::string& line)
     return static_cast<bool>(std::getline(std::cin, line));
   }
   char* l = ::readline("monitor> ");
-  if (!l) return false;
+  if (!l)
+    return false;
   line = l;
   std::free(l);
-  if (!mon::splitWords(line).empty()) ::add_history(line.c_str());
+  if (!mon::splitWords(line).empty())
+    ::add_history(line.c_str());
   return true;
 }
 }  // namespace
@@ -344,7 +373,8 @@ int main(int argc, char** argv)
   for (int i = 1; i < argc; ++i)
   {
     const std::string s = argv[i];
-    if (s == "--ns" && i + 1 < argc) g_ns = argv[++i];
+    if (s == "--ns" && i + 1 < argc)
+      g_ns = argv[++i];
     else if (s == "-h" || s == "--help")
     {
       std::printf("usage: monitor [--ns NS] [COMMAND ARGS...]   (no command: interactive prompt)\n%s"
@@ -353,9 +383,11 @@ int main(int argc, char** argv)
                   mon::helpText().c_str(), mon::historyPath().c_str());
       return 0;
     }
-    else args.push_back(s);
+    else
+      args.push_back(s);
   }
-  if (!g_ns.empty() && g_ns.back() == '/') g_ns.pop_back();
+  if (!g_ns.empty() && g_ns.back() == '/')
+    g_ns.pop_back();
   if (!args.empty())
   {
     // a bad command line fails before looking for the master
@@ -384,21 +416,24 @@ int main(int argc, char** argv)
     return 1;
   }
   ros::NodeHandle nh;
-  if (!args.empty()) return execute(args) ? 0 : 1;
+  if (!args.empty())
+    return execute(args) ? 0 : 1;
   const bool tty = ::isatty(STDIN_FILENO);
   const std::string hist = mon::historyPath();
   if (tty)
   {
     ::using_history();
     ::stifle_history(1000);
-    if (!hist.empty()) ::read_history(hist.c_str());
+    if (!hist.empty())
+      ::read_history(hist.c_str());
   }
   std::printf("skater monitor (driver at %s) - type help\n", g_ns.c_str());
   std::string line;
   while (ros::ok() && readLine(tty, line))
   {
     const auto a = mon::splitWords(line);
-    if (!a.empty() && (a[0] == "quit" || a[0] == "exit")) break;
+    if (!a.empty() && (a[0] == "quit" || a[0] == "exit"))
+      break;
     execute(a);
   }
   if (tty && !hist.empty() && ::write_history(hist.c_str()) != 0)

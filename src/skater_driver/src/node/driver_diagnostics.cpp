@@ -18,10 +18,12 @@ void DriverDiagnostics::loop(diagnostic_updater::DiagnosticStatusWrapper& s)
   const TimingStats& t = loop_.timing();
   const auto w = t.wake_latency.snapshot();
   const auto c = t.compute.snapshot();
-  if (!loop_.running()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "loop not running");
+  if (!loop_.running())
+    s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "loop not running");
   else if (!cfg_.loop.lockstep && (!loop_.rtGranted() || !loop_.memoryLocked()))
     s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "SCHED_FIFO or mlockall refused");
-  else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+  else
+    s.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
   s.add("mode", cfg_.loop.lockstep ? "lockstep" : "realtime");
   s.add("sched_fifo", loop_.rtGranted());
   s.add("mlockall", loop_.memoryLocked());
@@ -43,8 +45,10 @@ void DriverDiagnostics::can(diagnostic_updater::DiagnosticStatusWrapper& s)
 {
   const skater_can::BusStats b = loop_.busStats();
   const LoopCounters& c = loop_.counters();
-  if (b.is_bus_off || b.is_down) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, b.is_bus_off ? "bus-off" : "interface down");
-  else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+  if (b.is_bus_off || b.is_down)
+    s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, b.is_bus_off ? "bus-off" : "interface down");
+  else
+    s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
   s.add("bus", cfg_.bus);
   s.add("tx frames", b.tx_frames);
   s.add("tx ENOBUFS", b.tx_enobufs);
@@ -65,16 +69,20 @@ void DriverDiagnostics::can(diagnostic_updater::DiagnosticStatusWrapper& s)
   s.add("encoder jumps (re-homed)", c.encoder_jumps.load());
   s.add("encoder counts re-homed", c.encoder_rehomed.load());
   s.add("datagrams from strangers (dropped)", b.rx_foreign);
-  if (b.rx_foreign) s.add("last stranger", skater_can::foreignPeerName(b));
+  if (b.rx_foreign)
+    s.add("last stranger", skater_can::foreignPeerName(b));
 }
 
 void DriverDiagnostics::safety(diagnostic_updater::DiagnosticStatusWrapper& s)
 {
   CycleRecord r;
   recorder_.latest(r);
-  if (r.faults & fault::kEstop) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "e-stop");
-  else if (r.faults) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "fault latched: " + faultNames(r.faults));
-  else s.summary(diagnostic_msgs::DiagnosticStatus::OK, std::string("ok, ") + modeName(r.mode));
+  if (r.faults & fault::kEstop)
+    s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "e-stop");
+  else if (r.faults)
+    s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "fault latched: " + faultNames(r.faults));
+  else
+    s.summary(diagnostic_msgs::DiagnosticStatus::OK, std::string("ok, ") + modeName(r.mode));
   s.add("latched", faultNames(r.faults));
   s.add("causes present", faultNames(r.causes));
   s.add("estop", (r.faults & fault::kEstop) != 0);
@@ -85,8 +93,10 @@ void DriverDiagnostics::safety(diagnostic_updater::DiagnosticStatusWrapper& s)
 void DriverDiagnostics::calibration(diagnostic_updater::DiagnosticStatusWrapper& s)
 {
   const PotCalibration cal = calibration_.current();
-  if (cal.fitted) s.summary(diagnostic_msgs::DiagnosticStatus::OK, "calibrated");
-  else s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "nominal potentiometer map (not calibrated)");
+  if (cal.fitted)
+    s.summary(diagnostic_msgs::DiagnosticStatus::OK, "calibrated");
+  else
+    s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "nominal potentiometer map (not calibrated)");
   for (int a = 0; a < 2; ++a)
   {
     const std::string p = a == 0 ? "arm1 " : "arm2 ";

@@ -62,7 +62,9 @@ static_assert(sameStates(), "ProgressReport's states are skater_msgs/ScriptProgr
 class DriverNode
 {
 public:
-  DriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh) {}
+  DriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
+  {
+  }
 
   /// @throw std::exception with a message naming the bad parameter/file.
   void init()
@@ -75,7 +77,9 @@ public:
     start_stamp_ = ros::Time::now();
     pnh_.param<std::string>("interface_name", iface_name_, "");
     if (iface_name_.empty())
-      iface_name_ = cfg_.bus.rfind("udp://", 0) == 0 ? "udp0" : cfg_.bus.rfind("loopback://", 0) == 0 ? "loop0" : cfg_.bus;
+      iface_name_ = cfg_.bus.rfind("udp://", 0) == 0      ? "udp0" :
+                    cfg_.bus.rfind("loopback://", 0) == 0 ? "loop0" :
+                                                            cfg_.bus;
     // ~publish_clock (lockstep only): the loop's simulated time becomes ROS time (/clock), and the
     // driver's messages are stamped with it, so a lockstep run records a bag in simulated time.
     pnh_.param("publish_clock", publish_clock_, false);
@@ -85,12 +89,15 @@ public:
     // the epoch of /clock: the wall clock at start, or (gated lockstep, where a run is a function
     // of its inputs, stamps included) a fixed one, ~clock_epoch [s since 1970], default 1e9
     clock_epoch_ = ros::Time(ros::WallTime::now().sec, ros::WallTime::now().nsec);
-    if (cfg_.loop.gated) clock_epoch_ = ros::Time(pnh_.param("clock_epoch", 1.0e9));
+    if (cfg_.loop.gated)
+      clock_epoch_ = ros::Time(pnh_.param("clock_epoch", 1.0e9));
 
     std::string note;
     const PotCalibration cal = startupCalibration(cfg_.calibration_file, cfg_.nominal_pot, note);  // a bad file throws
-    if (cal.fitted) ROS_INFO("%s", note.c_str());
-    else ROS_WARN("%s", note.c_str());
+    if (cal.fitted)
+      ROS_INFO("%s", note.c_str());
+    else
+      ROS_WARN("%s", note.c_str());
 
     skater_can::BusOptions bo;
     bo.rx_ids = skater_can::driverRxIds();
@@ -112,7 +119,8 @@ public:
     calibration_.reset(new CalibrationProcedure(*client_, *controller_, cal, cfg_.controller.calibration.timeout));
 
     js_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 50);
-    if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 50);
+    if (publish_clock_)
+      clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 50);
     cs_pub_ = pnh_.advertise<skater_msgs::ControllerState>("controller_state", 50);
     progress_pub_ = pnh_.advertise<skater_msgs::ScriptProgress>("script_progress", 10, true);
     srv_.push_back(pnh_.advertiseService("move", &DriverNode::move, this));
@@ -126,7 +134,8 @@ public:
     srv_.push_back(pnh_.advertiseService("load_script", &DriverNode::loadScript, this));
     srv_.push_back(pnh_.advertiseService("run_script", &DriverNode::runScript, this));
     srv_.push_back(pnh_.advertiseService("save_data", &DriverNode::saveData, this));
-    if (cfg_.loop.gated) srv_.push_back(pnh_.advertiseService("advance", &DriverNode::advance, this));
+    if (cfg_.loop.gated)
+      srv_.push_back(pnh_.advertiseService("advance", &DriverNode::advance, this));
     script_sub_ = nh_.subscribe(script_topic_, 2, &DriverNode::scriptCallback, this);
 
     updater_.setHardwareID("skater interface box on " + cfg_.bus);
@@ -135,22 +144,29 @@ public:
 
     running_ = true;
     client_->start([this](const Event& e) { onEvent(e); });
-    if (in_process_hub_) starter_ = std::thread(&DriverNode::startWhenTheBoxIsThere, this);
-    else startLoop();
+    if (in_process_hub_)
+      starter_ = std::thread(&DriverNode::startWhenTheBoxIsThere, this);
+    else
+      startLoop();
     pump_ = std::thread(&DriverNode::pumpThread, this);
   }
 
   void shutdown()
   {
     running_ = false;
-    if (starter_.joinable()) starter_.join();
+    if (starter_.joinable())
+      starter_.join();
     {
       std::lock_guard<std::mutex> l(saves_mutex_);
-      for (auto& f : saves_) f.wait();
+      for (auto& f : saves_)
+        f.wait();
     }
-    if (client_) client_->stop();  // waiting service calls give up
-    if (loop_) loop_->stop();
-    if (pump_.joinable()) pump_.join();
+    if (client_)
+      client_->stop();  // waiting service calls give up
+    if (loop_)
+      loop_->stop();
+    if (pump_.joinable())
+      pump_.join();
   }
 
 private:
@@ -159,12 +175,14 @@ private:
   {
     loop_->start();
     // the loop sets its warnings before its first cycle
-    for (int i = 0; i < 100 && loop_->cycles() == 0; ++i) ros::WallDuration(0.01).sleep();
+    for (int i = 0; i < 100 && loop_->cycles() == 0; ++i)
+      ros::WallDuration(0.01).sleep();
     const std::string w = loop_->warnings();
-    if (!w.empty()) ROS_WARN("real-time loop: %s", w.c_str());
-    ROS_INFO("skater_driver: %s mode at %.0f Hz on %s, SCHED_FIFO %s, mlockall %s", cfg_.loop.lockstep ? "lockstep" : "real-time",
-             1.0 / cfg_.loop.period, cfg_.bus.c_str(), loop_->rtGranted() ? "granted" : "refused",
-             loop_->memoryLocked() ? "granted" : "refused");
+    if (!w.empty())
+      ROS_WARN("real-time loop: %s", w.c_str());
+    ROS_INFO("skater_driver: %s mode at %.0f Hz on %s, SCHED_FIFO %s, mlockall %s",
+             cfg_.loop.lockstep ? "lockstep" : "real-time", 1.0 / cfg_.loop.period, cfg_.bus.c_str(),
+             loop_->rtGranted() ? "granted" : "refused", loop_->memoryLocked() ? "granted" : "refused");
   }
 
   /// The in-process rig: the box is another endpoint of the hub (the simulator's nodelet, loaded
@@ -175,10 +193,12 @@ private:
     const double wait_s = 60.0;
     ROS_INFO("skater_driver: waiting for the box on %s (the simulator's nodelet in this manager)", cfg_.bus.c_str());
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wait_s);
-    while (running_ && ros::WallTime::now() < end && !in_process_hub_->waitForEndpoints(2, std::chrono::milliseconds(100)))
+    while (running_ && ros::WallTime::now() < end &&
+           !in_process_hub_->waitForEndpoints(2, std::chrono::milliseconds(100)))
     {
     }
-    if (!running_) return;
+    if (!running_)
+      return;
     if (in_process_hub_->endpoints() < 2)
     {
       ROS_FATAL("skater_driver: no box on '%s' after %.0f s: load skater_sim/Sim with ~transport %s into the same "
@@ -197,7 +217,8 @@ private:
     if (e.type == Event::kFault)
     {
       ROS_ERROR("skater_driver: fault latched, motors off: %s", faultNames(e.faults).c_str());
-      if (progress_.abort("fault: " + faultNames(e.faults))) publishProgress();
+      if (progress_.abort("fault: " + faultNames(e.faults)))
+        publishProgress();
     }
     if (e.type == Event::kScriptDone)
     {
@@ -219,7 +240,9 @@ private:
   void pumpThread()
   {
     const double rate = 1.0 / cfg_.loop.period;
-    const auto every = [rate](double hz) { return std::max<uint64_t>(1, static_cast<uint64_t>(std::lround(rate / hz))); };
+    const auto every = [rate](double hz) {
+      return std::max<uint64_t>(1, static_cast<uint64_t>(std::lround(rate / hz)));
+    };
     const uint64_t js_every = every(cfg_.joint_states_rate), cs_every = every(cfg_.controller_state_rate),
                    pr_every = every(cfg_.progress_rate);
     while (running_)
@@ -227,22 +250,26 @@ private:
       CycleRecord r;
       RawFrame f;
       bool any = false;
-      while (loop_->popFrame(f)) recorder_->addFrame(f);
+      while (loop_->popFrame(f))
+        recorder_->addFrame(f);
       while (loop_->popRecord(r))
       {
         any = true;
         recorder_->add(r);
         progress_.add(r);
-        if (r.cycle % js_every == 0) publishJointStates(r);
+        if (r.cycle % js_every == 0)
+          publishJointStates(r);
         if (r.cycle % cs_every == 0)
         {
           skater_msgs::ControllerState m = toMsg(r);
           m.header.stamp = stampOf(r);
           cs_pub_.publish(m);
         }
-        if (r.cycle % pr_every == 0 && progress_.state() != ProgressReport::kNone) publishProgress(stampOf(r));
+        if (r.cycle % pr_every == 0 && progress_.state() != ProgressReport::kNone)
+          publishProgress(stampOf(r));
       }
-      if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (!any)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   }
 
@@ -263,7 +290,10 @@ private:
     js_pub_.publish(js);
   }
 
-  bool current(CycleRecord& r) const { return recorder_->latest(r); }
+  bool current(CycleRecord& r) const
+  {
+    return recorder_->latest(r);
+  }
 
   /// Stamp of a cycle: its loop time on /clock with ~publish_clock, else ROS time now.
   ros::Time stampOf(const CycleRecord& r) const
@@ -293,7 +323,8 @@ private:
     const Reply rep = client_->call(r);
     res.success = rep.ok();
     res.message = rep.text();
-    if (res.success) progress_.abort("aborted");
+    if (res.success)
+      progress_.abort("aborted");
     return true;
   }
 
@@ -327,7 +358,8 @@ private:
     }
     res.success = true;
     res.message = "moving";
-    if (!req.wait) return true;
+    if (!req.wait)
+      return true;
     const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(req.duration * 10 + 10);
     ros::WallDuration(0.01).sleep();
     while (ros::ok() && ros::WallTime::now() < give_up && !(current(cur) && cur.mode != Mode::kMove))
@@ -375,7 +407,8 @@ private:
     res.success = out.success;
     res.message = out.message;
     res.saved_to = out.saved_to;
-    if (!out.applied) return true;
+    if (!out.applied)
+      return true;
     for (int a = 0; a < 2; ++a)
     {
       res.gain.push_back(out.cal.arm[a].gain);
@@ -390,10 +423,12 @@ private:
   std::string load(const skater_msgs::JointScript& msg, uint32_t& id, double& duration, uint32_t& knots)
   {
     CycleRecord cur;
-    if (!current(cur) || !cur.have_sensor) return "no sensor data from the box yet";
+    if (!current(cur) || !cur.have_sensor)
+      return "no sensor data from the box yet";
     const std::array<double, 2> at = cur.mode == Mode::kIdle ? cur.q : cur.q_d;
     const ValidationResult v = validateScript(toScript(msg), cfg_.script, at);
-    if (!v.ok) return "script rejected: " + v.error;
+    if (!v.ok)
+      return "script rejected: " + v.error;
     std::unique_ptr<ScriptInterpolator> s(new ScriptInterpolator(v.normalized));
     duration = s->duration();
     knots = static_cast<uint32_t>(s->knots());
@@ -407,7 +442,8 @@ private:
     const std::string err = load(req.script, res.script_id, res.duration, res.knots);
     res.success = err.empty();
     res.message = res.success ? "loaded" : err;
-    if (!res.success) ROS_WARN("%s", err.c_str());
+    if (!res.success)
+      ROS_WARN("%s", err.c_str());
     return true;
   }
 
@@ -416,9 +452,12 @@ private:
   {
     const double delay = start.isZero() ? 0.0 : (start - ros::Time::now()).toSec();
     const Reply rep = client_->runScript(delay, id);
-    if (rep.status == Reply::kNoScript) return rep.text();
-    if (rep.status == Reply::kRejected) return "run refused: " + rep.text();
-    if (!rep.ok()) return rep.text();
+    if (rep.status == Reply::kNoScript)
+      return rep.text();
+    if (rep.status == Reply::kRejected)
+      return "run refused: " + rep.text();
+    if (!rep.ok())
+      return rep.text();
     progress_.starting(delay > 0);
     return "";
   }
@@ -451,7 +490,8 @@ private:
     else if (run_on_receive_)
     {
       const std::string e = run(ros::Time(0), id);
-      if (!e.empty()) ROS_ERROR("script %u: %s", id, e.c_str());
+      if (!e.empty())
+        ROS_ERROR("script %u: %s", id, e.c_str());
     }
   }
 
@@ -459,8 +499,8 @@ private:
   /// still), answer with the state where it stood still again.
   bool advance(skater_msgs::DriverAdvance::Request& req, skater_msgs::DriverAdvance::Response& res)
   {
-    const AdvanceResult a =
-        client_->advance(AdvanceRequest{ req.seconds, req.still_velocity, req.check_period, req.still_time }, *recorder_);
+    const AdvanceResult a = client_->advance(
+        AdvanceRequest{ req.seconds, req.still_velocity, req.check_period, req.still_time }, *recorder_);
     res.success = a.success;
     res.message = a.message;
     res.start_time = a.start_time;
@@ -502,20 +542,23 @@ private:
 
   bool saveData(skater_msgs::DriverSaveData::Request& req, skater_msgs::DriverSaveData::Response& res)
   {
-    const Recorder::Window w = req.last_seconds > 0 ? recorder_->lastSeconds(req.last_seconds) : recorder_->lastScript();
+    const Recorder::Window w =
+        req.last_seconds > 0 ? recorder_->lastSeconds(req.last_seconds) : recorder_->lastScript();
     if (w.records.empty())
     {
       res.success = false;
       res.message = req.last_seconds > 0 ? "no samples recorded yet" : "no script run recorded (give last_seconds)";
       return true;
     }
-    const SavePaths to = savePaths(cfg_.data_dir, req.bag_path, req.candump_path, ros::WallTime::now().toNSec() / 1000000ULL);
+    const SavePaths to =
+        savePaths(cfg_.data_dir, req.bag_path, req.candump_path, ros::WallTime::now().toNSec() / 1000000ULL);
     res.bag_file = to.bag;
     res.candump_file = to.candump;
     if (req.background)
     {
       std::lock_guard<std::mutex> l(saves_mutex_);
-      saves_.remove_if([](std::future<void>& f) { return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready; });
+      saves_.remove_if(
+          [](std::future<void>& f) { return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready; });
       auto shared = std::make_shared<Recorder::Window>(w);
       saves_.push_back(std::async(std::launch::async, [this, shared, to] {
         try
@@ -611,10 +654,17 @@ DriverRosNode::DriverRosNode(const ros::NodeHandle& nh, const ros::NodeHandle& p
 {
   node_.reset(new DriverNode(nh_, pnh_));
 }
-DriverRosNode::~DriverRosNode() { shutdown(); }
-void DriverRosNode::init() { node_->init(); }
+DriverRosNode::~DriverRosNode()
+{
+  shutdown();
+}
+void DriverRosNode::init()
+{
+  node_->init();
+}
 void DriverRosNode::shutdown()
 {
-  if (node_) node_->shutdown();
+  if (node_)
+    node_->shutdown();
 }
 }  // namespace skater_driver

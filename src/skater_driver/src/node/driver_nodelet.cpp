@@ -16,7 +16,8 @@ class DriverNodelet : public nodelet::Nodelet
 public:
   ~DriverNodelet() override
   {
-    if (node_) node_->shutdown();
+    if (node_)
+      node_->shutdown();
   }
 
 private:

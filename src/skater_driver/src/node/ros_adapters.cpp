@@ -8,7 +8,8 @@ namespace skater_driver
 skater_description::Rig loadRig(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
 {
   std::string urdf, urdf_file;
-  if (pnh.getParam("urdf_file", urdf_file) && !urdf_file.empty()) return skater_description::loadRig(urdf_file);
+  if (pnh.getParam("urdf_file", urdf_file) && !urdf_file.empty())
+    return skater_description::loadRig(urdf_file);
   if (!nh.getParam("robot_description", urdf))
     throw ConfigError("no robot description: set 'robot_description' or '~urdf_file'");
   // loadRig reads text that starts with '<' as XML, anything else as a path
@@ -86,8 +87,10 @@ Script toScript(const skater_msgs::JointScript& js)
   {
     s.times.push_back(p.time_from_start.toSec());
     s.positions.push_back(p.positions);
-    if (any_v) s.velocities.push_back(p.velocities);
-    if (any_a) s.accelerations.push_back(p.accelerations);
+    if (any_v)
+      s.velocities.push_back(p.velocities);
+    if (any_a)
+      s.accelerations.push_back(p.accelerations);
   }
   return s;
 }
