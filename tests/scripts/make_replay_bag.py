@@ -7,6 +7,7 @@ interpolation between any two recorded states is exact: a state that robot_state
 on a loaded machine cannot change the transforms the test expects. The closed-form trajectory is
 importable as `trajectory(t)` so tests can compare tf against it.
 """
+
 import sys
 
 T0 = 1000.0  # bag start time [s] (sim time; keeps t > 0 well away from zero stamps)

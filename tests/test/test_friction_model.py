@@ -6,6 +6,7 @@ prescribed arm motions: two independent implementations of the free joint's equa
 The C++ side runs through `sim_prescribed` (skater_sim/tools), which also prints the physics it
 uses; the Python model is built from those printed values, so no parameter is copied here.
 """
+
 import math
 import os
 import subprocess
@@ -35,8 +36,13 @@ def run_cpp(script, mode, hold, *options):
     t = np.append(np.arange(0.0, script.duration, 1e-3), script.duration)
     p, v, _ = script.eval(t)
     text = "\n".join(f"{a:.9f} {b:.12f} {c:.12f} {d:.12f} {e:.12f}" for a, b, c, d, e in zip(t, p[0], p[1], v[0], v[1]))
-    out = subprocess.run([sim_prescribed(), default_urdf(), mode, str(hold), *options], input=text,
-                         capture_output=True, text=True, timeout=300)
+    out = subprocess.run(
+        [sim_prescribed(), default_urdf(), mode, str(hold), *options],
+        input=text,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     if out.returncode != 0:
         raise RuntimeError(out.stderr)
     physics, rows = {}, []
@@ -55,8 +61,11 @@ class FrictionModelVsSimulator(unittest.TestCase):
         rospkg.RosPack().get_path("skater_sim")  # fail early with a clear message if it is not built
         cls.rig = load_rig(default_urdf())
         cls.k = inertia_coefficients(cls.rig, "pinned")
-        cls.planner = Planner(SkaterSystem(cls.k, "pinned"),
-                              PlannerConfig.from_rig(cls.rig, max_velocity=5.0, max_acceleration=60.0), "pinned")
+        cls.planner = Planner(
+            SkaterSystem(cls.k, "pinned"),
+            PlannerConfig.from_rig(cls.rig, max_velocity=5.0, max_acceleration=60.0),
+            "pinned",
+        )
 
     def compare(self, mode, options, cases, tol_final, tol_path):
         for start, delta in cases:
@@ -73,9 +82,11 @@ class FrictionModelVsSimulator(unittest.TestCase):
             path = np.max(np.abs(py.at(cpp[:n, 0]) - cpp[:n, 1]))
             final = abs(float(py.at(cpp[-1, 0])) - cpp[-1, 1])
             with self.subTest(mode=mode, options=options, delta=delta):
-                print(f"{mode} {options} delta {delta:+.4f}: frictionless {plan.geometric_final_psi3:+.6f}, "
-                      f"C++ {cpp[-1, 1]:+.7f}, Python {float(py.at(cpp[-1, 0])):+.7f} rad at {cpp[-1, 0]:.2f} s; "
-                      f"|diff| {final:.2e} there, max along the script {path:.2e}")
+                print(
+                    f"{mode} {options} delta {delta:+.4f}: frictionless {plan.geometric_final_psi3:+.6f}, "
+                    f"C++ {cpp[-1, 1]:+.7f}, Python {float(py.at(cpp[-1, 0])):+.7f} rad at {cpp[-1, 0]:.2f} s; "
+                    f"|diff| {final:.2e} there, max along the script {path:.2e}"
+                )
                 self.assertLess(final, tol_final)
                 self.assertLess(path, tol_path)
                 if params.coulomb_torque and py.settle_time < 4.9:
@@ -85,15 +96,28 @@ class FrictionModelVsSimulator(unittest.TestCase):
                 self.assertGreater(abs(cpp[-1, 1] - plan.geometric_final_psi3), 50 * tol_final)
 
     def test_rig_physics(self):
-        cases = [([3.1, 3.1, 0.0], math.pi / 2), ([3.1, 3.1, 0.0], -math.pi / 4), ([2.5, 2.5, 0.0], 0.01),
-                 ([3.1, 3.1, 0.0], -0.004)]
+        cases = [
+            ([3.1, 3.1, 0.0], math.pi / 2),
+            ([3.1, 3.1, 0.0], -math.pi / 4),
+            ([2.5, 2.5, 0.0], 0.01),
+            ([3.1, 3.1, 0.0], -0.004),
+        ]
         self.compare("rig", [], cases, tol_final=2e-5, tol_path=3e-4)
 
     def test_rig_physics_strong_tilt_and_tether(self):
         cases = [([2.0, 4.0, 0.0], 0.7), ([3.1, 3.1, 0.0], -0.05)]
-        self.compare("rig", ["free_joint/tilt_angle=0.01", "free_joint/tilt_direction=1.0",
-                             "free_joint/tether_stiffness=1e-3", "free_joint/tether_neutral=0.3"], cases,
-                     tol_final=5e-4, tol_path=5e-4)  # the body swings ~1 rad on the tilt for seconds
+        self.compare(
+            "rig",
+            [
+                "free_joint/tilt_angle=0.01",
+                "free_joint/tilt_direction=1.0",
+                "free_joint/tether_stiffness=1e-3",
+                "free_joint/tether_neutral=0.3",
+            ],
+            cases,
+            tol_final=5e-4,
+            tol_path=5e-4,
+        )  # the body swings ~1 rad on the tilt for seconds
 
     def test_memo_ideal(self):
         cases = [([3.1, 3.1, 0.0], math.pi / 2), ([2.5, 2.5, 0.0], -0.5)]

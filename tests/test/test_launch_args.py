@@ -6,6 +6,7 @@ skater_* packages and checks that no argument is "undocumented" and that only th
 truly have no default (the bag of a replay) are listed as required: roslaunch lists an argument
 whose default is "" as required, so `calibration_file`/`friction_file` use `none` instead.
 """
+
 import glob
 import os
 import re
@@ -33,8 +34,7 @@ def launch_files():
 
 def ros_args(path, env=None):
     """{'required': {name: doc}, 'optional': {name: (default, doc)}} from roslaunch --ros-args."""
-    r = subprocess.run(["roslaunch", "--ros-args", path], capture_output=True, text=True, timeout=120,
-                       env=env)
+    r = subprocess.run(["roslaunch", "--ros-args", path], capture_output=True, text=True, timeout=120, env=env)
     if r.returncode != 0:
         raise AssertionError(f"roslaunch --ros-args {path} exited {r.returncode}: {r.stdout}{r.stderr}")
     return parse_ros_args(r.stdout)
@@ -63,15 +63,20 @@ def parse_ros_args(text):
 class TestLaunchArgs(unittest.TestCase):
     def test_parser(self):
         # the parser itself, on roslaunch's format (so a change of format fails here, not silently)
-        p = parse_ros_args('Required Arguments:\n  bag: undocumented\nOptional Arguments:\n'
-                           '  rate (default "1.0"): speed\n')
+        p = parse_ros_args(
+            'Required Arguments:\n  bag: undocumented\nOptional Arguments:\n  rate (default "1.0"): speed\n'
+        )
         self.assertEqual(p["required"], {"bag": "undocumented"})
         self.assertEqual(p["optional"], {"rate": ("1.0", "speed")})
 
     def test_found_the_launch_files(self):
         names = {(pkg, os.path.basename(f)) for pkg, f in launch_files()}
-        for must in [("skater_bringup", "sim_rig.launch"), ("skater_bringup", "real_rig.launch"),
-                     ("skater_driver", "driver.launch"), ("skater_sim", "sim.launch")]:
+        for must in [
+            ("skater_bringup", "sim_rig.launch"),
+            ("skater_bringup", "real_rig.launch"),
+            ("skater_driver", "driver.launch"),
+            ("skater_sim", "sim.launch"),
+        ]:
             self.assertIn(must, names)
 
     def test_every_argument_documented_and_optional_ones_not_required(self):
@@ -94,10 +99,12 @@ class TestLaunchArgs(unittest.TestCase):
 
     def test_files_have_defaults(self):
         rp = rospkg.RosPack()
-        for pkg, name, arg in [("skater_bringup", "real_rig.launch", "calibration_file"),
-                               ("skater_bringup", "real_rig.launch", "friction_file"),
-                               ("skater_bringup", "sim_rig.launch", "calibration_file"),
-                               ("skater_driver", "driver.launch", "calibration_file")]:
+        for pkg, name, arg in [
+            ("skater_bringup", "real_rig.launch", "calibration_file"),
+            ("skater_bringup", "real_rig.launch", "friction_file"),
+            ("skater_bringup", "sim_rig.launch", "calibration_file"),
+            ("skater_driver", "driver.launch", "calibration_file"),
+        ]:
             a = ros_args(os.path.join(rp.get_path(pkg), "launch", name))
             self.assertIn(arg, a["optional"], f"{pkg}/{name}: '{arg}' has no default: {a}")
 
@@ -107,13 +114,19 @@ class TestLaunchArgs(unittest.TestCase):
             env = dict(os.environ, ROS_HOME="/nonexistent/ros_home_of_the_test")
             a = ros_args(os.path.join(rp.get_path(pkg), "launch", name), env=env)
             default = a["optional"]["calibration_file"][0]
-            self.assertEqual(default, "/nonexistent/ros_home_of_the_test/skater_calibration.yaml",
-                             f"{pkg}/{name}: calibration_file default '{default}' with ROS_HOME set")
+            self.assertEqual(
+                default,
+                "/nonexistent/ros_home_of_the_test/skater_calibration.yaml",
+                f"{pkg}/{name}: calibration_file default '{default}' with ROS_HOME set",
+            )
             env.pop("ROS_HOME")
             a = ros_args(os.path.join(rp.get_path(pkg), "launch", name), env=env)
             default = a["optional"]["calibration_file"][0]
-            self.assertEqual(default, os.path.join(os.environ["HOME"], ".ros", "skater_calibration.yaml"),
-                             f"{pkg}/{name}: calibration_file default '{default}' without ROS_HOME")
+            self.assertEqual(
+                default,
+                os.path.join(os.environ["HOME"], ".ros", "skater_calibration.yaml"),
+                f"{pkg}/{name}: calibration_file default '{default}' without ROS_HOME",
+            )
 
 
 if __name__ == "__main__":

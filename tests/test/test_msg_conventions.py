@@ -11,6 +11,7 @@
   skater_planner.ros_msgs fills it with **KCoefficients.as_dict() and mode = the plan's model.
 * JointScript.METHOD_* name every method a planner's plan can carry.
 """
+
 import io
 import math
 import os
@@ -30,7 +31,7 @@ from skater_planner.systems import SkaterSystem
 
 def constants(cls, prefix):
     """{NAME_WITHOUT_PREFIX: value} of a message class's constants."""
-    return {n[len(prefix):]: getattr(cls, n) for n in dir(cls) if n.startswith(prefix) and n.isupper()}
+    return {n[len(prefix) :]: getattr(cls, n) for n in dir(cls) if n.startswith(prefix) and n.isupper()}
 
 
 def cpp_enum(header: str, name: str):
@@ -66,7 +67,7 @@ class Enums(unittest.TestCase):
 class RawLayout(unittest.TestCase):
     def test_raw_cycle_reads_the_serialised_cycle(self):
         # frame ids of any length, cycles beyond 32 bits
-        for frame_id, cycle in (("", 0), ("x", 1), ("rig", 2 ** 40 + 7), ("a" * 300, 2 ** 64 - 1)):
+        for frame_id, cycle in (("", 0), ("x", 1), ("rig", 2**40 + 7), ("a" * 300, 2**64 - 1)):
             m = ControllerState(cycle=cycle)
             m.header.frame_id = frame_id
             m.header.seq = 123456

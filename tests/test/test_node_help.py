@@ -2,6 +2,7 @@
 """Every node answers --help without a master (issue 15, part 5): exit 0, a usage line and its
 parameters, with ROS_MASTER_URI pointing at a port where no master runs (a node that tried to
 register would hang until the timeout or fail, not exit 0 with its usage)."""
+
 import os
 import socket
 import subprocess

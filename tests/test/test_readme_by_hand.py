@@ -23,6 +23,7 @@ terminal), with its own ROS_HOME, from the workspace root. Then it checks:
 Every process the shell started is found through /proc (children, grandchildren: roslaunch puts
 its nodes in sessions of their own) and killed at the end if still alive, whatever failed.
 """
+
 import os
 import re
 import select
@@ -63,8 +64,16 @@ SHAPE = [
 TIMEOUT = {"experiment": 480.0, "plot": 120.0, "stop": 90.0, "replay": 120.0}
 PLOTS = ("fig4_4_joints.png", "fig4_5_psi3.png", "tracking_error.png", "shape_path.png")
 # launch-file overrides of the shipped configs (driver.launch, planner.launch with the block's args)
-DRIVER_SET = {"bus", "clock", "calibration_file", "joint_states_rate", "controller_state_rate", "publish_clock",
-              "lockstep_timeout", "lockstep_gated"}
+DRIVER_SET = {
+    "bus",
+    "clock",
+    "calibration_file",
+    "joint_states_rate",
+    "controller_state_rate",
+    "publish_clock",
+    "lockstep_timeout",
+    "lockstep_gated",
+}
 PLANNER_SET = {"max_velocity", "max_acceleration", "friction_source", "wait_for_execution", "model"}
 
 
@@ -72,21 +81,24 @@ def by_hand_block(text):
     """The README's by-hand lines, [(role, line, background)], or AssertionError naming the change."""
     if text.count(BEGIN) != 1 or text.count(END) != 1:
         raise AssertionError(f"README.md: want one '{BEGIN}' and one '{END}' marker")
-    body = text[text.index(BEGIN):text.index(END)]
+    body = text[text.index(BEGIN) : text.index(END)]
     m = re.search(r"```sh\n(.*?)```", body, re.S)
     if not m:
         raise AssertionError("README.md: no ```sh fenced block between the by-hand markers")
     lines = [ln.rstrip() for ln in m.group(1).splitlines() if ln.strip()]
     if len(lines) != len(SHAPE):
-        raise AssertionError(f"README.md by-hand block: {len(lines)} lines, this test knows {len(SHAPE)}: "
-                             + "; ".join(lines))
+        raise AssertionError(
+            f"README.md by-hand block: {len(lines)} lines, this test knows {len(SHAPE)}: " + "; ".join(lines)
+        )
     out = []
     for (role, start, bg), line in zip(SHAPE, lines):
         if not line.startswith(start):
             raise AssertionError(f"README.md by-hand block: the {role} line is '{line}', want it to start '{start}'")
         if line.endswith("&") != bg:
-            raise AssertionError(f"README.md by-hand block: the {role} line '{line}' should "
-                                 + ("end in '&' (a node that keeps running)" if bg else "not end in '&'"))
+            raise AssertionError(
+                f"README.md by-hand block: the {role} line '{line}' should "
+                + ("end in '&' (a node that keeps running)" if bg else "not end in '&'")
+            )
         if "#" in line:
             raise AssertionError(f"README.md by-hand block: no comments in the lines ('{line}'): they are run as is")
         out.append((role, line, bg))
@@ -157,8 +169,16 @@ class Shell:
 
     def __init__(self, env, log):
         self.r, w = os.pipe()
-        self.proc = subprocess.Popen(["bash", "-c", self.LOOP.format(fd=w)], stdin=subprocess.PIPE, stdout=log,
-                                     stderr=subprocess.STDOUT, cwd=WS, env=env, pass_fds=(w,), start_new_session=True)
+        self.proc = subprocess.Popen(
+            ["bash", "-c", self.LOOP.format(fd=w)],
+            stdin=subprocess.PIPE,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            cwd=WS,
+            env=env,
+            pass_fds=(w,),
+            start_new_session=True,
+        )
         os.close(w)
         self.buf = b""
         self.seen = set()  # every process seen under the shell
@@ -176,12 +196,13 @@ class Shell:
             self.snapshot()
             m = re.search(rb"__rc (\d+)\n", self.buf)
             if m:
-                self.buf = self.buf[m.end():]
+                self.buf = self.buf[m.end() :]
                 return int(m.group(1))
             left = t_end - time.monotonic()
             if left <= 0 or self.proc.poll() is not None:
-                raise AssertionError(f"'{line}' did not finish within {timeout:.0f} s (shell alive: "
-                                     f"{self.proc.poll() is None})")
+                raise AssertionError(
+                    f"'{line}' did not finish within {timeout:.0f} s (shell alive: {self.proc.poll() is None})"
+                )
             ready, _, _ = select.select([self.r], [], [], min(1.0, left))
             if ready:
                 self.buf += os.read(self.r, 4096)
@@ -257,7 +278,9 @@ class ReadmeByHand(unittest.TestCase):
         with self.assertRaisesRegex(AssertionError, "the driver line"):
             by_hand_block(good.replace("roslaunch skater_driver driver.launch", "rosrun skater_driver driver", 1))
         with self.assertRaisesRegex(AssertionError, "should end in '&'"):
-            by_hand_block(good.replace("roslaunch skater_bringup view.launch &", "roslaunch skater_bringup view.launch", 1))
+            by_hand_block(
+                good.replace("roslaunch skater_bringup view.launch &", "roslaunch skater_bringup view.launch", 1)
+            )
 
     def test_by_hand_path(self):
         text = open(README).read()
@@ -297,8 +320,9 @@ class ReadmeByHand(unittest.TestCase):
                 self.check_live_graph(sh, master, role_line["replay"], log_path)
                 sh.snapshot()
                 before = set(sh.seen)
-            rc = sh.run(line, TIMEOUT.get(role, 120.0), poll=(self.replay_poll(sh, master) if role == "replay"
-                                                              else None))
+            rc = sh.run(
+                line, TIMEOUT.get(role, 120.0), poll=(self.replay_poll(sh, master) if role == "replay" else None)
+            )
             print(f"by-hand: [{time.monotonic() - t0:7.1f} s] rc {rc}: {line}")
             if role == "replay":
                 self.assertTrue(self.replay_ok, "the replay ended before it was seen running")
@@ -311,8 +335,9 @@ class ReadmeByHand(unittest.TestCase):
                 self.check_plots(outdir, open(log_path, errors="replace").read())
             elif role == "stop":
                 left = alive(before) - {(sh.proc.pid, proc_start(sh.proc.pid))}
-                self.assertFalse(left, "left running after the stop line: "
-                                 + "; ".join(f"{p} {cmdline(p)}" for p, _ in left))
+                self.assertFalse(
+                    left, "left running after the stop line: " + "; ".join(f"{p} {cmdline(p)}" for p, _ in left)
+                )
                 self.assertFalse(master.up(), "the master still answers after the stop line")
 
     def check_experiment(self, outdir):
@@ -325,14 +350,17 @@ class ReadmeByHand(unittest.TestCase):
             self.assertTrue(st["converged"], f"step {st['delta']:+.4f} rad did not converge: {st}")
             self.assertLessEqual(abs(st["final_error"]), st["tolerance"])
         from skater_bringup import analysis
+
         ex = analysis.load(s["bag"], os.path.join(outdir, "summary.yaml"))
         self.assertEqual(ex.missing, [], "the bag lacks part of what the summary lists")
         ids = [sc["script_id"] for st in s["steps"] for sc in st["scripts"]]
         self.assertEqual([r.script_id for r in ex.runs], ids, "every summary script matched to its run by script_id")
         for r in ex.runs:
             self.assertEqual(r.script.stamp, int(r.entry["script_stamp"]))
-        print(f"by-hand: converged, {len(ids)} scripts, final errors "
-              + ", ".join(f"{1e3 * st['final_error']:+.2f} mrad" for st in s["steps"]))
+        print(
+            f"by-hand: converged, {len(ids)} scripts, final errors "
+            + ", ".join(f"{1e3 * st['final_error']:+.2f} mrad" for st in s["steps"])
+        )
 
     def check_plots(self, outdir, log):
         for name in PLOTS:
@@ -345,14 +373,22 @@ class ReadmeByHand(unittest.TestCase):
 
     def check_live_graph(self, sh, master, replay_line, log_path):
         nodes, pubs = master.state()
-        for n in ("/sim", "/skater_driver", "/planner", "/robot_state_publisher", "/desired/robot_state_publisher",
-                  "/view_helpers"):
+        for n in (
+            "/sim",
+            "/skater_driver",
+            "/planner",
+            "/robot_state_publisher",
+            "/desired/robot_state_publisher",
+            "/view_helpers",
+        ):
             self.assertIn(n, nodes, f"{n} is not running in the by-hand graph")
         self.assertEqual(pubs.get("/joint_states"), ["/skater_driver"])
         self.assertTrue(master.param("/use_sim_time"))
         rp = rospkg.RosPack()
-        for pkg, ns, overridden in (("skater_driver", "/skater_driver", DRIVER_SET),
-                                    ("skater_planner", "/planner", PLANNER_SET)):
+        for pkg, ns, overridden in (
+            ("skater_driver", "/skater_driver", DRIVER_SET),
+            ("skater_planner", "/planner", PLANNER_SET),
+        ):
             cfg_file = os.path.join(rp.get_path(pkg), "config", ns.strip("/").replace("skater_", "") + ".yaml")
             with open(cfg_file) as f:
                 cfg = yaml.safe_load(f)
@@ -389,20 +425,28 @@ class ReadmeByHand(unittest.TestCase):
             except (OSError, AssertionError):
                 return
             want = {"/rosbag_play", "/robot_state_publisher", "/desired/robot_state_publisher", "/view_helpers"}
-            if not want <= nodes or pubs.get("/clock") != ["/rosbag_play"] or pubs.get("/joint_states") != ["/rosbag_play"]:
+            if (
+                not want <= nodes
+                or pubs.get("/clock") != ["/rosbag_play"]
+                or pubs.get("/joint_states") != ["/rosbag_play"]
+            ):
                 return
             if state["t"] is None:  # /tf from robot_state_publisher on the replayed joint states
                 env = dict(os.environ, ROS_MASTER_URI=master.uri, PATH="/usr/bin:" + os.environ.get("PATH", ""))
-                r = subprocess.run(["rostopic", "echo", "-n", "1", "/tf"], env=env, capture_output=True, text=True,
-                                   timeout=120)
+                r = subprocess.run(
+                    ["rostopic", "echo", "-n", "1", "/tf"], env=env, capture_output=True, text=True, timeout=120
+                )
                 if r.returncode != 0 or "middle_body" not in r.stdout:
                     return
                 self.assertNotIn("/skater_driver", master.state()[0])
                 self.replay_ok = True
-                print("by-hand: replay running on its own master: /rosbag_play the one publisher of /clock and "
-                      "/joint_states, robot_state_publisher, the ghost and view_helpers up, /tf flowing")
+                print(
+                    "by-hand: replay running on its own master: /rosbag_play the one publisher of /clock and "
+                    "/joint_states, robot_state_publisher, the ghost and view_helpers up, /tf flowing"
+                )
                 for p in sh.children_running("replay.launch"):
                     os.kill(p, signal.SIGINT)  # Ctrl-C
+
         return poll
 
 

@@ -5,6 +5,7 @@ Robot pixels are found by colour: the arms' material is (0.9, 0.3, 0.2), the wei
 (0.85, 0.65, 0.15); under rviz's lighting their hue survives. The screenshot is kept in
 $ROS_HOME/replay_rviz.png for a person to look at.
 """
+
 import os
 import random
 import subprocess
@@ -52,8 +53,11 @@ class ReplayRviz(unittest.TestCase):
             n = rng.randrange(100, 900)
             if os.path.exists(f"/tmp/.X{n}-lock") or os.path.exists(f"/tmp/.X11-unix/X{n}"):
                 continue
-            xvfb = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1000x700x24", "-nolisten", "tcp"],
-                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            xvfb = subprocess.Popen(
+                ["Xvfb", f":{n}", "-screen", "0", "1000x700x24", "-nolisten", "tcp"],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.PIPE,
+            )
             deadline = time.time() + 15
             while time.time() < deadline and xvfb.poll() is None:
                 if os.path.exists(f"/tmp/.X11-unix/X{n}"):
@@ -71,8 +75,12 @@ class ReplayRviz(unittest.TestCase):
             if p.returncode == 0:
                 break
             time.sleep(0.5)
-        self.assertEqual(p.returncode, 0, f"xwd on {display} failed: {p.stderr.decode(errors='replace')}"
-                         f" (Xvfb {'exited with ' + str(self.procs[0].poll()) if self.procs[0].poll() is not None else 'running'})")
+        self.assertEqual(
+            p.returncode,
+            0,
+            f"xwd on {display} failed: {p.stderr.decode(errors='replace')}"
+            f" (Xvfb {'exited with ' + str(self.procs[0].poll()) if self.procs[0].poll() is not None else 'running'})",
+        )
         c = subprocess.run(["/usr/bin/convert", "xwd:-", out], input=p.stdout, capture_output=True)
         self.assertEqual(c.returncode, 0, f"convert failed: {c.stderr.decode(errors='replace')}")
 
@@ -86,9 +94,12 @@ class ReplayRviz(unittest.TestCase):
         # ~rviz_package / ~rviz_config: whose config to show (default skater_description's)
         pkg = rospy.get_param("~rviz_package", "skater_description")
         cfg = os.path.join(rospkg.RosPack().get_path(pkg), "rviz", rospy.get_param("~rviz_config", "skater.rviz"))
-        rviz = subprocess.Popen(["rosrun", "rviz", "rviz", "-d", cfg, "__name:=rviz_under_test"],
-                                env=dict(os.environ, DISPLAY=display), stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL)
+        rviz = subprocess.Popen(
+            ["rosrun", "rviz", "rviz", "-d", cfg, "__name:=rviz_under_test"],
+            env=dict(os.environ, DISPLAY=display),
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         self.procs.append(rviz)
         shot = os.path.join(os.environ.get("ROS_HOME", tmp), f"replay_rviz_{pkg}.png")
         arm = brass = 0

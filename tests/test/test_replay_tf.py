@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """rostest: tf from a replayed bag equals the recorded joint states at sampled times."""
+
 import math
 import os
 import sys

@@ -21,6 +21,7 @@ more idle on the UDP pair between two processes (transport:=udp). Compared with 
 Only the paths of each run's files differ otherwise; wall-clock figures (timing.yaml) are not
 compared.
 """
+
 import os
 import signal
 import struct
@@ -71,22 +72,48 @@ def run_once(outdir, busy, transport="in_process"):
     """One experiment on its own master; returns (summary, {cycle: truth tuple})."""
     port = free_port()
     sim_port, drv_port = free_udp_pair()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOME=os.path.join(outdir, "ros_home"),
-               PATH="/usr/bin:" + os.environ.get("PATH", ""))
+    env = dict(
+        os.environ,
+        ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+        ROS_HOME=os.path.join(outdir, "ros_home"),
+        PATH="/usr/bin:" + os.environ.get("PATH", ""),
+    )
     env.pop("ROS_NAMESPACE", None)
     os.makedirs(env["ROS_HOME"], exist_ok=True)
     loops = []
     if busy:  # both cores saturated for the whole run
-        loops = [subprocess.Popen(["/usr/bin/python3", "-c", "while True: pass"], start_new_session=True)
-                 for _ in range(max(2, os.cpu_count() or 2))]
-    launch = subprocess.Popen(["roslaunch", "-p", str(port), "skater_bringup", "sim_rig.launch", "mode:=rig",
-                               "gated:=true", "seed:=7", f"sim_port:={sim_port}", f"driver_port:={drv_port}",
-                               f"transport:={transport}"],
-                              env=env, stdout=open(os.path.join(outdir, "launch.log"), "w"),
-                              stderr=subprocess.STDOUT, start_new_session=True)
+        loops = [
+            subprocess.Popen(["/usr/bin/python3", "-c", "while True: pass"], start_new_session=True)
+            for _ in range(max(2, os.cpu_count() or 2))
+        ]
+    launch = subprocess.Popen(
+        [
+            "roslaunch",
+            "-p",
+            str(port),
+            "skater_bringup",
+            "sim_rig.launch",
+            "mode:=rig",
+            "gated:=true",
+            "seed:=7",
+            f"sim_port:={sim_port}",
+            f"driver_port:={drv_port}",
+            f"transport:={transport}",
+        ],
+        env=env,
+        stdout=open(os.path.join(outdir, "launch.log"), "w"),
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
     try:
-        exp = subprocess.run(["rosrun", "skater_bringup", "experiment", "--outdir", outdir, *EXPERIMENT],
-                             env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=1500)
+        exp = subprocess.run(
+            ["rosrun", "skater_bringup", "experiment", "--outdir", outdir, *EXPERIMENT],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            timeout=1500,
+        )
     finally:
         kill_group(launch)
         for p in loops:
@@ -99,8 +126,17 @@ def run_once(outdir, busy, transport="in_process"):
     truth, samples = {}, {}
     with rosbag.Bag(summary["bag"]) as bag:
         for _, m, _ in bag.read_messages(topics=["/sim/ground_truth"]):
-            truth[int(m.cycle)] = (m.psi1, m.psi2, m.psi3, m.psi1_dot, m.psi2_dot, m.psi3_dot,
-                                   m.angular_momentum, m.energy, m.motors_enabled)
+            truth[int(m.cycle)] = (
+                m.psi1,
+                m.psi2,
+                m.psi3,
+                m.psi1_dot,
+                m.psi2_dot,
+                m.psi3_dot,
+                m.angular_momentum,
+                m.energy,
+                m.motors_enabled,
+            )
         for _, raw, _ in bag.read_messages(topics=["/skater_driver/samples"], raw=True):
             # ControllerState ends with wake_latency_ns, compute_ns (uint32): the loop's wall-clock
             # timing, the one part of a sample that is not the run's; the rest byte for byte
@@ -133,8 +169,10 @@ class Reproducible(unittest.TestCase):
         t2 = time.monotonic()
         su, tu, du = run_once(dirs["udp"], busy=False, transport="udp")
         t3 = time.monotonic()
-        print(f"repro: idle run {t1 - t0:.1f} s, saturated run {t2 - t1:.1f} s, idle run over UDP {t3 - t2:.1f} s "
-              "of wall time")
+        print(
+            f"repro: idle run {t1 - t0:.1f} s, saturated run {t2 - t1:.1f} s, idle run over UDP {t3 - t2:.1f} s "
+            "of wall time"
+        )
         self.assertEqual(sa["clock"], "gated lockstep")
         self.assertGreater(len(ta), 100, "the bag holds the simulator's ground truth")
         scripts = sum(len(st["scripts"]) for st in sa["steps"])
@@ -148,11 +186,14 @@ class Reproducible(unittest.TestCase):
             self.assertGreater(len(common), 0, f"ground-truth cycles in both bags ({name} run)")
             for c in common:
                 self.assertEqual(ta[c], tx[c], f"ground truth differs at box cycle {c} ({name} run)")
-            print(f"repro: {name} run: summary identical; {len(da)} driver samples, byte for byte identical; "
-                  f"{len(common)} ground-truth cycles in both bags (of {len(ta)} and {len(tx)}: rosbag record's "
-                  "drops), all bitwise identical")
+            print(
+                f"repro: {name} run: summary identical; {len(da)} driver samples, byte for byte identical; "
+                f"{len(common)} ground-truth cycles in both bags (of {len(ta)} and {len(tx)}: rosbag record's "
+                "drops), all bitwise identical"
+            )
 
 
 if __name__ == "__main__":
     import rosunit
+
     rosunit.unitrun("skater_tests", "test_repro", Reproducible)

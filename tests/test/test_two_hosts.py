@@ -17,6 +17,7 @@ its recorder too, looked up while they run) one on 127.0.0.2; the services' rosr
 same; and the planner's bus info shows its /joint_states coming from the rig's /rig manager
 (the driver nodelet's process) at 127.0.0.1.
 """
+
 import os
 import signal
 import socket
@@ -101,8 +102,13 @@ class TwoHosts(unittest.TestCase):
         for e in (rig_env, op_env):
             os.makedirs(e["ROS_HOME"])
         logs = {k: open(os.path.join(base, k + ".log"), "w") for k in ("rig", "operator")}
-        rig = subprocess.Popen(["roslaunch", "-p", str(port), "skater_bringup", "sim_rig.launch", "part:=rig", "seed:=7"],
-                               env=rig_env, stdout=logs["rig"], stderr=subprocess.STDOUT, start_new_session=True)
+        rig = subprocess.Popen(
+            ["roslaunch", "-p", str(port), "skater_bringup", "sim_rig.launch", "part:=rig", "seed:=7"],
+            env=rig_env,
+            stdout=logs["rig"],
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
         operator = exp = None
         master = Master(master_uri)
         seen = {}
@@ -111,12 +117,21 @@ class TwoHosts(unittest.TestCase):
                 if master.call("getPid") is not None and "/skater_driver" in master.nodes():
                     break
                 time.sleep(0.5)
-            operator = subprocess.Popen(["roslaunch", "skater_bringup", "sim_rig.launch", "part:=operator"],
-                                        env=op_env, stdout=logs["operator"], stderr=subprocess.STDOUT,
-                                        start_new_session=True)
-            exp = subprocess.Popen(["rosrun", "skater_bringup", "experiment", "--outdir", os.path.join(base, "exp"),
-                                    *EXPERIMENT], env=op_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                   text=True, start_new_session=True)
+            operator = subprocess.Popen(
+                ["roslaunch", "skater_bringup", "sim_rig.launch", "part:=operator"],
+                env=op_env,
+                stdout=logs["operator"],
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+            )
+            exp = subprocess.Popen(
+                ["rosrun", "skater_bringup", "experiment", "--outdir", os.path.join(base, "exp"), *EXPERIMENT],
+                env=op_env,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT,
+                text=True,
+                start_new_session=True,
+            )
             t_end = time.monotonic() + 1200  # a hang guard, not a threshold
             while exp.poll() is None and time.monotonic() < t_end:
                 for n in master.nodes():  # the experiment's own nodes exist only while it runs
@@ -145,8 +160,11 @@ class TwoHosts(unittest.TestCase):
             self.assertTrue(rec, "the experiment's recorder was not seen")
             for n in rec:
                 self.assertEqual(host_of(seen[n]), OPERATOR_IP, f"{n} registered {seen[n]}")
-            for srv, ip in (("/skater_driver/advance", RIG_IP), ("/skater_driver/save_data", RIG_IP),
-                            ("/planner/plan_reorient", OPERATOR_IP)):
+            for srv, ip in (
+                ("/skater_driver/advance", RIG_IP),
+                ("/skater_driver/save_data", RIG_IP),
+                ("/planner/plan_reorient", OPERATOR_IP),
+            ):
                 uri = master.call("lookupService", srv)
                 self.assertIsNotNone(uri, f"service {srv} not registered")
                 self.assertEqual(host_of(uri), ip, f"service {srv} at {uri}")

@@ -1,4 +1,5 @@
 """Unit tests of skater_bringup's ROS-free core: the closed loop, the view helpers, loop splitting."""
+
 import math
 import os
 import unittest
@@ -94,8 +95,12 @@ class ClosedLoop(unittest.TestCase):
         self.assertAlmostEqual(experiment.identified_gain([big, stuck, neg]), (1.45 + 0.0 + 0.02) / 1.53)
 
     def test_bad_config_names_the_value(self):
-        for args, word in ((([], 0.005, 3), "no steps"), (([math.nan], 0.005, 3), "nan"),
-                           (([1.0], 0.0, 3), "tolerance = 0.0"), (([1.0], 0.005, 99), "max_corrections = 99")):
+        for args, word in (
+            (([], 0.005, 3), "no steps"),
+            (([math.nan], 0.005, 3), "nan"),
+            (([1.0], 0.0, 3), "tolerance = 0.0"),
+            (([1.0], 0.005, 99), "max_corrections = 99"),
+        ):
             with self.assertRaises(ValueError) as c:
                 experiment.check_config(*args)
             self.assertIn(word, str(c.exception))
@@ -111,25 +116,40 @@ class Recorder(unittest.TestCase):
 
     def test_ready_when_subscribed_and_connected_to_every_live_publisher(self):
         subs = {t: ["/other", "/rec"] for t in self.TOPICS}
-        pubs = {"/joint_states": ["/skater_driver"], "/planner/script": ["/planner", "/dead"],
-                "/experiment/log": ["/experiment"]}
+        pubs = {
+            "/joint_states": ["/skater_driver"],
+            "/planner/script": ["/planner", "/dead"],
+            "/experiment/log": ["/experiment"],
+        }
         uris = {"/skater_driver": "http://a:1/", "/planner": "http://b:2/", "/dead": None, "/experiment": "http://c:3/"}
-        conns = [("/joint_states", "http://a:1/"), ("/planner/script", "http://b:2/"), ("/experiment/log", "http://c:3/")]
+        conns = [
+            ("/joint_states", "http://a:1/"),
+            ("/planner/script", "http://b:2/"),
+            ("/experiment/log", "http://c:3/"),
+        ]
         self.assertEqual(experiment.recorder_not_ready("/rec", self.TOPICS, subs, pubs, uris, conns), [])
         # not yet subscribed to one topic, not yet connected to one publisher
         subs["/planner/script"] = ["/other"]
         got = experiment.recorder_not_ready("/rec", self.TOPICS, subs, pubs, uris, conns[:1])
-        self.assertEqual(got, ["/planner/script: not subscribed",
-                               "/experiment/log: not connected to its publisher /experiment (http://c:3/)"])
+        self.assertEqual(
+            got,
+            [
+                "/planner/script: not subscribed",
+                "/experiment/log: not connected to its publisher /experiment (http://c:3/)",
+            ],
+        )
         # another node's subscription is not the recorder's
-        self.assertIn("/joint_states: not subscribed",
-                      experiment.recorder_not_ready("/rec2", self.TOPICS, subs, pubs, uris, conns))
+        self.assertIn(
+            "/joint_states: not subscribed",
+            experiment.recorder_not_ready("/rec2", self.TOPICS, subs, pubs, uris, conns),
+        )
 
 
 class Balanced(unittest.TestCase):
     def test_balanced_shape_has_the_centre_of_mass_on_the_pivot(self):
         from skater_description.model import load_rig
         from skater_planner.models import default_urdf
+
         rig = load_rig(default_urdf())
         lo, hi = (0.898, 0.898), (5.32, 5.32)
         g = np.linspace(lo[0], hi[0], 300)
@@ -178,13 +198,22 @@ class Loops(unittest.TestCase):
         from skater_planner.models import default_urdf
         from skater_planner.planner import Planner, PlannerConfig
         from skater_planner.systems import SkaterSystem
+
         rig = load_rig(default_urdf())
         k = inertia_coefficients(rig, "pinned")
         sysm = SkaterSystem(k, "pinned")
         plan = Planner(sysm, PlannerConfig.from_rig(rig)).plan_reorient([2.0, 4.2, 0.0], 1.5, relative=True)
         kn = plan.knots(sysm)
-        sd = analysis.ScriptData(kn["t"], kn["pos"], kn["vel"], kn["psi3"], plan.loop_count, plan.phase_per_loop,
-                                 "sinusoid", plan.target_psi3)
+        sd = analysis.ScriptData(
+            kn["t"],
+            kn["pos"],
+            kn["vel"],
+            kn["psi3"],
+            plan.loop_count,
+            plan.phase_per_loop,
+            "sinusoid",
+            plan.target_psi3,
+        )
         tb = analysis.loop_boundaries(sd)
         self.assertEqual(len(tb), plan.loop_count + 1)
         for t in tb:  # each boundary is where the path passes through the loop's start shape
@@ -204,8 +233,8 @@ class Loops(unittest.TestCase):
         self.assertEqual(len(rows), plan.loop_count)
         # the measured side reads psi3 between samples: linear interpolation misses by at most
         # h^2/8 max|psi3''| at each of the loop's two ends
-        psi_dd = float(np.max(np.abs(np.diff(psi, 2)))) / h ** 2  # [rad/s^2]
-        tol = 2 * h ** 2 / 8 * psi_dd
+        psi_dd = float(np.max(np.abs(np.diff(psi, 2)))) / h**2  # [rad/s^2]
+        tol = 2 * h**2 / 8 * psi_dd
         rig_sys = SkaterSystem(k_rig, "free")
         for r, t0, t1 in zip(rows, tb[:-1], tb[1:]):
             # the knots' predicted psi3 reproduces the loop's phase (independent: line integral)
@@ -256,6 +285,7 @@ class Loops(unittest.TestCase):
 class ClockOffset(unittest.TestCase):
     def test_finds_the_lag_of_the_truth_stamps(self):
         te = np.arange(0.0, 10.0, 4e-4)
+
         def g(t):
             return 0.3 * np.sin(2.0 * t) + 0.05 * t
 
@@ -274,18 +304,44 @@ def synthetic_record(n=8, per=200, id0=40):
     t, cyc, st, psi = [], [], [], []
     for k in range(1, n + 1):
         kt = np.linspace(0.0, 0.2, 5)
-        scripts.append(analysis.ScriptData(kt, np.zeros((5, 2)), np.zeros((5, 2)), np.linspace(0.1 * (k - 1), 0.1 * k, 5),
-                                           0, 0.0, "sinusoid", 0.1 * k, stamp=k * 1000000000 + 123))
+        scripts.append(
+            analysis.ScriptData(
+                kt,
+                np.zeros((5, 2)),
+                np.zeros((5, 2)),
+                np.linspace(0.1 * (k - 1), 0.1 * k, 5),
+                0,
+                0.0,
+                "sinusoid",
+                0.1 * k,
+                stamp=k * 1000000000 + 123,
+            )
+        )
         c = 10000 * k + np.arange(per)
         cyc.append(c)
         t.append(c * 4e-4)
         st.append(np.arange(per) * 4e-4)
         psi.append(np.linspace(0.1 * (k - 1), 0.1 * k, per))
-        entries.append({"kind": "open" if k == 1 else "correction", "ok": True, "target_psi3": 0.1 * k,
-                        "measured_psi3": 0.1 * k + 0.001 * k, "script_id": id0 + k, "script_stamp": k * 1000000000 + 123,
-                        "first_cycle": int(c[0]), "last_cycle": int(c[-1]), "samples": per, "message": ""})
-    samples = {"t": np.concatenate(t), "cycle": np.concatenate(cyc).astype(np.uint64), "script_time": np.concatenate(st),
-               "psi3": np.concatenate(psi)}
+        entries.append(
+            {
+                "kind": "open" if k == 1 else "correction",
+                "ok": True,
+                "target_psi3": 0.1 * k,
+                "measured_psi3": 0.1 * k + 0.001 * k,
+                "script_id": id0 + k,
+                "script_stamp": k * 1000000000 + 123,
+                "first_cycle": int(c[0]),
+                "last_cycle": int(c[-1]),
+                "samples": per,
+                "message": "",
+            }
+        )
+    samples = {
+        "t": np.concatenate(t),
+        "cycle": np.concatenate(cyc).astype(np.uint64),
+        "script_time": np.concatenate(st),
+        "psi3": np.concatenate(psi),
+    }
     samples["q"] = np.zeros((len(samples["t"]), 2))
     return scripts, samples, {"steps": [{"delta": 0.8, "scripts": entries}]}
 
@@ -333,7 +389,7 @@ class Record(unittest.TestCase):
         scripts, samples, summary = synthetic_record(3)
         e = summary["steps"][0]["scripts"]
         e[1].update(script_stamp=0, samples=0, ok=False)  # the planner refused it: never published
-        e[2].update(samples=0, ok=False)                   # the driver did not complete it: its message only
+        e[2].update(samples=0, ok=False)  # the driver did not complete it: its message only
         idx = index_of([scripts[0], scripts[2]], {k: v[:200] for k, v in samples.items()}, [summary])
         self.assertEqual(analysis.missing_records(idx, summary), [])
         e[2]["script_stamp"] = 77
@@ -378,14 +434,21 @@ def _write_bag(path, scripts, samples, summary):
     from skater_msgs.msg import ControllerState, JointScript
     from std_msgs.msg import String
     from trajectory_msgs.msg import JointTrajectoryPoint
+
     with rosbag.Bag(path, "w") as b:
         for sc in scripts:
             m = JointScript()
             m.header.stamp = genpy.Time(nsecs=sc.stamp)
             m.trajectory.joint_names = ["arm1_joint", "arm2_joint"]
-            m.trajectory.points = [JointTrajectoryPoint(positions=list(p), velocities=list(v), accelerations=[0.0, 0.0],
-                                                        time_from_start=genpy.Duration.from_sec(t))
-                                   for t, p, v in zip(sc.t, sc.pos, sc.vel)]
+            m.trajectory.points = [
+                JointTrajectoryPoint(
+                    positions=list(p),
+                    velocities=list(v),
+                    accelerations=[0.0, 0.0],
+                    time_from_start=genpy.Duration.from_sec(t),
+                )
+                for t, p, v in zip(sc.t, sc.pos, sc.vel)
+            ]
             m.predicted_psi3, m.target_psi3, m.method = list(sc.psi3), sc.target, sc.method
             b.write("/planner/script", m, m.header.stamp)
         for i in range(len(samples["t"])):
@@ -404,6 +467,7 @@ def _have_msgs():
     try:
         import rosbag  # noqa: F401
         import skater_msgs.msg  # noqa: F401
+
         return True
     except ImportError:
         return False
@@ -415,6 +479,7 @@ class RecordBag(unittest.TestCase):
 
     def setUp(self):
         import tempfile
+
         self.dir = tempfile.mkdtemp(prefix="skater_record_")
         self.addCleanup(__import__("shutil").rmtree, self.dir, True)
 
@@ -423,6 +488,7 @@ class RecordBag(unittest.TestCase):
         import importlib.machinery
         import io
         import types
+
         path = os.path.join(os.path.dirname(__file__), "..", "scripts", "plot_experiment")
         loader = importlib.machinery.SourceFileLoader("plot_experiment_script", path)
         mod = types.ModuleType(loader.name)
@@ -502,6 +568,7 @@ class MeasuredArmsModel(unittest.TestCase):
         from skater_planner.models import default_urdf
         from skater_planner.planner import Planner, PlannerConfig
         from skater_planner.systems import SkaterSystem
+
         rig = load_rig(default_urdf())
         k = inertia_coefficients(rig, "pinned")
         sysm = SkaterSystem(k, "pinned")
@@ -509,13 +576,22 @@ class MeasuredArmsModel(unittest.TestCase):
         # the circles' script (the bound was set on it; the max-phase loops' corners are rounded
         # more by MeasuredArms' low-pass: README, Known limits)
         plan = Planner(sysm, PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)).plan_reorient(
-            [3.1, 3.1, 0.2], 0.3, relative=True, method="sinusoid")
+            [3.1, 3.1, 0.2], 0.3, relative=True, method="sinusoid"
+        )
         truth = body.simulate(plan.script, 0.2)
         t = np.arange(0.0, plan.script.duration, 4e-4)
         q = plan.script.eval(t)[0].T
         kn = plan.knots(sysm)
-        sd = analysis.ScriptData(kn["t"], kn["pos"], kn["vel"], kn["psi3"], plan.loop_count, plan.phase_per_loop,
-                                 "sinusoid", plan.target_psi3)
+        sd = analysis.ScriptData(
+            kn["t"],
+            kn["pos"],
+            kn["vel"],
+            kn["psi3"],
+            plan.loop_count,
+            plan.phase_per_loop,
+            "sinusoid",
+            plan.target_psi3,
+        )
         run = analysis.Run(sd, 10.0 + t, t, np.zeros_like(t), q)
         ex = analysis.Experiment(0.0, {}, {"t": 10.0 + truth.t, "psi3": truth.psi3}, [sd], [run])
         rows = analysis.model_on_measured_arms(ex, body)
@@ -527,14 +603,17 @@ class MeasuredArmsModel(unittest.TestCase):
         # coast, past the last knot's psi3), read from the message
         from skater_planner.friction import FrictionAwarePlanner
         from skater_planner.ros_msgs import plan_to_msg
-        fa = FrictionAwarePlanner(Planner(sysm, PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)),
-                                  body).plan_reorient([3.1, 3.1, 0.2], 0.3, relative=True)
+
+        fa = FrictionAwarePlanner(
+            Planner(sysm, PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)), body
+        ).plan_reorient([3.1, 3.1, 0.2], 0.3, relative=True)
         sd2 = analysis._script(plan_to_msg(fa, sysm))
         self.assertEqual(sd2.predicted_final, fa.predicted_final_psi3)
         self.assertGreater(abs(sd2.predicted_final - sd2.psi3[-1]), 1e-4, "the body coasts after the script")
         ex.runs[0].script = sd2
-        self.assertAlmostEqual(analysis.model_on_measured_arms(ex, body)[0]["predicted"], fa.predicted_final_psi3 - 0.2,
-                               places=12)
+        self.assertAlmostEqual(
+            analysis.model_on_measured_arms(ex, body)[0]["predicted"], fa.predicted_final_psi3 - 0.2, places=12
+        )
         with self.assertRaises(ValueError):
             analysis.MeasuredArms([0.0, 0.0, 1.0], np.zeros((3, 2)))
 
@@ -548,17 +627,20 @@ class MeasuredArmsModel(unittest.TestCase):
         from skater_planner.models import default_urdf
         from skater_planner.planner import Planner, PlannerConfig
         from skater_planner.systems import SkaterSystem
+
         rig = load_rig(default_urdf())
         k = inertia_coefficients(rig, "pinned")
         body = BodyModel(k, rig, FreeJointParams(coulomb_torque=4e-4, static_torque=5e-4, damping=2e-5))
-        plan = Planner(SkaterSystem(k, "pinned"), PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)
-                       ).plan_reorient([3.1, 3.1, 0.2], math.pi / 2, relative=True, method="sinusoid")  # as above
+        plan = Planner(
+            SkaterSystem(k, "pinned"), PlannerConfig.from_rig(rig, max_velocity=5.0, max_acceleration=60.0)
+        ).plan_reorient([3.1, 3.1, 0.2], math.pi / 2, relative=True, method="sinusoid")  # as above
         t = np.arange(0.0, plan.script.duration, 4e-4)
         q = plan.script.eval(t)[0].T
         clean = body.simulate(analysis.MeasuredArms(t, q), 0.2).final_psi3
         self.assertAlmostEqual(clean, body.simulate(plan.script, 0.2).final_psi3, delta=1e-3)  # the filter's own effect
         import rospkg
         import yaml
+
         with open(os.path.join(rospkg.RosPack().get_path("skater_driver"), "config", "driver.yaml")) as f:
             count = float(yaml.safe_load(f)["pot"]["gain"])  # the nominal pot map: 1.45e-3 rad per count
         rng = np.random.default_rng(5)
@@ -580,6 +662,7 @@ class MeasuredArmsModel(unittest.TestCase):
         from skater_planner.models import default_urdf
         from skater_planner.planner import Planner, PlannerConfig
         from skater_planner.systems import SkaterSystem
+
         rig = load_rig(default_urdf())
         k = inertia_coefficients(rig, "pinned")
         sysm = SkaterSystem(k, "pinned")
@@ -598,8 +681,10 @@ class MeasuredArmsModel(unittest.TestCase):
         ex = analysis.Experiment(0.0, {}, {}, [r.script for r in runs], runs)
 
         def make(scale):
-            return BodyModel(k, rig, FreeJointParams(coulomb_torque=8e-4 * scale, static_torque=1e-3 * scale,
-                                                     damping=2e-5))
+            return BodyModel(
+                k, rig, FreeJointParams(coulomb_torque=8e-4 * scale, static_torque=1e-3 * scale, damping=2e-5)
+            )
+
         fit = analysis.identify_friction(ex, make, measured)
         # 3 % off: the measured-arms filter rounds the planned velocity corners, which
         # moves these scripts by < 0.5 mrad, and psi3 is not very sensitive to the torque

@@ -5,6 +5,7 @@ Parses the bit constants of skater_driver's include/skater_driver/faults.h (`kNa
 and the names of src/faults.cpp's faultName() (`case fault::kName: return "name";`), and checks
 that the Python table has exactly the same bit -> name pairs; and that live_view shows names.
 """
+
 import importlib.machinery
 import importlib.util
 import os
@@ -21,11 +22,15 @@ def cpp_fault_table(driver_dir):
     """{bit index: name} from skater_driver's faults.h and faults.cpp."""
     h = open(os.path.join(driver_dir, "include", "skater_driver", "faults.h")).read()
     cpp = open(os.path.join(driver_dir, "src", "faults.cpp")).read()
-    bits = {m.group(1): int(m.group(2)) for m in re.finditer(r"constexpr\s+uint32_t\s+(k\w+)\s*=\s*1U\s*<<\s*(\d+)\s*;", h)}
+    bits = {
+        m.group(1): int(m.group(2)) for m in re.finditer(r"constexpr\s+uint32_t\s+(k\w+)\s*=\s*1U\s*<<\s*(\d+)\s*;", h)
+    }
     names = dict(re.findall(r'case\s+fault::(k\w+)\s*:\s*return\s+"([^"]*)"\s*;', cpp))
     if not bits or not names:
-        raise AssertionError(f"parsed {len(bits)} bits from faults.h and {len(names)} names from faults.cpp: "
-                             "the C++ layout changed, update this parser")
+        raise AssertionError(
+            f"parsed {len(bits)} bits from faults.h and {len(names)} names from faults.cpp: "
+            "the C++ layout changed, update this parser"
+        )
     unknown = set(names) - set(bits)
     if unknown:
         raise AssertionError(f"faults.cpp names constants that faults.h does not define: {sorted(unknown)}")
@@ -40,8 +45,11 @@ class TestFaultTable(unittest.TestCase):
 
     def test_same_table_as_the_driver(self):
         for bit, name in sorted(self.cpp.items()):
-            self.assertEqual(FAULT_NAMES.get(bit), name,
-                             f"bit {bit}: faults.cpp says '{name}', skater_bringup.faults says '{FAULT_NAMES.get(bit)}'")
+            self.assertEqual(
+                FAULT_NAMES.get(bit),
+                name,
+                f"bit {bit}: faults.cpp says '{name}', skater_bringup.faults says '{FAULT_NAMES.get(bit)}'",
+            )
         extra = set(FAULT_NAMES) - set(self.cpp)
         self.assertFalse(extra, f"skater_bringup.faults names bits {sorted(extra)} that faults.cpp does not")
 
@@ -64,8 +72,15 @@ class TestFaultTable(unittest.TestCase):
         loader = importlib.machinery.SourceFileLoader("live_view_under_test", path)
         mod = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
         loader.exec_module(mod)
-        cs = types.SimpleNamespace(loop_time=1.0, mode=1, faults=(1 << 6) | (1 << 9), q_desired=[0.0, 0.0],
-                                   q=[0.0, 0.0], error=[0.0, 0.0], psi3=0.0)
+        cs = types.SimpleNamespace(
+            loop_time=1.0,
+            mode=1,
+            faults=(1 << 6) | (1 << 9),
+            q_desired=[0.0, 0.0],
+            q=[0.0, 0.0],
+            error=[0.0, 0.0],
+            psi3=0.0,
+        )
         first = mod.render(cs, None, None, "")[0]
         self.assertIn("box_fault,heartbeat_lost", first)
         self.assertNotIn("0x", first)

@@ -5,6 +5,7 @@ skater_bringup.graph_check's rule on hand-made system states, then the replay_gu
 replay.launch itself against a master of their own (rosmaster on a free port, no nodes: the
 "live" nodes and publishers are registered with the master directly, so nothing else runs).
 """
+
 import os
 import socket
 import subprocess
@@ -35,9 +36,15 @@ class Rule(unittest.TestCase):
         self.assertEqual(clashes([], REPLAY_NODES, TOPICS, ["/skater_driver"]), [])
 
     def test_live_rig_named(self):
-        live = [[["/joint_states", ["/skater_driver"]], ["/clock", ["/skater_driver"]], ["/tf", ["/robot_state_publisher"]]],
-                [["/joint_states", ["/robot_state_publisher", "/planner"]]],
-                [["/skater_driver/advance", ["/skater_driver"]]]]
+        live = [
+            [
+                ["/joint_states", ["/skater_driver"]],
+                ["/clock", ["/skater_driver"]],
+                ["/tf", ["/robot_state_publisher"]],
+            ],
+            [["/joint_states", ["/robot_state_publisher", "/planner"]]],
+            [["/skater_driver/advance", ["/skater_driver"]]],
+        ]
         out = clashes(live, REPLAY_NODES, TOPICS, ["/skater_driver"])
         self.assertEqual(len(out), 4, out)
         self.assertIn("node /skater_driver is running (a live rig)", out)
@@ -61,8 +68,13 @@ class AgainstAMaster(unittest.TestCase):
         cls.uri = f"http://127.0.0.1:{cls.port}"
         cls.home = tempfile.mkdtemp(prefix="skater_guard_")
         cls.env = dict(os.environ, ROS_MASTER_URI=cls.uri, ROS_HOME=cls.home, PATH="/usr/bin:" + os.environ["PATH"])
-        cls.master = subprocess.Popen(["rosmaster", "--core", "-p", str(cls.port)], env=cls.env, stdout=subprocess.DEVNULL,
-                                      stderr=subprocess.DEVNULL, start_new_session=True)
+        cls.master = subprocess.Popen(
+            ["rosmaster", "--core", "-p", str(cls.port)],
+            env=cls.env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
         m = rosgraph.Master("/test_graph_check", master_uri=cls.uri)
         for _ in range(300):
             try:
@@ -79,8 +91,13 @@ class AgainstAMaster(unittest.TestCase):
         cls.master.wait(timeout=30)
 
     def guard(self, *args):
-        return subprocess.run(["rosrun", "skater_bringup", "replay_guard", *args], env=self.env, capture_output=True,
-                              text=True, timeout=60)
+        return subprocess.run(
+            ["rosrun", "skater_bringup", "replay_guard", *args],
+            env=self.env,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
 
     def register_driver(self):
         """A fake live driver: /skater_driver publishing /joint_states (registered, not running)."""
@@ -101,8 +118,13 @@ class AgainstAMaster(unittest.TestCase):
             self.assertIn("Stop the live graph first", r.stderr)
             # replay.launch stops at the guard: exit non-zero with the guard's message, no node started
             before = sorted(graph_nodes(m.getSystemState()))
-            lr = subprocess.run(["roslaunch", "skater_bringup", "replay.launch", "bag:=/nonexistent/experiment.bag",
-                                 "rviz:=false"], env=self.env, capture_output=True, text=True, timeout=120)
+            lr = subprocess.run(
+                ["roslaunch", "skater_bringup", "replay.launch", "bag:=/nonexistent/experiment.bag", "rviz:=false"],
+                env=self.env,
+                capture_output=True,
+                text=True,
+                timeout=120,
+            )
             self.assertNotEqual(lr.returncode, 0, lr.stdout)
             self.assertIn("refusing to replay beside a live graph", lr.stderr + lr.stdout)
             self.assertIn("node /skater_driver is running", lr.stderr + lr.stdout)
@@ -113,8 +135,9 @@ class AgainstAMaster(unittest.TestCase):
 
     def test_2_no_master_is_nothing_live(self):
         env = dict(self.env, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
-        r = subprocess.run(["rosrun", "skater_bringup", "replay_guard"], env=env, capture_output=True, text=True,
-                           timeout=60)
+        r = subprocess.run(
+            ["rosrun", "skater_bringup", "replay_guard"], env=env, capture_output=True, text=True, timeout=60
+        )
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("no master", r.stdout)
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Print what skater_description.model makes of a URDF, one "key value" per line (for the C++
 twin's gtest test_planar_model): bodies, k_ij pinned and free, or "error <message>"."""
+
 import sys
 
 from skater_description import model

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """rostest: display.launch publishes world -> middle_body -> arms at the expected positions."""
+
 import math
 import unittest
 
@@ -29,8 +30,10 @@ class DisplayTf(unittest.TestCase):
             js.header.stamp = rospy.Time.now()
             pub.publish(js)
             try:
-                got = {f: buf.lookup_transform("world", f, rospy.Time(0)) for f in
-                       ("middle_body", "arm1", "arm2", "arm1_weight", "arm2_weight")}
+                got = {
+                    f: buf.lookup_transform("world", f, rospy.Time(0))
+                    for f in ("middle_body", "arm1", "arm2", "arm1_weight", "arm2_weight")
+                }
                 # wait until the transforms reflect our state, not an earlier one
                 q = got["middle_body"].transform.rotation
                 if abs(2 * math.atan2(q.z, q.w) - PSI3) < 1e-6:
@@ -45,8 +48,13 @@ class DisplayTf(unittest.TestCase):
         w1 = [a + b for a, b in zip(p1, rot(PSI1 + theta2, L, 0.0))]
         p2 = rot(theta2, R, 0.0)
         w2 = [a + b for a, b in zip(p2, rot(PSI2 + theta2, -L, 0.0))]  # arm 2 points to -x at home
-        for frame, (x, y) in (("middle_body", (0, 0)), ("arm1", p1), ("arm2", p2),
-                              ("arm1_weight", w1), ("arm2_weight", w2)):
+        for frame, (x, y) in (
+            ("middle_body", (0, 0)),
+            ("arm1", p1),
+            ("arm2", p2),
+            ("arm1_weight", w1),
+            ("arm2_weight", w2),
+        ):
             t = got[frame].transform.translation
             self.assertAlmostEqual(t.x, x, delta=1e-6, msg=frame)
             self.assertAlmostEqual(t.y, y, delta=1e-6, msg=frame)

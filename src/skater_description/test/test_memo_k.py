@@ -6,6 +6,7 @@ hypotheses reproduce which printed figures to their printing precision, which fi
 unexplained, and that our URDF model differs from the printed sets. If a printed set in
 config/memo_*.yaml, the URDF or model.py changes, these fail rather than the doc drifting.
 """
+
 import math
 import unittest
 

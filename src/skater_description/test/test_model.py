@@ -7,6 +7,7 @@ takes link velocities by central finite differences of the link frames, and pola
 kinetic energy T(theta_dot) into a mass matrix. For the free-floating case it subtracts the
 centre-of-mass kinetic energy |P|^2 / 2m (zero linear momentum).
 """
+
 import math
 import os
 import re
@@ -113,8 +114,10 @@ class TestKAgainstIndependentKinetics(unittest.TestCase):
         k = model.inertia_coefficients(self.rig, mode)
         rng = np.random.default_rng(20261214)
         for _ in range(8):
-            psi1, psi2 = (rng.uniform(lim.lower, lim.upper) for lim in
-                          (self.rig.limits[model.ARM1_JOINT], self.rig.limits[model.ARM2_JOINT]))
+            psi1, psi2 = (
+                rng.uniform(lim.lower, lim.upper)
+                for lim in (self.rig.limits[model.ARM1_JOINT], self.rig.limits[model.ARM2_JOINT])
+            )
             psi3 = rng.uniform(-math.pi, math.pi)
             Mi = self.ind.mass_matrix_theta(psi1, psi2, psi3, free=(mode == "free"))
             Mk = k.mass_matrix(psi1, psi2)
@@ -185,11 +188,15 @@ class TestBadUrdf(unittest.TestCase):
         self._rejects(xml, r"link 'middle_body'.*mass")
 
     def test_inertia_not_positive_definite(self):
-        xml = re.sub(r'(<link name="arm2">\s*<inertial>.*?)izz="[^"]*"', r'\1izz="-1e-3"', self.xml, count=1, flags=re.S)
+        xml = re.sub(
+            r'(<link name="arm2">\s*<inertial>.*?)izz="[^"]*"', r'\1izz="-1e-3"', self.xml, count=1, flags=re.S
+        )
         self._rejects(xml, "link 'arm2'.*not positive definite")
 
     def test_inertia_unphysical(self):
-        xml = re.sub(r'(<link name="motor1">\s*<inertial>.*?)izz="[^"]*"', r'\1izz="1.0"', self.xml, count=1, flags=re.S)
+        xml = re.sub(
+            r'(<link name="motor1">\s*<inertial>.*?)izz="[^"]*"', r'\1izz="1.0"', self.xml, count=1, flags=re.S
+        )
         self._rejects(xml, "link 'motor1'.*triangle inequality")
 
     def test_limits_outside_open_interval(self):

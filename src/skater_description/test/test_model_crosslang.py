@@ -20,6 +20,7 @@ messages must be identical strings, except the eigenvalues of an inertia tensor 
 lists: two eigensolvers (LAPACK's, Eigen's) may differ in the last ulp, so those are compared to
 REL of the largest. Rules where the C++ twin still says something else are KNOWN_DIVERGENCES.
 """
+
 import math
 import os
 import re
@@ -34,15 +35,15 @@ from skater_description import model
 N_VALID = 200
 N_SHAPES = 5
 SEED = int(os.environ.get("SKATER_CROSSLANG_SEED", "14"))  # another seed: another 200 rigs
-EPS = 2.0 ** -52
+EPS = 2.0**-52
 REL = 16 * EPS  # [1] 3.6e-15, see the module docstring
 #: rule -> what the C++ twin does instead (reported in issue 14; each must still differ, so that
 #: the entry is removed when the C++ side is fixed)
 KNOWN_DIVERGENCES = {
     "limit missing": "urdfdom refuses a revolute joint without <limit> while parsing: 'robot description "
-                     "does not parse as URDF: urdfdom rejected it (see its log)'",
-    "inertia not finite": "urdfdom reads izz=\"inf\" as no inertia (all zero): 'not positive definite "
-                          "(eigenvalues [0.0, 0.0, 0.0])'",
+    "does not parse as URDF: urdfdom rejected it (see its log)'",
+    "inertia not finite": 'urdfdom reads izz="inf" as no inertia (all zero): \'not positive definite '
+    "(eigenvalues [0.0, 0.0, 0.0])'",
 }
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -54,8 +55,10 @@ def printer_path() -> str:
         p = os.path.join(d, "lib", "skater_description", "print_planar_model")
         if d and os.access(p, os.X_OK):
             return p
-    raise RuntimeError("print_planar_model is not built: CMAKE_PREFIX_PATH has no lib/skater_description/"
-                       "print_planar_model (catkin_make, then source devel/setup.bash)")
+    raise RuntimeError(
+        "print_planar_model is not built: CMAKE_PREFIX_PATH has no lib/skater_description/"
+        "print_planar_model (catkin_make, then source devel/setup.bash)"
+    )
 
 
 def f(x: float) -> str:
@@ -81,9 +84,11 @@ def random_inertia(rng, scale: float, rotate: bool = True):
 
 def inertial(mass, xyz, rpy, I) -> str:
     ixx, ixy, ixz, iyy, iyz, izz = I
-    return (f'<inertial><origin xyz="{" ".join(f(v) for v in xyz)}" rpy="{rpy_text(rpy)}"/>'
-            f'<mass value="{f(mass)}"/><inertia ixx="{f(ixx)}" ixy="{f(ixy)}" ixz="{f(ixz)}" iyy="{f(iyy)}" '
-            f'iyz="{f(iyz)}" izz="{f(izz)}"/></inertial>')
+    return (
+        f'<inertial><origin xyz="{" ".join(f(v) for v in xyz)}" rpy="{rpy_text(rpy)}"/>'
+        f'<mass value="{f(mass)}"/><inertia ixx="{f(ixx)}" ixy="{f(ixy)}" ixz="{f(ixz)}" iyy="{f(iyy)}" '
+        f'iyz="{f(iyz)}" izz="{f(izz)}"/></inertial>'
+    )
 
 
 class RandomRig:
@@ -100,8 +105,12 @@ class RandomRig:
         self.links = {}
         # middle body: its own inertial at a com on the x axis (+ z), a motor on a fixed joint at each pivot
         self.r1, self.r3 = -u(0.05, 0.3), u(0.05, 0.3)
-        self.links["middle_body"] = (u(0.05, 0.5), (u(-0.05, 0.05), 0.0, u(-0.02, 0.02)), tuple(u(-3, 3, 3)),
-                                     random_inertia(rng, 1e-3))
+        self.links["middle_body"] = (
+            u(0.05, 0.5),
+            (u(-0.05, 0.05), 0.0, u(-0.02, 0.02)),
+            tuple(u(-3, 3, 3)),
+            random_inertia(rng, 1e-3),
+        )
         self.motors = []
         for name, x in (("motor1", self.r1), ("motor2", self.r3)):
             if full or rng.random() < 0.8:
@@ -116,8 +125,12 @@ class RandomRig:
             self.arms.append((j, link, (pivot, 0.0, u(0, 0.02)), yaw, lo, hi, u(0.1, 20), u(0.01, 5)))
             self.links[link] = (u(0.01, 0.2), (u(-0.1, 0.25), 0.0, 0.0), tuple(u(-3, 3, 3)), random_inertia(rng, 1e-4))
             if full or rng.random() < 0.7:
-                self.links[link + "_weight"] = (u(0.05, 0.5), (0.0, 0.0, 0.0), tuple(u(-3, 3, 3)),
-                                                random_inertia(rng, 3e-5))
+                self.links[link + "_weight"] = (
+                    u(0.05, 0.5),
+                    (0.0, 0.0, 0.0),
+                    tuple(u(-3, 3, 3)),
+                    random_inertia(rng, 3e-5),
+                )
         self.weight_x = {link: u(0.05, 0.3) for _, link, *_ in self.arms}
 
     def urdf(self, edit=None) -> str:
@@ -126,11 +139,13 @@ class RandomRig:
         out = ['<?xml version="1.0"?>', '<robot name="random_skater">', '<link name="world"/>']
         fj = e("free_type", "free_joint", self.free_type)
         limit = '<limit lower="-1e9" upper="1e9" effort="1" velocity="1"/>' if fj in ("revolute", "prismatic") else ""
-        out.append(f'<joint name="{e("name", "free_joint", "free_joint")}" type="{fj}"><parent link="world"/>'
-                   f'<child link="middle_body"/><origin xyz="0 0 0.1" rpy="0 0 {f(self.rng.uniform(-1, 1))}"/>'
-                   f'<axis xyz="{e("axis", "free_joint", "0 0 1")}"/>{limit}'
-                   f'<dynamics damping="{f(e("damping", "free_joint", self.damping))}" '
-                   f'friction="{f(e("friction", "free_joint", self.friction))}"/></joint>')
+        out.append(
+            f'<joint name="{e("name", "free_joint", "free_joint")}" type="{fj}"><parent link="world"/>'
+            f'<child link="middle_body"/><origin xyz="0 0 0.1" rpy="0 0 {f(self.rng.uniform(-1, 1))}"/>'
+            f'<axis xyz="{e("axis", "free_joint", "0 0 1")}"/>{limit}'
+            f'<dynamics damping="{f(e("damping", "free_joint", self.damping))}" '
+            f'friction="{f(e("friction", "free_joint", self.friction))}"/></joint>'
+        )
 
         def link(name):
             m, xyz, rpy, I = self.links[name]
@@ -139,24 +154,31 @@ class RandomRig:
 
         link("middle_body")
         for name, xyz, rpy in self.motors:
-            out.append(f'<joint name="{name}_mount" type="fixed"><parent link="middle_body"/><child link="{name}"/>'
-                       f'<origin xyz="{" ".join(f(v) for v in e("mount", name, xyz))}" rpy="{rpy_text(rpy)}"/></joint>')
+            out.append(
+                f'<joint name="{name}_mount" type="fixed"><parent link="middle_body"/><child link="{name}"/>'
+                f'<origin xyz="{" ".join(f(v) for v in e("mount", name, xyz))}" rpy="{rpy_text(rpy)}"/></joint>'
+            )
             link(name)
         for j, name, xyz, yaw, lo, hi, vel, eff in self.arms:
             lo, hi = e("limit", j, (lo, hi))
             vel, eff = e("velocity", j, (vel, eff))
-            lim = e("limit_element", j,
-                    f'<limit lower="{f(lo)}" upper="{f(hi)}" effort="{f(eff)}" velocity="{f(vel)}"/>')
-            out.append(f'<joint name="{e("name", j, j)}" type="{e("type", j, "revolute")}">'
-                       f'<parent link="{e("parent", j, "middle_body")}"/><child link="{name}"/>'
-                       f'<origin xyz="{" ".join(f(v) for v in e("pivot", j, xyz))}" '
-                       f'rpy="{rpy_text(e("rpy", j, (0.0, 0.0, yaw)))}"/>'
-                       f'<axis xyz="{e("axis", j, "0 0 1")}"/>{lim}<dynamics damping="0" friction="0"/></joint>')
+            lim = e(
+                "limit_element", j, f'<limit lower="{f(lo)}" upper="{f(hi)}" effort="{f(eff)}" velocity="{f(vel)}"/>'
+            )
+            out.append(
+                f'<joint name="{e("name", j, j)}" type="{e("type", j, "revolute")}">'
+                f'<parent link="{e("parent", j, "middle_body")}"/><child link="{name}"/>'
+                f'<origin xyz="{" ".join(f(v) for v in e("pivot", j, xyz))}" '
+                f'rpy="{rpy_text(e("rpy", j, (0.0, 0.0, yaw)))}"/>'
+                f'<axis xyz="{e("axis", j, "0 0 1")}"/>{lim}<dynamics damping="0" friction="0"/></joint>'
+            )
             link(name)
             if name + "_weight" in self.links:
-                out.append(f'<joint name="{name}_weight_mount" type="fixed"><parent link="{name}"/>'
-                           f'<child link="{name}_weight"/><origin xyz="{f(self.weight_x[name])} 0 0.02" '
-                           f'rpy="0 0 {f(self.rng.uniform(-3, 3))}"/></joint>')
+                out.append(
+                    f'<joint name="{name}_weight_mount" type="fixed"><parent link="{name}"/>'
+                    f'<child link="{name}_weight"/><origin xyz="{f(self.weight_x[name])} 0 0.02" '
+                    f'rpy="0 0 {f(self.rng.uniform(-3, 3))}"/></joint>'
+                )
                 link(name + "_weight")
         out.append("</robot>")
         return "\n".join(out)
@@ -173,6 +195,7 @@ def invalid_cases(rng):
             if kind == kind0 and name in names:
                 return value(v) if callable(value) else value
             return v
+
         return edit
 
     return [
@@ -194,8 +217,7 @@ def invalid_cases(rng):
         ("damping < 0", on("damping", "free_joint", lambda v: -rng.uniform(1e-6, 1e-4))),
         ("mass <= 0", on("mass", "arm1", lambda v: -v)),
         ("mass zero on a fixed child", on("mass", "arm2_weight", 0.0)),
-        ("inertia not positive definite", on("inertia", "middle_body",
-                                             lambda v: (v[0], 0.0, 0.0, v[3], 0.0, -v[5]))),
+        ("inertia not positive definite", on("inertia", "middle_body", lambda v: (v[0], 0.0, 0.0, v[3], 0.0, -v[5]))),
         ("inertia triangle", on("inertia", "arm2", lambda v: (1e-5, 0.0, 0.0, 1e-5, 0.0, 3e-5))),
         ("inertia not finite", on("inertia", "arm1", lambda v: (v[0], v[1], v[2], v[3], v[4], math.inf))),
         ("no inertial", on("inertial", ("arm2", "arm2_weight"), "")),
@@ -311,8 +333,9 @@ class CrossLanguage(unittest.TestCase):
             self.assertEqual(sorted(py), sorted(cc), path)
             for label in ("arm1", "middle", "arm2"):
                 for key in ("mass", "izz"):
-                    self._close(path, f"{label}.{key}", py[f"{label}.{key}"], cc[f"{label}.{key}"],
-                                py[f"{label}.{key}"], worst)
+                    self._close(
+                        path, f"{label}.{key}", py[f"{label}.{key}"], cc[f"{label}.{key}"], py[f"{label}.{key}"], worst
+                    )
                 for key in ("com", "pivot"):
                     v = py[f"{label}.{key}"]
                     self._close(path, f"{label}.{key}", v, cc[f"{label}.{key}"], [math.hypot(*v)] * 2, worst)
@@ -322,8 +345,14 @@ class CrossLanguage(unittest.TestCase):
             for mode in model.MODES:
                 k = py[f"{mode}.k"]
                 kd = dict(zip(("11", "12", "13", "22", "23", "33"), k))
-                scale = [kd["11"], math.sqrt(kd["11"] * kd["22"]), math.sqrt(kd["11"] * kd["33"]), kd["22"],
-                         math.sqrt(kd["22"] * kd["33"]), kd["33"]]
+                scale = [
+                    kd["11"],
+                    math.sqrt(kd["11"] * kd["22"]),
+                    math.sqrt(kd["11"] * kd["33"]),
+                    kd["22"],
+                    math.sqrt(kd["22"] * kd["33"]),
+                    kd["33"],
+                ]
                 self._close(path, f"{mode}.k", k, cc[f"{mode}.k"], scale, worst)
                 for i in range(len(shapes)):
                     M = py[f"{mode}.M.{i}"]
@@ -335,7 +364,7 @@ class CrossLanguage(unittest.TestCase):
                     self._close(path, f"{mode}.a.{i}", a, cc[f"{mode}.a.{i}"], ascale, worst)
                     # b1 = -a1 / S: relative errors of a1 and S add
                     S = sum(a)
-                    bscale = [ascale[j] / S + abs(a[j]) * sum(ascale) / S ** 2 for j in (0, 2)]
+                    bscale = [ascale[j] / S + abs(a[j]) * sum(ascale) / S**2 for j in (0, 2)]
                     self._close(path, f"{mode}.b.{i}", py[f"{mode}.b.{i}"], cc[f"{mode}.b.{i}"], bscale, worst)
         print("worst |C++ - Python| / scale, in eps:", {k: round(v / EPS, 1) for k, v in sorted(worst.items())})
 
@@ -355,8 +384,9 @@ class CrossLanguage(unittest.TestCase):
                 self.assertIn("error", py, f"{rule}: Python accepted the broken URDF {path}")
                 self.assertIn("error", cc, f"{rule}: C++ accepted the broken URDF {path}")
                 if rule in KNOWN_DIVERGENCES:
-                    self.assertNotEqual(cc["error"], py["error"], f"{rule}: the C++ twin agrees now: remove it "
-                                        "from KNOWN_DIVERGENCES")
+                    self.assertNotEqual(
+                        cc["error"], py["error"], f"{rule}: the C++ twin agrees now: remove it from KNOWN_DIVERGENCES"
+                    )
                 else:
                     self.assertEqual(*same_message(cc["error"], py["error"]), f"{rule} ({path})")
         self.assertLessEqual(set(KNOWN_DIVERGENCES), {r for r, _ in self.invalid})
@@ -365,8 +395,14 @@ class CrossLanguage(unittest.TestCase):
         # the random rigs exercise what they claim: both joint types, rotated arm frames, fixed
         # children on every body, zero friction, and k13 != 0 (free) vs == 0 (pinned)
         text = "".join(open(p).read() for p, _ in self.valid)
-        for s in ('type="continuous"', 'type="revolute"', 'rpy="0.0 0.0 3.14159', "_weight_mount", "motor1_mount",
-                  'friction="0.0"'):
+        for s in (
+            'type="continuous"',
+            'type="revolute"',
+            'rpy="0.0 0.0 3.14159',
+            "_weight_mount",
+            "motor1_mount",
+            'friction="0.0"',
+        ):
             self.assertIn(s, text)
         ks = [python_side(p, [])["free.k"][2] for p, _ in self.valid[:20]]
         self.assertTrue(all(k != 0.0 for k in ks))

@@ -2,6 +2,7 @@
 """config/rig_physics.yaml (skater_description.rig_physics) and KCoefficients.with_rotors: the
 file's values lie in its own ranges, bad files and values are named, the rig mode is built from
 the URDF's free joint, and the rotor correction keeps what a rotor cannot change."""
+
 import math
 import os
 import tempfile
@@ -34,8 +35,9 @@ class RigPhysicsFile(unittest.TestCase):
         m = self.phys.rig_mode(rig.free_joint.friction, rig.free_joint.damping)
         self.assertEqual(m["free_joint/coulomb_torque"], rig.free_joint.friction)
         self.assertEqual(m["free_joint/damping"], rig.free_joint.damping)
-        self.assertEqual(m["free_joint/static_torque"],
-                         self.phys.rig["free_joint/static_ratio"] * rig.free_joint.friction)
+        self.assertEqual(
+            m["free_joint/static_torque"], self.phys.rig["free_joint/static_ratio"] * rig.free_joint.friction
+        )
         self.assertGreaterEqual(m["free_joint/static_torque"], m["free_joint/coulomb_torque"])
         for key in set(m) - {"free_joint/coulomb_torque", "free_joint/static_torque", "free_joint/damping"}:
             self.assertEqual(m[key], self.phys.rig[key], key)
@@ -52,17 +54,21 @@ class RigPhysicsFile(unittest.TestCase):
         self.assertEqual(self.phys.ranges["free_joint/tilt_direction"].text(), "[-2 pi, 2 pi] rad")
 
     def test_bad_values_name_key_value_and_range(self):
-        with self.assertRaisesRegex(rig_physics.RigPhysicsError,
-                                    r"'free_joint/tilt_angle' = 0.3 must be in \[0, 0.2\] rad"):
+        with self.assertRaisesRegex(
+            rig_physics.RigPhysicsError, r"'free_joint/tilt_angle' = 0.3 must be in \[0, 0.2\] rad"
+        ):
             self.phys.check("free_joint/tilt_angle", 0.3)
-        with self.assertRaisesRegex(rig_physics.RigPhysicsError,
-                                    r"'free_joint/static_torque' = 0.001 must be at least "
-                                    r"'free_joint/coulomb_torque' = 0.002 N m"):
+        with self.assertRaisesRegex(
+            rig_physics.RigPhysicsError,
+            r"'free_joint/static_torque' = 0.001 must be at least "
+            r"'free_joint/coulomb_torque' = 0.002 N m",
+        ):
             self.phys.check("free_joint/static_torque", 1e-3, {"free_joint/coulomb_torque": 2e-3})
         with self.assertRaisesRegex(rig_physics.RigPhysicsError, "'stops/stiffness' has no range"):
             self.phys.check("stops/stiffness", 1.0)
-        with self.assertRaisesRegex(rig_physics.RigPhysicsError,
-                                    r"'free_joint/coulomb_torque' = -0.001 must be in \[0, 1\] N m"):
+        with self.assertRaisesRegex(
+            rig_physics.RigPhysicsError, r"'free_joint/coulomb_torque' = -0.001 must be in \[0, 1\] N m"
+        ):
             self.phys.rig_mode(-1e-3, 0.0)
         with self.assertRaisesRegex(rig_physics.RigPhysicsError, r"'free_joint/damping' = -1.0 must be in"):
             self.phys.rig_mode(1e-3, -1.0)
@@ -70,13 +76,19 @@ class RigPhysicsFile(unittest.TestCase):
     def test_bad_files_are_named(self):
         good = open(rig_physics.default_path()).read()
         cases = [
-            (good.replace("free_joint/tilt_angle: 5.0e-4", "free_joint/tilt_angle: 0.5"),
-             r"rig: 'free_joint/tilt_angle' = 0.5 must be in \[0, 0.2\] rad"),
+            (
+                good.replace("free_joint/tilt_angle: 5.0e-4", "free_joint/tilt_angle: 0.5"),
+                r"rig: 'free_joint/tilt_angle' = 0.5 must be in \[0, 0.2\] rad",
+            ),
             (good.replace("  gravity: 9.81", "  gravity_x: 9.81"), r"rig lacks \['gravity'\]"),
-            (good.replace("{min: -1.0e+4, max: 1.0e+4", "{min: -1.0e4, max: 1.0e4"),
-             r"ranges/free_joint/tether_neutral min = '-1.0e4', max = '1.0e4' must be finite numbers"),
-            (good.replace("{min: 0.0, max: 0.2, unit: rad}", "{min: 0.0, max: 0.2, units: rad}"),
-             r"ranges/free_joint/tilt_angle needs min, max and unit"),
+            (
+                good.replace("{min: -1.0e+4, max: 1.0e+4", "{min: -1.0e4, max: 1.0e4"),
+                r"ranges/free_joint/tether_neutral min = '-1.0e4', max = '1.0e4' must be finite numbers",
+            ),
+            (
+                good.replace("{min: 0.0, max: 0.2, unit: rad}", "{min: 0.0, max: 0.2, units: rad}"),
+                r"ranges/free_joint/tilt_angle needs min, max and unit",
+            ),
             ("rig: {}\n", r"needs the mappings 'rig' and 'ranges'"),
         ]
         for text, msg in cases:

@@ -3,6 +3,7 @@
 arm2_joint, free_joint) at 100 Hz from ~start; when a skater_msgs/JointScript arrives on
 planner/script it plays it back in real time (arms from the knots, free joint from the
 script's predicted psi3), as an ideal driver + plant would."""
+
 import threading
 
 import numpy as np
@@ -31,8 +32,11 @@ def main():
         with lock:
             if play:
                 el = (rospy.Time.now() - play["t0"]).to_sec()
-                state = [float(np.interp(el, play["t"], play["q"][:, 0])), float(np.interp(el, play["t"], play["q"][:, 1])),
-                         float(np.interp(el, play["t"], play["psi3"]))]
+                state = [
+                    float(np.interp(el, play["t"], play["q"][:, 0])),
+                    float(np.interp(el, play["t"], play["q"][:, 1])),
+                    float(np.interp(el, play["t"], play["psi3"])),
+                ]
         pub.publish(JointState(name=["arm1_joint", "arm2_joint", "free_joint"], position=state))
         rate.sleep()
 

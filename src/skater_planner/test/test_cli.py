@@ -1,5 +1,6 @@
 """The scripter CLI: works without a ROS master, --help explains the options, writes YAML/bag
 + PNG whose content matches the plan, and refuses bad input with a clear message."""
+
 import os
 import subprocess
 import sys
@@ -23,7 +24,9 @@ def _env():
 
 
 def run(*args, cwd=None):
-    return subprocess.run([sys.executable, SCRIPTER, *args], capture_output=True, text=True, cwd=cwd, env=_env(), timeout=300)
+    return subprocess.run(
+        [sys.executable, SCRIPTER, *args], capture_output=True, text=True, cwd=cwd, env=_env(), timeout=300
+    )
 
 
 TABLE_MARK = "TABLE-BUILT"
@@ -44,8 +47,9 @@ runpy.run_path({SCRIPTER!r}, run_name="__main__")
 
 
 def run_traced(*args, cwd=None):
-    return subprocess.run([sys.executable, "-c", _TRACED, *args], capture_output=True, text=True, cwd=cwd,
-                          env=_env(), timeout=300)
+    return subprocess.run(
+        [sys.executable, "-c", _TRACED, *args], capture_output=True, text=True, cwd=cwd, env=_env(), timeout=300
+    )
 
 
 IMPORT_MARK = "HEAVY-IMPORTED:"
@@ -63,10 +67,11 @@ runpy.run_path({SCRIPTER!r}, run_name="__main__")
 
 def heavy_imports(*args, cwd=None):
     """(exit status, stderr, the heavy modules imported when the scripter exited)."""
-    r = subprocess.run([sys.executable, "-c", _IMPORTS, *args], capture_output=True, text=True, cwd=cwd, env=_env(),
-                       timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-c", _IMPORTS, *args], capture_output=True, text=True, cwd=cwd, env=_env(), timeout=300
+    )
     line = [ln for ln in r.stderr.splitlines() if ln.startswith(IMPORT_MARK)][-1]
-    return r.returncode, r.stderr, set(filter(None, line[len(IMPORT_MARK):].split(",")))
+    return r.returncode, r.stderr, set(filter(None, line[len(IMPORT_MARK) :].split(",")))
 
 
 class TestCli(unittest.TestCase):
@@ -76,8 +81,21 @@ class TestCli(unittest.TestCase):
         for word in ("reorient", "loops", "move", "figures"):
             self.assertIn(word, r.stdout)
         r = run("reorient", "--help")
-        for opt in ("--by", "--to", "--shape", "--model", "--method", "--margin", "--max-velocity",
-                    "--max-acceleration", "--start", "--out", "--png", "--knot-tolerance", "--k-override"):
+        for opt in (
+            "--by",
+            "--to",
+            "--shape",
+            "--model",
+            "--method",
+            "--margin",
+            "--max-velocity",
+            "--max-acceleration",
+            "--start",
+            "--out",
+            "--png",
+            "--knot-tolerance",
+            "--k-override",
+        ):
             self.assertIn(opt, r.stdout)
 
     def test_reorient_yaml_png_and_bag(self):
@@ -92,7 +110,20 @@ class TestCli(unittest.TestCase):
             self.assertAlmostEqual(s["predicted_psi3"][-1], 0.5, places=9)
             self.assertEqual(s["model"], "pinned")
             self.assertGreaterEqual(s["loop_count"], 1)
-            r = run("reorient", "--to", "-3.14159", "--shape", "2", "4", "--model", "free", "--out", "r.bag", "--no-png", cwd=d)
+            r = run(
+                "reorient",
+                "--to",
+                "-3.14159",
+                "--shape",
+                "2",
+                "4",
+                "--model",
+                "free",
+                "--out",
+                "r.bag",
+                "--no-png",
+                cwd=d,
+            )
             self.assertEqual(r.returncode, 0, r.stderr)
             import rosbag
 
@@ -193,16 +224,34 @@ class TestCli(unittest.TestCase):
             ]
             for extra, words in cases:
                 self._refused_early(["reorient", "--by", "0.5", *extra], words, d)
-            self._refused_early(["figures", "--outdir", os.path.join(d, "a", "b")],
-                                [os.path.join(d, "a"), "does not exist"], d)
+            self._refused_early(
+                ["figures", "--outdir", os.path.join(d, "a", "b")], [os.path.join(d, "a"), "does not exist"], d
+            )
             self._refused_early(["figures", "--outdir", notyaml], [notyaml, "not a directory"], d)
-            self.assertEqual(sorted(os.listdir(d)), sorted(["bad.yaml", "list.yaml", "nonnum.yaml", "short.yaml",
-                                                            "bad.urdf", "notrobot.urdf", "nojoint.urdf", "inf.yaml",
-                                                            "notpd.yaml"]))
+            self.assertEqual(
+                sorted(os.listdir(d)),
+                sorted(
+                    [
+                        "bad.yaml",
+                        "list.yaml",
+                        "nonnum.yaml",
+                        "short.yaml",
+                        "bad.urdf",
+                        "notrobot.urdf",
+                        "nojoint.urdf",
+                        "inf.yaml",
+                        "notpd.yaml",
+                    ]
+                ),
+            )
             # a file's contents are refused before the heavy imports (what made a refusal take 1-2 s)
-            for extra, words in ((["--k-override", nonnum], ["k11 = 'abc'"]), (["--k-override", short], ["lacks"]),
-                                 (["--k-override", infinite], ["not finite"]), (["--urdf", badurdf], ["well-formed"]),
-                                 (["--urdf", notrobot], ["<robot>"])):
+            for extra, words in (
+                (["--k-override", nonnum], ["k11 = 'abc'"]),
+                (["--k-override", short], ["lacks"]),
+                (["--k-override", infinite], ["not finite"]),
+                (["--urdf", badurdf], ["well-formed"]),
+                (["--urdf", notrobot], ["<robot>"]),
+            ):
                 code, err, heavy = heavy_imports("reorient", "--by", "0.5", *extra, cwd=d)
                 self.assertEqual(code, 2, err)
                 for w in words:
@@ -215,18 +264,25 @@ class TestCli(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             for method in ("sinusoid", "max_phase", "min_effort"):
                 self._refused_early(["reorient", "--by", "1e9", "--method", method], ["1e+09", "max_loops = 200"], d)
-                self._refused_early(["loops", "--count", "2", "--phase", "5", "--method", method],
-                                    ["phase per loop 5 rad exceeds"], d)
+                self._refused_early(
+                    ["loops", "--count", "2", "--phase", "5", "--method", method], ["phase per loop 5 rad exceeds"], d
+                )
             # the phase bound needs the model (NumPy), not SciPy's optimisers or the loop tables
-            for args in (["reorient", "--by", "1e9"], ["loops", "--count", "2", "--phase", "5"],
-                         ["move", "--shape", "0.5", "3"]):
+            for args in (
+                ["reorient", "--by", "1e9"],
+                ["loops", "--count", "2", "--phase", "5"],
+                ["move", "--shape", "0.5", "3"],
+            ):
                 code, err, heavy = heavy_imports(*args, cwd=d)
                 self.assertEqual(code, 2, err)
                 self.assertNotIn("scipy", heavy, (args, err))
                 self.assertNotIn("matplotlib", heavy, (args, err))
-            self._refused_early(["reorient", "--by", "0.5", "--max-acceleration", "1e-9"],
-                                ["max_acceleration = 1e-09", "max_knots"], d)
-            self._refused_early(["reorient", "--by", "0.5", "--max-velocity", "1e-6"], ["max_velocity = 1e-06", "max_knots"], d)
+            self._refused_early(
+                ["reorient", "--by", "0.5", "--max-acceleration", "1e-9"], ["max_acceleration = 1e-09", "max_knots"], d
+            )
+            self._refused_early(
+                ["reorient", "--by", "0.5", "--max-velocity", "1e-6"], ["max_velocity = 1e-06", "max_knots"], d
+            )
             self.assertEqual(os.listdir(d), [])
             # beyond pi: the exact turn (the old scripter turned 2.0 - 2 pi = -4.28 rad without a word)
             r = run("reorient", "--by", "4", "--no-png", cwd=d)

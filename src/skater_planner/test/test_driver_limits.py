@@ -1,4 +1,5 @@
 """The planner's margin has one home, the driver's script/position_margin (driver_limits)."""
+
 import os
 import tempfile
 import unittest
@@ -19,8 +20,11 @@ class DriverMargin(unittest.TestCase):
     def test_a_smaller_planner_margin_is_refused_naming_both(self):
         check_margin(0.05, 0.05, "x")
         check_margin(0.08, 0.05, "x")
-        with self.assertRaisesRegex(ValueError, r"planner margin 0.04 rad is below the driver's "
-                                                r"script/position_margin 0.05 rad \(parameter /d\)"):
+        with self.assertRaisesRegex(
+            ValueError,
+            r"planner margin 0.04 rad is below the driver's "
+            r"script/position_margin 0.05 rad \(parameter /d\)",
+        ):
             check_margin(0.04, 0.05, "parameter /d")
 
     def test_a_driver_config_without_the_margin_names_the_file(self):

@@ -2,6 +2,7 @@
 """skater_planner.friction: the free joint's body model against closed forms and conservation
 laws, and the friction-aware planner's solve.  (The cross-check against skater_sim's C++ physics
 is the system test tests/test/test_friction_model.py.)"""
+
 import dataclasses
 import math
 import unittest
@@ -50,8 +51,12 @@ class Params(unittest.TestCase):
             FreeJointParams(tilt_angle=float("nan")).validate()
 
     def test_mapping_nested_strict_and_loose(self):
-        m = {"free_joint": {"coulomb_torque": 4e-4, "static_torque": 5e-4}, "gravity": 9.8, "inertia": "pinned",
-             "motor": {"rotor_inertia": 1e-6, "resistance": 2.0}}
+        m = {
+            "free_joint": {"coulomb_torque": 4e-4, "static_torque": 5e-4},
+            "gravity": 9.8,
+            "inertia": "pinned",
+            "motor": {"rotor_inertia": 1e-6, "resistance": 2.0},
+        }
         p = FreeJointParams.from_mapping(m, strict=False)
         self.assertEqual((p.coulomb_torque, p.static_torque, p.gravity, p.rotor_inertia), (4e-4, 5e-4, 9.8, 1e-6))
         with self.assertRaisesRegex(PlanError, "'inertia' unknown"):
@@ -91,7 +96,7 @@ class BodyModelPhysics(unittest.TestCase):
         # and the Coulomb-only case: angle I w0^2 / (2 tau_c)
         bm = BodyModel(K, RIG, FreeJointParams(coulomb_torque=tc, static_torque=tc), step=1e-4)
         pr = bm.simulate(held(shape), 0.0, momentum_0=inertia * w0)
-        self.assertAlmostEqual(pr.final_psi3, inertia * w0 ** 2 / (2 * tc), delta=1e-5)
+        self.assertAlmostEqual(pr.final_psi3, inertia * w0**2 / (2 * tc), delta=1e-5)
 
     def test_tether_oscillates_at_its_natural_frequency(self):
         kt, shape = 1e-3, (3.0, 3.0)
@@ -114,9 +119,11 @@ class BodyModelPhysics(unittest.TestCase):
 
         def V(psi):
             c, s = np.cos(psi), np.sin(psi)
-            return -par.gravity * math.sin(par.tilt_angle) * ((c * X[0] - s * X[1]) * d[0] + (s * X[0] + c * X[1]) * d[1])
+            return (
+                -par.gravity * math.sin(par.tilt_angle) * ((c * X[0] - s * X[1]) * d[0] + (s * X[0] + c * X[1]) * d[1])
+            )
 
-        E = 0.5 * pr.momentum ** 2 / inertia + V(pr.psi3)
+        E = 0.5 * pr.momentum**2 / inertia + V(pr.psi3)
         self.assertGreater(np.ptp(pr.psi3), 0.1, "the body did not swing")
         self.assertLess(np.ptp(E) / np.ptp(V(pr.psi3)), 1e-4)
         # it swings about the minimum of V, where the mass moment points downhill
@@ -139,8 +146,9 @@ class BodyModelPhysics(unittest.TestCase):
         plan = planner().plan_reorient([3.1, 3.1, 0.0], 0.01, relative=True)
         a = BodyModel(K, RIG, RIGLIKE, step=2e-4).simulate(plan.script, 0.0)
         b = BodyModel(K, RIG, RIGLIKE, step=5e-5).simulate(plan.script, 0.0)
-        self.assertGreater(abs(a.final_psi3 - plan.geometric_final_psi3), 2e-3,
-                           "friction should matter for a 10 mrad correction")
+        self.assertGreater(
+            abs(a.final_psi3 - plan.geometric_final_psi3), 2e-3, "friction should matter for a 10 mrad correction"
+        )
         self.assertLess(abs(a.final_psi3 - b.final_psi3), 2e-5)
         self.assertTrue(math.isfinite(a.settle_time))
 
@@ -152,8 +160,18 @@ def step_by_step(bm, script, psi, p=0.0, max_settle=30.0):
     stuck = abs((p - arm[0]) / float(inertia[0])) < bm.params.stick_velocity
     psis, ps, impulse = [psi], [p], 0.0
     for k in range(ts.size - 1):
-        psi, p, stuck, lam = bm.advance(psi, p, stuck, arm[k], arm[k + 1], inertia[k], inertia[k + 1],
-                                        0.5 * (X[0, k] + X[0, k + 1]), 0.5 * (X[1, k] + X[1, k + 1]), dt)
+        psi, p, stuck, lam = bm.advance(
+            psi,
+            p,
+            stuck,
+            arm[k],
+            arm[k + 1],
+            inertia[k],
+            inertia[k + 1],
+            0.5 * (X[0, k] + X[0, k + 1]),
+            0.5 * (X[1, k] + X[1, k + 1]),
+            dt,
+        )
         impulse += lam
         psis.append(psi)
         ps.append(p)
@@ -181,8 +199,14 @@ class StepLoop(unittest.TestCase):
     @staticmethod
     def cases():
         tilted = dataclasses.replace(RIGLIKE, tilt_direction=0.7, tether_neutral=0.3)
-        sticky = FreeJointParams(coulomb_torque=1.5e-3, static_torque=2e-3, damping=2e-5, tether_stiffness=1e-5,
-                                 tilt_angle=5e-4, tilt_direction=-2.0)
+        sticky = FreeJointParams(
+            coulomb_torque=1.5e-3,
+            static_torque=2e-3,
+            damping=2e-5,
+            tether_stiffness=1e-5,
+            tilt_angle=5e-4,
+            tilt_direction=-2.0,
+        )
         p = planner()
         return [
             (RIGLIKE, p.plan_reorient([3.1, 3.1, 0.0], 0.01, relative=True).script, 0.0, 0.0),
@@ -209,11 +233,14 @@ class StepLoop(unittest.TestCase):
         from skater_planner.friction import compiled_loop_available
 
         if not compiled_loop_available():
-            self.skipTest("libskater_planner_body.so is not built or not on the library path (catkin_make builds it, "
-                          "devel/setup.bash puts devel/lib on LD_LIBRARY_PATH): only the Python loop runs here")
+            self.skipTest(
+                "libskater_planner_body.so is not built or not on the library path (catkin_make builds it, "
+                "devel/setup.bash puts devel/lib on LD_LIBRARY_PATH): only the Python loop runs here"
+            )
         fa = FrictionAwarePlanner(planner(), BodyModel(K, RIG, RIGLIKE))
-        cases = self.cases() + [(RIGLIKE, fa.plan_reorient([3.11, 3.108, 0.77], math.pi / 2, relative=True).script,
-                                 0.77, 0.0)]
+        cases = self.cases() + [
+            (RIGLIKE, fa.plan_reorient([3.11, 3.108, 0.77], math.pi / 2, relative=True).script, 0.77, 0.0)
+        ]
         for i, (par, script, psi, p) in enumerate(cases):
             for step in (2e-4, 1e-3):
                 bm = BodyModel(K, RIG, par, step=step)
@@ -222,17 +249,25 @@ class StepLoop(unittest.TestCase):
                 b = bm.simulate(script, psi, momentum_0=p)
                 for f in ("t", "psi3", "momentum"):
                     np.testing.assert_array_equal(getattr(a, f), getattr(b, f), err_msg=f"case {i}, step {step}: {f}")
-                self.assertEqual((a.friction_impulse, a.settle_time, a.duration),
-                                 (b.friction_impulse, b.settle_time, b.duration), f"case {i}, step {step}")
+                self.assertEqual(
+                    (a.friction_impulse, a.settle_time, a.duration),
+                    (b.friction_impulse, b.settle_time, b.duration),
+                    f"case {i}, step {step}",
+                )
 
 
 class FrictionAware(unittest.TestCase):
     def test_solves_the_target_against_the_model(self):
         base = planner()
         fa = FrictionAwarePlanner(base, BodyModel(K, RIG, RIGLIKE), tolerance=5e-5)
-        for start, delta in (([3.1, 3.1, 0.0], math.pi / 2), ([3.1, 3.1, 1.0], -math.pi / 4),
-                             ([3.1, 3.1, -2.0], 0.004), ([2.5, 3.5, 0.5], -0.012),
-                             ([3.1, 3.1, 0.0], 3.14), ([3.1, 3.1, 0.0], -3.14)):
+        for start, delta in (
+            ([3.1, 3.1, 0.0], math.pi / 2),
+            ([3.1, 3.1, 1.0], -math.pi / 4),
+            ([3.1, 3.1, -2.0], 0.004),
+            ([2.5, 3.5, 0.5], -0.012),
+            ([3.1, 3.1, 0.0], 3.14),
+            ([3.1, 3.1, 0.0], -3.14),
+        ):
             plan = fa.plan_reorient(start, delta, relative=True)
             goal = start[2] + delta
             self.assertAlmostEqual(plan.target_psi3, goal, places=12)
@@ -245,8 +280,9 @@ class FrictionAware(unittest.TestCase):
             # the frictionless plan of the same family misses by ten times the tolerance or more:
             # the solve had something to do (the max-phase loops' 4 mrad correction: 0.6 mrad)
             geo = base.plan_reorient(start, delta, relative=True, method=plan.method)
-            self.assertGreater(abs(BodyModel(K, RIG, RIGLIKE).simulate(geo.script, start[2]).final_psi3 - goal),
-                               10 * fa.tolerance)
+            self.assertGreater(
+                abs(BodyModel(K, RIG, RIGLIKE).simulate(geo.script, start[2]).final_psi3 - goal), 10 * fa.tolerance
+            )
             self.assertIn("+friction", plan.model)
             pts = plan.script.eval(np.linspace(0, plan.script.duration, 2000))[0]
             box = base.box
@@ -268,9 +304,13 @@ class FrictionAware(unittest.TestCase):
         self.assertGreater(plan.loop_count, geo.loop_count)
         fam = base.family(method)
         sign = math.copysign(1.0, delta)
-        short = base.plan_reorient(start, goal + sign * (plan.loop_count - 1) * fam.max_phase * (1 - 1e-4)
-                                   - geo.loop_count * geo.phase_per_loop, shorter_way=False,
-                                   loop_count=plan.loop_count - 1, method=method)
+        short = base.plan_reorient(
+            start,
+            goal + sign * (plan.loop_count - 1) * fam.max_phase * (1 - 1e-4) - geo.loop_count * geo.phase_per_loop,
+            shorter_way=False,
+            loop_count=plan.loop_count - 1,
+            method=method,
+        )
         got = BodyModel(K, RIG, RIGLIKE).simulate(short.script, start[2]).final_psi3
         self.assertGreater(sign * (goal - got), fa.tolerance, "one loop fewer at the largest phase still reaches")
         # the reported prediction is the model's own run of the returned script (not a coarse one);

@@ -6,6 +6,7 @@ or be refused as Unreachable with a reason whose torque this test recomputes ind
 (from the URDF's masses, not the planner's code), and those must stay a small, printed share.
 A subset is run through the C++ simulator (skater_sim's sim_prescribed), which must agree with
 the model.  Runs on 2 processes."""
+
 import math
 import multiprocessing
 import os
@@ -38,8 +39,10 @@ def cases():
     rng = np.random.default_rng(SEED)
     lo = np.array([RIG.limits[j].lower for j in RIG.joint_names[:2]])
     hi = np.array([RIG.limits[j].upper for j in RIG.joint_names[:2]])
-    return [(rng.uniform(lo, hi), float(rng.uniform(-math.pi, math.pi)), float(rng.uniform(-math.pi, math.pi)))
-            for _ in range(N)]
+    return [
+        (rng.uniform(lo, hi), float(rng.uniform(-math.pi, math.pi)), float(rng.uniform(-math.pi, math.pi)))
+        for _ in range(N)
+    ]
 
 
 def rest_torque(psi3, shape, par=RIGLIKE):
@@ -69,8 +72,15 @@ def _run(c):
         return ("failed", str(e))
     t = np.linspace(0.0, plan.script.duration, 4000)
     pos = plan.script.eval(t)[0]
-    return ("ok", plan.predicted_final_psi3, plan.target_psi3, plan.loop_count, pos.min(axis=1), pos.max(axis=1),
-            plan.script.end)
+    return (
+        "ok",
+        plan.predicted_final_psi3,
+        plan.target_psi3,
+        plan.loop_count,
+        pos.min(axis=1),
+        pos.max(axis=1),
+        plan.script.end,
+    )
 
 
 class FrictionSweep(unittest.TestCase):
@@ -112,8 +122,10 @@ class FrictionSweep(unittest.TestCase):
                     self.assertGreater(abs(mine), limit, msg)
                     self.assertIn(f"{abs(limit):.4g}", msg)
         share = len(unreachable) / len(self.cases)
-        print(f"friction sweep: {len(self.cases) - len(unreachable)} of {len(self.cases)} reach the target within "
-              f"{tol:g} rad; {len(unreachable)} unreachable ({100 * share:.1f} %):")
+        print(
+            f"friction sweep: {len(self.cases) - len(unreachable)} of {len(self.cases)} reach the target within "
+            f"{tol:g} rad; {len(unreachable)} unreachable ({100 * share:.1f} %):"
+        )
         for shape, goal, reason, msg in unreachable:
             print(f"  ({shape[0]:.3f}, {shape[1]:.3f}) -> {goal:+.4f}: {reason}: {msg}")
         self.assertLessEqual(share, MAX_UNREACHABLE_SHARE)
@@ -121,7 +133,9 @@ class FrictionSweep(unittest.TestCase):
     def test_a_subset_agrees_with_the_cpp_simulator(self):
         exe = sim_prescribed()
         if exe is None:
-            self.skipTest("sim_prescribed (skater_sim) is not built: CMAKE_PREFIX_PATH has no lib/skater_sim/sim_prescribed")
+            self.skipTest(
+                "sim_prescribed (skater_sim) is not built: CMAKE_PREFIX_PATH has no lib/skater_sim/sim_prescribed"
+            )
         picked = [(c, r) for c, r in zip(self.cases, self.results) if r[0] == "ok" and r[3] <= 3][:6]
         compared = 0
         for (shape, psi30, target), r in picked:
@@ -130,12 +144,19 @@ class FrictionSweep(unittest.TestCase):
                 continue  # the C++ run holds 5 s after the script: compare where the body has stopped
             # the C++ body starts at psi3 = 0: turn the world by psi30 instead (tilt direction and
             # tether neutral relative to the start)
-            opts = [f"free_joint/tilt_direction={RIGLIKE.tilt_direction - psi30!r}",
-                    f"free_joint/tether_neutral={RIGLIKE.tether_neutral - psi30!r}"]
+            opts = [
+                f"free_joint/tilt_direction={RIGLIKE.tilt_direction - psi30!r}",
+                f"free_joint/tether_neutral={RIGLIKE.tether_neutral - psi30!r}",
+            ]
             physics, rows = run_cpp(exe, plan.script, 5.0, opts)
-            for key, field in (("free_joint/coulomb_torque", "coulomb_torque"), ("free_joint/static_torque", "static_torque"),
-                               ("free_joint/damping", "damping"), ("free_joint/tether_stiffness", "tether_stiffness"),
-                               ("free_joint/tilt_angle", "tilt_angle"), ("motor/rotor_inertia", "rotor_inertia")):
+            for key, field in (
+                ("free_joint/coulomb_torque", "coulomb_torque"),
+                ("free_joint/static_torque", "static_torque"),
+                ("free_joint/damping", "damping"),
+                ("free_joint/tether_stiffness", "tether_stiffness"),
+                ("free_joint/tilt_angle", "tilt_angle"),
+                ("motor/rotor_inertia", "rotor_inertia"),
+            ):
                 self.assertAlmostEqual(physics[key], getattr(RIGLIKE, field), delta=1e-12, msg=key)
             cpp_final = psi30 + rows[-1, 1]
             model = float(plan.prediction.at(rows[-1, 0]))
@@ -145,9 +166,11 @@ class FrictionSweep(unittest.TestCase):
             # grows with the script's stick-slip transitions (doc/planner.md)
             fine = float(BodyModel(K, RIG, RIGLIKE, step=1e-4).simulate(plan.script, psi30).at(rows[-1, 0]))
             step_error = abs(fine - model)
-            print(f"C++ check ({shape[0]:.3f}, {shape[1]:.3f}) psi3 {psi30:+.3f} -> {plan.target_psi3:+.4f} "
-                  f"({plan.loop_count} loops, {plan.method}): model {model - plan.target_psi3:+.2e} (at half its step "
-                  f"{fine - plan.target_psi3:+.2e}), C++ {cpp_final - plan.target_psi3:+.2e} rad")
+            print(
+                f"C++ check ({shape[0]:.3f}, {shape[1]:.3f}) psi3 {psi30:+.3f} -> {plan.target_psi3:+.4f} "
+                f"({plan.loop_count} loops, {plan.method}): model {model - plan.target_psi3:+.2e} (at half its step "
+                f"{fine - plan.target_psi3:+.2e}), C++ {cpp_final - plan.target_psi3:+.2e} rad"
+            )
             self.assertLess(abs(cpp_final - fine), 2e-5)
             self.assertLess(abs(cpp_final - plan.target_psi3), self.fa.tolerance + step_error + 2e-5)
             compared += 1
@@ -167,8 +190,9 @@ def run_cpp(exe, script, hold, options):
     t = np.append(np.arange(0.0, script.duration, 1e-3), script.duration)
     p, v, _ = script.eval(t)
     text = "\n".join(f"{a:.9f} {b:.12f} {c:.12f} {d:.12f} {e:.12f}" for a, b, c, d, e in zip(t, p[0], p[1], v[0], v[1]))
-    out = subprocess.run([exe, default_urdf(), "rig", str(hold), *options], input=text, capture_output=True, text=True,
-                         timeout=300)
+    out = subprocess.run(
+        [exe, default_urdf(), "rig", str(hold), *options], input=text, capture_output=True, text=True, timeout=300
+    )
     if out.returncode != 0:
         raise RuntimeError(out.stderr)
     physics, rows = {}, []

@@ -1,5 +1,6 @@
 """Loop shapes: best circle, option (a) max-phase loop, option (b) Prop. 4 minimum-effort loops
 checked against an independent Fourier-series optimiser and against circles of equal phase."""
+
 import math
 import unittest
 
@@ -82,11 +83,17 @@ class TestLoops(unittest.TestCase):
             self.assertLess(np.ptp(speed) / speed.mean(), 1e-8)  # |u| conserved on an extremal
             e_p4 = float(speed.mean() ** 2)
             # independent optimiser: sine series through the same base point, from a circle guess
-            e_f, _, res = L.fourier_min_effort(p.system, lp.base, phase, harmonics=24,
-                                               direction=lp.d0(np.array([0.5]))[:, 0] - lp.base, radius_hint=0.5 * amp)
+            e_f, _, res = L.fourier_min_effort(
+                p.system,
+                lp.base,
+                phase,
+                harmonics=24,
+                direction=lp.d0(np.array([0.5]))[:, 0] - lp.base,
+                radius_hint=0.5 * amp,
+            )
             self.assertTrue(res.success, res.message)
             self.assertGreaterEqual(e_f, e_p4 * (1 - 1e-7), m)  # a local optimum: nothing lower nearby
-            self.assertLess((e_f - e_p4) / e_p4, 2e-3, m)       # and the optimiser finds it
+            self.assertLess((e_f - e_p4) / e_p4, 2e-3, m)  # and the optimiser finds it
             # script of the loop integrates to the phase (independent adaptive integrator)
             seg = time_segment(lp, 2.0, 8.0, "loop")
             sc = Script(lp.base, 0.0, [seg])

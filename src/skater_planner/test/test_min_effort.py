@@ -4,6 +4,7 @@ direct multiple-shooting transcription (states and piecewise-constant controls, 
 quadrature, 2.5x finer grid) solved by IPOPT, at phases 0.02 ... 0.7 rad; and against the best
 circle of equal phase anywhere in the box.  Needs casadi (scripts/pydeps.sh); skipped, saying
 so, where it cannot be imported."""
+
 import unittest
 
 import numpy as np
@@ -79,13 +80,20 @@ class TestMinEffort(unittest.TestCase):
         M = s.M
         u = np.arange(M) / M
         ang = 2 * np.pi * u
-        P = np.clip(lo[:, None] + 1.2 * (hi - lo)[:, None] * np.vstack([0.5 + 0.5 * np.cos(ang), 0.5 + 0.5 * np.sin(ang)])
-                    - 0.1 * (hi - lo)[:, None], lo[:, None], hi[:, None])
+        P = np.clip(
+            lo[:, None]
+            + 1.2 * (hi - lo)[:, None] * np.vstack([0.5 + 0.5 * np.cos(ang), 0.5 + 0.5 * np.sin(ang)])
+            - 0.1 * (hi - lo)[:, None],
+            lo[:, None],
+            hi[:, None],
+        )
         lp = s.smooth(P)
         q = lp.d0(np.linspace(0, 1, 20001))
         tail = 1e-9  # smooth() drops harmonics whose amplitudes sum to < 1e-9 rad
-        self.assertTrue(np.all(q >= lo[:, None] - tail) and np.all(q <= hi[:, None] + tail),
-                        (np.min(q - lo[:, None]), np.min(hi[:, None] - q)))
+        self.assertTrue(
+            np.all(q >= lo[:, None] - tail) and np.all(q <= hi[:, None] + tail),
+            (np.min(q - lo[:, None]), np.min(hi[:, None] - q)),
+        )
         e_poly = M * float(np.sum((np.roll(P, -1, axis=1) - P) ** 2))
         self.assertLessEqual(loop_effort(lp), e_poly)
         self.assertGreater(loop_effort(lp), 0.9 * e_poly)  # and it is still that polygon

@@ -1,4 +1,5 @@
 """The planner: smoothness, limits, knot density, methods, correction step, bad inputs."""
+
 import math
 import unittest
 
@@ -169,8 +170,12 @@ class TestPlanner(unittest.TestCase):
             with self.assertRaises(PlanError) as cm:
                 f()
             self.assertIn(needle, str(cm.exception).lower())
-        for kw, needle in ((dict(margin=3.0), "margin"), (dict(max_velocity=-1.0), "max_velocity"),
-                           (dict(max_velocity=100.0), "8"), (dict(max_acceleration=math.nan), "max_acceleration")):
+        for kw, needle in (
+            (dict(margin=3.0), "margin"),
+            (dict(max_velocity=-1.0), "max_velocity"),
+            (dict(max_velocity=100.0), "8"),
+            (dict(max_acceleration=math.nan), "max_acceleration"),
+        ):
             with self.assertRaises(PlanError) as cm:
                 PlannerConfig.from_rig(self.rig, **kw)
             self.assertIn(needle, str(cm.exception))

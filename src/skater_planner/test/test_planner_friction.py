@@ -3,6 +3,7 @@
 geometric planner and to one with a free-joint friction model; the friction-aware script meets
 the target under that model (simulated here, independently of the node), the geometric one does
 not; a bad friction parameter stops the node with a message naming it."""
+
 import math
 import os
 import subprocess
@@ -35,11 +36,16 @@ def script_from_msg(msg):
             h = t[i + 1] - t[i]
             s = (tt - t[i]) / h
             h00, h10, h01, h11 = (1 + 2 * s) * (1 - s) ** 2, s * (1 - s) ** 2, s * s * (3 - 2 * s), s * s * (s - 1)
-            p = np.array([h00 * pos[i, j] + h10 * h * vel[i, j] + h01 * pos[i + 1, j] + h11 * h * vel[i + 1, j]
-                          for j in range(2)])
+            p = np.array(
+                [
+                    h00 * pos[i, j] + h10 * h * vel[i, j] + h01 * pos[i + 1, j] + h11 * h * vel[i + 1, j]
+                    for j in range(2)
+                ]
+            )
             d00, d10, d01, d11 = 6 * s * s - 6 * s, 3 * s * s - 4 * s + 1, -6 * s * s + 6 * s, 3 * s * s - 2 * s
-            v = np.array([(d00 * pos[i, j] + d01 * pos[i + 1, j]) / h + d10 * vel[i, j] + d11 * vel[i + 1, j]
-                          for j in range(2)])
+            v = np.array(
+                [(d00 * pos[i, j] + d01 * pos[i + 1, j]) / h + d10 * vel[i, j] + d11 * vel[i + 1, j] for j in range(2)]
+            )
             return p, v, np.zeros_like(p)
 
     return S()
@@ -59,8 +65,9 @@ class TestPlannerFriction(unittest.TestCase):
 
     def test_friction_aware_script_meets_the_target_under_the_model(self):
         for start, delta in (([3.1, 3.1, 0.2], math.pi / 2), ([3.1, 3.1, -1.0], 0.006)):
-            req = PlanReorientRequest(target_mode=PlanReorientRequest.RELATIVE, target_psi3=delta,
-                                      use_start_state=True, start_state=start)
+            req = PlanReorientRequest(
+                target_mode=PlanReorientRequest.RELATIVE, target_psi3=delta, use_start_state=True, start_state=start
+            )
             g, f = self.geo(req), self.fa(req)
             self.assertTrue(g.success and f.success, g.message + f.message)
             self.assertEqual(g.script.model, "pinned")
@@ -71,8 +78,10 @@ class TestPlannerFriction(unittest.TestCase):
             self.assertAlmostEqual(g.script.predicted_final_psi3, goal, places=9)  # its geometric prediction
             sim_f = self.body.simulate(script_from_msg(f.script), start[2]).final_psi3
             sim_g = self.body.simulate(script_from_msg(g.script), start[2]).final_psi3
-            print(f"delta {delta:+.4f}: friction model gives {sim_f - goal:+.2e} rad (friction-aware script), "
-                  f"{sim_g - goal:+.2e} rad (geometric script)")
+            print(
+                f"delta {delta:+.4f}: friction model gives {sim_f - goal:+.2e} rad (friction-aware script), "
+                f"{sim_g - goal:+.2e} rad (geometric script)"
+            )
             self.assertLess(abs(sim_f - goal), 2e-4)
             self.assertGreater(abs(sim_g - goal), 2e-3)
             # the knots carry the friction-aware prediction
@@ -81,15 +90,40 @@ class TestPlannerFriction(unittest.TestCase):
 
     def test_bad_friction_parameter_stops_the_node(self):
         env = dict(os.environ)
-        p = subprocess.run(["rosrun", "skater_planner", "planner", "__name:=planner_bad", "_friction_source:=~friction",
-                            "_friction/free_joint/coulomb_torque:=-0.5", "_friction_wait:=5"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120, env=env)
+        p = subprocess.run(
+            [
+                "rosrun",
+                "skater_planner",
+                "planner",
+                "__name:=planner_bad",
+                "_friction_source:=~friction",
+                "_friction/free_joint/coulomb_torque:=-0.5",
+                "_friction_wait:=5",
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            timeout=120,
+            env=env,
+        )
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("free_joint/coulomb_torque", p.stdout)
         self.assertIn("-0.5", p.stdout)
-        p = subprocess.run(["rosrun", "skater_planner", "planner", "__name:=planner_none", "_friction_source:=/nowhere",
-                            "_friction_wait:=1"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           timeout=120, env=env)
+        p = subprocess.run(
+            [
+                "rosrun",
+                "skater_planner",
+                "planner",
+                "__name:=planner_none",
+                "_friction_source:=/nowhere",
+                "_friction_wait:=1",
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            timeout=120,
+            env=env,
+        )
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("/nowhere", p.stdout)
 

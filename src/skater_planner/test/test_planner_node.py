@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest of the planner node: action goal in, script out (on a fake /joint_states rig),
 the plan-only service, and refused bad goals that publish nothing."""
+
 import math
 import sys
 import unittest
@@ -24,8 +25,14 @@ class TestPlannerNode(unittest.TestCase):
         cls.plan = rospy.ServiceProxy("planner/plan_reorient", PlanReorient)
 
     def test_1_service_plans_and_refuses(self):
-        r = self.plan(PlanReorientRequest(target_mode=PlanReorientRequest.RELATIVE, target_psi3=0.4,
-                                          use_start_state=True, start_state=[3.0, 3.0, 0.1]))
+        r = self.plan(
+            PlanReorientRequest(
+                target_mode=PlanReorientRequest.RELATIVE,
+                target_psi3=0.4,
+                use_start_state=True,
+                start_state=[3.0, 3.0, 0.1],
+            )
+        )
         self.assertTrue(r.success, r.message)
         self.assertEqual(list(r.script.trajectory.joint_names), ["arm1_joint", "arm2_joint"])
         self.assertAlmostEqual(r.script.predicted_final_psi3, 0.5, places=9)
@@ -57,7 +64,9 @@ class TestPlannerNode(unittest.TestCase):
 
     def test_3_goal_in_script_out_measured(self):
         feedback = []
-        g = ReorientGoal(target_mode=ReorientGoal.RELATIVE, target_psi3=0.3, has_target_shape=True, target_shape=[2.5, 3.5])
+        g = ReorientGoal(
+            target_mode=ReorientGoal.RELATIVE, target_psi3=0.3, has_target_shape=True, target_shape=[2.5, 3.5]
+        )
         self.client.send_goal(g, feedback_cb=lambda f: feedback.append(f))
         self.assertTrue(self.client.wait_for_result(rospy.Duration(120)))
         res = self.client.get_result()

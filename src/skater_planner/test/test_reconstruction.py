@@ -1,4 +1,5 @@
 """Reconstruction (eq. 3.3): line integral of b vs area integral of xi, the memo's three cases."""
+
 import math
 import unittest
 

@@ -1,5 +1,6 @@
 """Prop. 2 kinematics and the bracket density xi (eq. 3.1/3.2): closed form vs finite
 differences, vs the momentum null space, the sign convention, the singular set."""
+
 import math
 import unittest
 

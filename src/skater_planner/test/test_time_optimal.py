@@ -5,6 +5,7 @@ the +90 deg plan keeps every limit at fine resolution, reaches the phase under a
 integration (psi3' from the angular momentum, not from b), is faster than the TOPP-timed
 max-phase and sinusoid scripts, and is the fastest of the loop counts it compared.  Needs casadi
 (scripts/pydeps.sh); skipped, saying so, where it cannot be imported."""
+
 import math
 import os
 import unittest
@@ -66,10 +67,16 @@ class TestTimeOptimal(unittest.TestCase):
 
         from skater_planner.models import default_urdf
 
-        out = subprocess.run([exe, default_urdf(), "rig", "0"], input="0 3 3 0 0\n0.001 3 3 0 0\n",
-                             capture_output=True, text=True, timeout=60)
-        vals = {ln[1:].split()[0]: float(ln[1:].split()[1]) for ln in out.stdout.splitlines()
-                if ln.startswith("# motor/")}
+        out = subprocess.run(
+            [exe, default_urdf(), "rig", "0"],
+            input="0 3 3 0 0\n0.001 3 3 0 0\n",
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        vals = {
+            ln[1:].split()[0]: float(ln[1:].split()[1]) for ln in out.stdout.splitlines() if ln.startswith("# motor/")
+        }
         self.assertEqual(to.MotorModel.from_params(vals), m)
         self.assertEqual(set(vals) - {"motor/rotor_inertia"}, {"motor/" + k for k in to.MotorModel.KEYS})
         # the 24 V supply below the amplified DAC's largest set-point (DBC: 2047 counts of 10/2048 V)
@@ -99,8 +106,11 @@ class TestTimeOptimal(unittest.TestCase):
             def arms(t):
                 t = np.atleast_1d(t)
                 arg = w[:, None] * t[None, :] + ph[:, None]
-                return (c[:, None] + A[:, None] * np.sin(arg), (A * w)[:, None] * np.cos(arg),
-                        -(A * w * w)[:, None] * np.sin(arg))
+                return (
+                    c[:, None] + A[:, None] * np.sin(arg),
+                    (A * w)[:, None] * np.cos(arg),
+                    -(A * w * w)[:, None] * np.sin(arg),
+                )
 
             def state(t):
                 q, v, _ = arms(t)
@@ -195,8 +205,9 @@ class TestTimeOptimal(unittest.TestCase):
         p = self.p
         p.actuator_limits = self.lim
         try:
-            plan = p.plan_reorient([self.c[0], self.c[1], 0.3], self.delta, relative=True, method="time_optimal",
-                                   loop_count=self.res.loops)
+            plan = p.plan_reorient(
+                [self.c[0], self.c[1], 0.3], self.delta, relative=True, method="time_optimal", loop_count=self.res.loops
+            )
             self.assertEqual(plan.method, "time_optimal")
             self.assertEqual(plan.loop_count, self.res.loops)
             self.assertAlmostEqual(plan.predicted_final_psi3, 0.3 + self.delta, delta=1e-9)

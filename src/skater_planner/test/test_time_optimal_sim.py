@@ -7,14 +7,21 @@ the simulator's momentum) within the motor's voltage.  Rig physics (friction, te
 rotor): the deviation and the voltage needed are printed (the plan is for the frictionless
 model).  +90 and +180 deg from the middle of the limits.  Needs casadi and the built tool;
 skipped, saying so, without them."""
+
 import math
 import unittest
 
 import numpy as np
 
 from skater_planner.models import default_urdf, make_planner
-from skater_planner.sim_check import (chord_rule_bound, command_period, find_sim_prescribed, lagrangian_torques,
-                                      run_prescribed, sim_state)
+from skater_planner.sim_check import (
+    chord_rule_bound,
+    command_period,
+    find_sim_prescribed,
+    lagrangian_torques,
+    run_prescribed,
+    sim_state,
+)
 
 try:
     import casadi  # noqa: F401
@@ -28,16 +35,19 @@ PRINT_ROUNDING = 1e-10  # rad: the tool prints psi3 and reads the samples to 1e-
 
 
 @unittest.skipIf(casadi is None, "casadi not importable: run scripts/pydeps.sh")
-@unittest.skipIf(EXE is None, "sim_prescribed (skater_sim) is not built: CMAKE_PREFIX_PATH has no "
-                              "lib/skater_sim/sim_prescribed")
+@unittest.skipIf(
+    EXE is None, "sim_prescribed (skater_sim) is not built: CMAKE_PREFIX_PATH has no lib/skater_sim/sim_prescribed"
+)
 class TestTimeOptimalSim(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.p, cls.rig = make_planner("pinned")
         cls.c = cls.p.box.centre
         cls.lim = to.limits_for(cls.p)
-        cls.plans = {d: cls.p.plan_reorient([cls.c[0], cls.c[1], 0.0], d, relative=True, method="time_optimal")
-                     for d in (math.pi / 2, math.pi)}
+        cls.plans = {
+            d: cls.p.plan_reorient([cls.c[0], cls.c[1], 0.0], d, relative=True, method="time_optimal")
+            for d in (math.pi / 2, math.pi)
+        }
 
     def probe_times(self, plan):
         seg = plan.script.segments[-1]
@@ -62,9 +72,11 @@ class TestTimeOptimalSim(unittest.TestCase):
                 model = plan.script.psi3_at(self.p.system, t_sim)
                 err = rows[clear, 1] - model
                 self.assertGreater(np.count_nonzero(clear), 0.9 * rows.shape[0])
-                print(f"time-optimal {math.degrees(delta):+.0f} deg: {plan.loop_count} loops, "
-                      f"{plan.script.duration:.4f} s; memo-ideal simulator - model: final {err[-1]:+.3e} rad, "
-                      f"max {np.max(np.abs(err)):.3e} rad (bound {bound:.3e})")
+                print(
+                    f"time-optimal {math.degrees(delta):+.0f} deg: {plan.loop_count} loops, "
+                    f"{plan.script.duration:.4f} s; memo-ideal simulator - model: final {err[-1]:+.3e} rad, "
+                    f"max {np.max(np.abs(err)):.3e} rad (bound {bound:.3e})"
+                )
                 self.assertLessEqual(np.max(np.abs(err)), bound)
                 self.assertLess(abs(plan.predicted_final_psi3 - plan.target_psi3), 1e-9)
                 self.assertLess(np.max(np.abs(rows[:, 2])), 1e-12)  # no torque on the free joint: p = 0
@@ -88,10 +100,12 @@ class TestTimeOptimalSim(unittest.TestCase):
             tau = lagrangian_torques(k, sim_state(k, plan.script, rows), t)[1:]
             _, v, _ = plan.script.eval(t)
             volt = np.max(np.abs(m.voltage(tau, v)))
-            print(f"time-optimal {math.degrees(delta):+.0f} deg on rig physics: psi3 "
-                  f"{rows[-1, 1] - plan.target_psi3:+.4e} "
-                  f"rad from the target {3.0:.0f} s after the script (stuck: {bool(rows[-1, 3])}); voltage needed "
-                  f"{volt:.4f} V of {self.lim.voltage:g} V (rotor {jr:g} kg m^2 and friction, not in the plan's model)")
+            print(
+                f"time-optimal {math.degrees(delta):+.0f} deg on rig physics: psi3 "
+                f"{rows[-1, 1] - plan.target_psi3:+.4e} "
+                f"rad from the target {3.0:.0f} s after the script (stuck: {bool(rows[-1, 3])}); voltage needed "
+                f"{volt:.4f} V of {self.lim.voltage:g} V (rotor {jr:g} kg m^2 and friction, not in the plan's model)"
+            )
             self.assertTrue(np.isfinite(rows[-1, 1]))
 
 

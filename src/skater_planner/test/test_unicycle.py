@@ -1,5 +1,6 @@
 """The unicycle (memo sec. 2.4 / 3.4) through the same machinery: parallel parking by a square
 (Fig. 3.4) and by a circle, delta y = the enclosed area (xi = -1 constant, clockwise = +)."""
+
 import unittest
 
 import numpy as np

@@ -12,6 +12,7 @@ A run is the samples of those cycles (script_time >= 0) with the script of that 
 `missing_records` names what the bag lacks of what its summary lists (the experiment checks its
 bag with it; plot_experiment refuses a bag it finds incomplete).
 """
+
 from __future__ import annotations
 
 import math
@@ -30,15 +31,15 @@ RECORD_KEYS = ("script_id", "script_stamp", "first_cycle", "last_cycle", "sample
 
 @dataclass
 class ScriptData:
-    t: np.ndarray            #: knot times from the script start [s]
-    pos: np.ndarray          #: (M, 2) knot positions [rad]
-    vel: np.ndarray          #: (M, 2)
-    psi3: np.ndarray         #: predicted psi3 at the knots [rad]
+    t: np.ndarray  #: knot times from the script start [s]
+    pos: np.ndarray  #: (M, 2) knot positions [rad]
+    vel: np.ndarray  #: (M, 2)
+    psi3: np.ndarray  #: predicted psi3 at the knots [rad]
     loop_count: int
     phase_per_loop: float
     method: str
     target: float
-    stamp: int = 0           #: header stamp of the /planner/script message [ns] (0: unknown)
+    stamp: int = 0  #: header stamp of the /planner/script message [ns] (0: unknown)
     #: the script's predicted final psi3 [rad] (friction-aware: after the body has come to rest,
     #: which can be tens of mrad past psi3 at the last knot); nan: unknown, psi3[-1] stands in
     predicted_final: float = math.nan
@@ -49,12 +50,12 @@ class Run:
     """One script as run: samples of its block and the script."""
 
     script: ScriptData
-    t: np.ndarray            #: bag time of each sample [s since the bag start]
+    t: np.ndarray  #: bag time of each sample [s since the bag start]
     script_time: np.ndarray
-    psi3: np.ndarray         #: encoder
-    q: np.ndarray            #: (N, 2)
-    number: int = 0          #: the experiment's script number (1, 2, ...: its log, samples_NN.bag)
-    script_id: int = 0       #: the driver's script id
+    psi3: np.ndarray  #: encoder
+    q: np.ndarray  #: (N, 2)
+    number: int = 0  #: the experiment's script number (1, 2, ...: its log, samples_NN.bag)
+    script_id: int = 0  #: the driver's script id
     entry: Optional[dict] = None  #: the summary's entry of this script
 
 
@@ -73,9 +74,9 @@ class Experiment:
 class RecordIndex:
     """What a bag holds of an experiment, as far as the completeness check needs it."""
 
-    script_stamps: List[int]       #: header stamps [ns] of the /planner/script messages
-    sample_cycles: np.ndarray      #: cycle numbers of the /skater_driver/samples messages
-    summaries: List[dict]          #: the parsed /experiment/summary messages
+    script_stamps: List[int]  #: header stamps [ns] of the /planner/script messages
+    sample_cycles: np.ndarray  #: cycle numbers of the /skater_driver/samples messages
+    summaries: List[dict]  #: the parsed /experiment/summary messages
 
 
 def summary_scripts(summary: Optional[dict]) -> List[dict]:
@@ -107,8 +108,10 @@ def missing_records(index: RecordIndex, summary: Optional[dict] = None) -> List[
     cycles = np.unique(np.asarray(index.sample_cycles, dtype=np.uint64))
     for n, e in enumerate(entries, 1):
         if any(k not in e for k in RECORD_KEYS):
-            missing.append(f"{_label(n, e)}: the summary has no {'/'.join(k for k in RECORD_KEYS if k not in e)} "
-                           "(written by an older experiment: its runs cannot be matched to its scripts)")
+            missing.append(
+                f"{_label(n, e)}: the summary has no {'/'.join(k for k in RECORD_KEYS if k not in e)} "
+                "(written by an older experiment: its runs cannot be matched to its scripts)"
+            )
             continue
         stamp = int(e["script_stamp"])
         if stamp == 0:
@@ -124,12 +127,15 @@ def missing_records(index: RecordIndex, summary: Optional[dict] = None) -> List[
         lo, hi = int(e["first_cycle"]), int(e["last_cycle"])
         have = int(np.searchsorted(cycles, hi, side="right") - np.searchsorted(cycles, lo, side="left"))
         if have < want:
-            missing.append(f"{_label(n, e)}: {want - have} of its {want} samples (cycles {lo}..{hi}) on {SAMPLES_TOPIC}")
+            missing.append(
+                f"{_label(n, e)}: {want - have} of its {want} samples (cycles {lo}..{hi}) on {SAMPLES_TOPIC}"
+            )
     return missing
 
 
-def match_runs(samples: Dict[str, np.ndarray], scripts: Sequence[ScriptData], summary: Optional[dict],
-               min_samples: int = 10) -> List[Run]:
+def match_runs(
+    samples: Dict[str, np.ndarray], scripts: Sequence[ScriptData], summary: Optional[dict], min_samples: int = 10
+) -> List[Run]:
     """Runs by the summary's entries: for each script entry, the samples with cycles in
     first_cycle..last_cycle and script_time >= 0, and the script whose stamp is the entry's
     script_stamp.  Entries missing either (see missing_records) give no run.
@@ -149,17 +155,35 @@ def match_runs(samples: Dict[str, np.ndarray], scripts: Sequence[ScriptData], su
         idx = np.flatnonzero(sel)
         if len(idx) <= min_samples:
             continue
-        runs.append(Run(sc, samples["t"][idx], samples["script_time"][idx], samples["psi3"][idx], samples["q"][idx],
-                        number=n, script_id=int(e["script_id"]), entry=e))
+        runs.append(
+            Run(
+                sc,
+                samples["t"][idx],
+                samples["script_time"][idx],
+                samples["psi3"][idx],
+                samples["q"][idx],
+                number=n,
+                script_id=int(e["script_id"]),
+                entry=e,
+            )
+        )
     return runs
 
 
 def _script(msg) -> ScriptData:
     pts = msg.trajectory.points
-    return ScriptData(np.array([p.time_from_start.to_sec() for p in pts]),
-                      np.array([p.positions[:2] for p in pts]), np.array([p.velocities[:2] for p in pts]),
-                      np.array(msg.predicted_psi3), int(msg.loop_count), float(msg.phase_per_loop), msg.method,
-                      float(msg.target_psi3), int(msg.header.stamp.to_nsec()), float(msg.predicted_final_psi3))
+    return ScriptData(
+        np.array([p.time_from_start.to_sec() for p in pts]),
+        np.array([p.positions[:2] for p in pts]),
+        np.array([p.velocities[:2] for p in pts]),
+        np.array(msg.predicted_psi3),
+        int(msg.loop_count),
+        float(msg.phase_per_loop),
+        msg.method,
+        float(msg.target_psi3),
+        int(msg.header.stamp.to_nsec()),
+        float(msg.predicted_final_psi3),
+    )
 
 
 def _raw_cycle(data: bytes) -> int:
@@ -174,6 +198,7 @@ def index_bag(bag_path: str) -> RecordIndex:
     and the summary).  @throw OSError / rosbag.ROSBagException when the bag cannot be read."""
     import rosbag
     import yaml
+
     stamps, cycles, summaries = [], [], []
     with rosbag.Bag(bag_path) as bag:
         for topic, m, _ in bag.read_messages(topics=[SAMPLES_TOPIC], raw=True):
@@ -195,14 +220,16 @@ def load(bag_path: str, summary_file: Optional[str] = None) -> Experiment:
 
     import rosbag
     import yaml
+
     cols = {k: [] for k in ("t", "cycle", "script_time", "psi3", "q", "qd_des", "q_des", "error", "tau")}
     cs = {k: [] for k in cols}
     truth = {k: [] for k in ("t", "psi3", "psi1", "psi2", "L")}
     scripts, summaries = [], []
     with rosbag.Bag(bag_path) as bag:
         t0 = bag.get_start_time()
-        for topic, m, t in bag.read_messages(topics=[SAMPLES_TOPIC, "/skater_driver/controller_state",
-                                                     SCRIPT_TOPIC, "/sim/ground_truth", SUMMARY_TOPIC]):
+        for topic, m, t in bag.read_messages(
+            topics=[SAMPLES_TOPIC, "/skater_driver/controller_state", SCRIPT_TOPIC, "/sim/ground_truth", SUMMARY_TOPIC]
+        ):
             if topic in (SAMPLES_TOPIC, "/skater_driver/controller_state"):
                 d = cols if topic == SAMPLES_TOPIC else cs
                 d["t"].append(m.header.stamp.to_sec() - t0)
@@ -233,8 +260,10 @@ def load(bag_path: str, summary_file: Optional[str] = None) -> Experiment:
     missing = missing_records(index, summary)
     src = cols if cols["t"] else cs
     if not src["t"]:
-        raise ValueError(f"{bag_path}: no {SAMPLES_TOPIC} or /skater_driver/controller_state messages"
-                         + ("" if not missing else "; missing: " + "; ".join(missing)))
+        raise ValueError(
+            f"{bag_path}: no {SAMPLES_TOPIC} or /skater_driver/controller_state messages"
+            + ("" if not missing else "; missing: " + "; ".join(missing))
+        )
     s = {k: np.array(v) for k, v in src.items()}
     order = np.argsort(s["t"], kind="stable")
     s = {k: v[order] for k, v in s.items()}
@@ -287,7 +316,7 @@ def loop_boundaries(sc: ScriptData) -> np.ndarray:
     # the loop segment: the longest one (transfer, loops, return; loops take longest)
     a, b = max(segs, key=lambda ab: sc.t[ab[1]] - sc.t[ab[0]])
     q = sc.pos[a]
-    d = np.linalg.norm(sc.pos[a:b + 1] - q, axis=1)
+    d = np.linalg.norm(sc.pos[a : b + 1] - q, axis=1)
     mins = [a]
     for k in range(1, len(d) - 1):
         if d[k] <= d[k - 1] and d[k] < d[k + 1] and d[k] < 0.05:
@@ -310,8 +339,14 @@ def per_loop_phases(run: Run) -> List[Dict[str, float]]:
     for k in range(len(tb) - 1):
         pp = np.interp(tb[k + 1], run.script.t, run.script.psi3) - np.interp(tb[k], run.script.t, run.script.psi3)
         pm = np.interp(tb[k + 1], run.script_time, run.psi3) - np.interp(tb[k], run.script_time, run.psi3)
-        out.append({"loop": k + 1, "predicted": float(pp), "frictionless": float(run.script.phase_per_loop),
-                    "measured": float(pm)})
+        out.append(
+            {
+                "loop": k + 1,
+                "predicted": float(pp),
+                "frictionless": float(run.script.phase_per_loop),
+                "measured": float(pm),
+            }
+        )
     # what happens after the loops (return segment + coasting) counts too
     return out
 
@@ -331,6 +366,7 @@ class MeasuredArms:
 
     def __init__(self, t: np.ndarray, q: np.ndarray, cutoff: float = 30.0) -> None:
         from scipy import signal
+
         t = np.asarray(t, dtype=float) - float(np.asarray(t, dtype=float)[0])
         q = np.asarray(q, dtype=float).reshape(len(t), 2).T
         if len(t) < 3 or np.any(np.diff(t) <= 0):
@@ -343,8 +379,10 @@ class MeasuredArms:
         qg = np.array([np.interp(grid, t, x) for x in q])
         wn = cutoff * 2.0 * dt  # of Nyquist
         if not (wn < 1.0 and len(grid) > 9):
-            raise ValueError(f"measured arms: {len(grid)} samples at {dt * 1e3:.3g} ms cannot be low-passed at "
-                             f"{cutoff} Hz (need > 9 samples and cutoff < {0.5 / dt:.4g} Hz)")
+            raise ValueError(
+                f"measured arms: {len(grid)} samples at {dt * 1e3:.3g} ms cannot be low-passed at "
+                f"{cutoff} Hz (need > 9 samples and cutoff < {0.5 / dt:.4g} Hz)"
+            )
         sos = signal.butter(2, wn, output="sos")
         # pad by reflection about the end values (the arms are at rest there)
         qg = signal.sosfiltfilt(sos, qg, axis=1, padtype="odd", padlen=min(len(grid) - 1, int(3.0 / (cutoff * dt))))
@@ -381,9 +419,14 @@ def model_on_measured_arms(ex: Experiment, body) -> List[Dict[str, float]]:
         if i + 1 < len(ex.runs):
             t_end = min(t_end, ex.runs[i + 1].t[0])
         final = r.script.predicted_final if math.isfinite(r.script.predicted_final) else r.script.psi3[-1]
-        rows.append({"script": r.number or i + 1, "truth": float(np.interp(t_end, t_tr, tp)) - psi0,
-                     "predicted": float(final - r.script.psi3[0]),
-                     "model_measured_arms": pr.final_psi3 - psi0})
+        rows.append(
+            {
+                "script": r.number or i + 1,
+                "truth": float(np.interp(t_end, t_tr, tp)) - psi0,
+                "predicted": float(final - r.script.psi3[0]),
+                "model_measured_arms": pr.final_psi3 - psi0,
+            }
+        )
     return rows
 
 
@@ -399,8 +442,9 @@ def measured_changes(ex: Experiment, half_count: float = 0.0) -> List[Optional[t
     return out
 
 
-def identify_friction(ex: Experiment, make_body, measured: Sequence[Optional[tuple]],
-                      bounds=(0.05, 20.0)) -> Dict[str, object]:
+def identify_friction(
+    ex: Experiment, make_body, measured: Sequence[Optional[tuple]], bounds=(0.05, 20.0)
+) -> Dict[str, object]:
     """One-parameter fit of the free joint's friction from a recorded run: the scale s on the
     Coulomb and break-away torques (their ratio kept) for which the body model driven by the
     measured arm angles, from each script's measured start (the tether and tilt torques depend on
@@ -408,6 +452,7 @@ def identify_friction(ex: Experiment, make_body, measured: Sequence[Optional[tup
     make_body(s) -> BodyModel; measured: measured_changes().  Returns scale, per-script rows, the
     rms residual at the fit and at s = 1."""
     from scipy import optimize
+
     use = [(i, r, m) for i, (r, m) in enumerate(zip(ex.runs, measured)) if m is not None and len(r.t) >= 3]
     if not use:
         raise ValueError("no script run with a measured change of psi3 to fit")
@@ -422,11 +467,18 @@ def identify_friction(ex: Experiment, make_body, measured: Sequence[Optional[tup
     def cost(ls):
         return float(np.sum((model(math.exp(ls)) - target) ** 2))
 
-    res = optimize.minimize_scalar(cost, bounds=(math.log(bounds[0]), math.log(bounds[1])), method="bounded",
-                                   options={"xatol": 1e-3})
+    res = optimize.minimize_scalar(
+        cost, bounds=(math.log(bounds[0]), math.log(bounds[1])), method="bounded", options={"xatol": 1e-3}
+    )
     scale = math.exp(res.x)
     fit, at_one = model(scale), model(1.0)
-    rows = [{"script": r.number or i + 1, "measured": float(t), "model_prior": float(p0), "model_fit": float(f)}
-            for (i, r, _), t, p0, f in zip(use, target, at_one, fit)]
-    return {"scale": scale, "rows": rows, "rms": float(np.sqrt(np.mean((fit - target) ** 2))),
-            "rms_prior": float(np.sqrt(np.mean((at_one - target) ** 2)))}
+    rows = [
+        {"script": r.number or i + 1, "measured": float(t), "model_prior": float(p0), "model_fit": float(f)}
+        for (i, r, _), t, p0, f in zip(use, target, at_one, fit)
+    ]
+    return {
+        "scale": scale,
+        "rows": rows,
+        "rms": float(np.sqrt(np.mean((fit - target) ** 2))),
+        "rms_prior": float(np.sqrt(np.mean((at_one - target) ** 2))),
+    }

@@ -19,6 +19,7 @@ predicts (on rig physics the planner is friction-aware, skater_planner.friction,
       sensor-noise dither lets the tether and any residual tilt torque through the stiction);
 the next correction asks the planner for (residual - b) / g.  The planner is unchanged by it.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,11 +38,11 @@ def wrap(a: float) -> float:
 class ScriptResult:
     """One script as planned and as run.  Angles [rad], times [s]."""
 
-    kind: str                    #: "open" or "correction"
-    target_psi3: float           #: absolute target (the step's, once run_step has it)
-    start_psi3: float            #: measured at the start
-    predicted_psi3: float        #: planner's predicted final psi3
-    measured_psi3: float         #: encoder after the script and the settle time
+    kind: str  #: "open" or "correction"
+    target_psi3: float  #: absolute target (the step's, once run_step has it)
+    start_psi3: float  #: measured at the start
+    predicted_psi3: float  #: planner's predicted final psi3
+    measured_psi3: float  #: encoder after the script and the settle time
     true_psi3: float = math.nan  #: simulator's ground truth (NaN on the real rig)
     duration: float = 0.0
     loop_count: int = 0
@@ -51,16 +52,16 @@ class ScriptResult:
     within_limits: bool = True
     rms_tracking: List[float] = field(default_factory=list)
     samples_bag: str = ""
-    script_id: int = 0           #: the driver's id of the script (its ScriptProgress); 0 = none
-    script_stamp: int = 0        #: header stamp of its /planner/script message [ns]; 0 = never planned
-    first_cycle: int = 0         #: first and last driver cycle of the samples saved after it (~save_data)
+    script_id: int = 0  #: the driver's id of the script (its ScriptProgress); 0 = none
+    script_stamp: int = 0  #: header stamp of its /planner/script message [ns]; 0 = never planned
+    first_cycle: int = 0  #: first and last driver cycle of the samples saved after it (~save_data)
     last_cycle: int = 0
-    samples: int = 0             #: samples saved (0 = none)
+    samples: int = 0  #: samples saved (0 = none)
     message: str = ""
-    ok: bool = True              #: the script was planned, accepted and run to its end
+    ok: bool = True  #: the script was planned, accepted and run to its end
     requested: float = math.nan  #: change of psi3 asked of the planner [rad]
-    gain: float = math.nan       #: identified achieved/requested gain used for this request
-    offset: float = math.nan     #: identified offset used for this request [rad]
+    gain: float = math.nan  #: identified achieved/requested gain used for this request
+    offset: float = math.nan  #: identified offset used for this request [rad]
 
     @property
     def error(self) -> float:
@@ -83,8 +84,8 @@ class ScriptResult:
 
 @dataclass
 class StepResult:
-    delta: float                 #: requested change of psi3 [rad]
-    target_psi3: float           #: absolute target [rad]
+    delta: float  #: requested change of psi3 [rad]
+    target_psi3: float  #: absolute target [rad]
     scripts: List[ScriptResult]
     tolerance: float
 
@@ -101,11 +102,18 @@ class StepResult:
         return sum(1 for s in self.scripts if s.kind == "correction")
 
     def as_dict(self) -> Dict[str, object]:
-        return {"delta": self.delta, "target_psi3": self.target_psi3, "tolerance": self.tolerance,
-                "converged": self.converged, "corrections": self.corrections,
-                "final_error": self.final.error, "final_true_error": self.final.true_error,
-                "open_loop_error": self.scripts[0].error, "open_loop_true_error": self.scripts[0].true_error,
-                "scripts": [s.as_dict() for s in self.scripts]}
+        return {
+            "delta": self.delta,
+            "target_psi3": self.target_psi3,
+            "tolerance": self.tolerance,
+            "converged": self.converged,
+            "corrections": self.corrections,
+            "final_error": self.final.error,
+            "final_true_error": self.final.true_error,
+            "open_loop_error": self.scripts[0].error,
+            "open_loop_true_error": self.scripts[0].true_error,
+            "scripts": [s.as_dict() for s in self.scripts],
+        }
 
 
 def check_config(deltas: Sequence[float], tolerance: float, max_corrections: int) -> None:
@@ -142,15 +150,24 @@ def identified_gain(scripts: Sequence[ScriptResult]) -> float:
 def identified_offset(scripts: Sequence[ScriptResult], gain: float) -> float:
     """mean of achieved - gain * requested (unwrapped, encoder) over the correction scripts among
     `scripts`, clamped to +-OFFSET_MAX (0 if there is none)."""
-    res = [(r.measured_psi3 - r.start_psi3) - gain * r.requested for r in scripts
-           if r.kind == "correction" and math.isfinite(r.requested) and math.isfinite(r.measured_psi3)]
+    res = [
+        (r.measured_psi3 - r.start_psi3) - gain * r.requested
+        for r in scripts
+        if r.kind == "correction" and math.isfinite(r.requested) and math.isfinite(r.measured_psi3)
+    ]
     if not res or not all(math.isfinite(x) for x in res):
         return 0.0
     return min(max(sum(res) / len(res), -OFFSET_MAX), OFFSET_MAX)
 
 
-def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], tolerance: float,
-             max_corrections: int, log: Optional[Callable[[str], None]] = None, adaptive: bool = True) -> StepResult:
+def run_step(
+    delta: float,
+    execute: Callable[[str, int, float], ScriptResult],
+    tolerance: float,
+    max_corrections: int,
+    log: Optional[Callable[[str], None]] = None,
+    adaptive: bool = True,
+) -> StepResult:
     """One step: open loop, then corrections until |error| < tolerance or the try limit.
     adaptive: corrections ask for (residual - identified offset) / identified gain (RELATIVE);
     else the planner's plain correction (ABSOLUTE target from the measured state)."""
@@ -177,9 +194,14 @@ def run_step(delta: float, execute: Callable[[str, int, float], ScriptResult], t
     return step
 
 
-def run_experiment(deltas: Sequence[float], execute: Callable[[str, int, float], ScriptResult], tolerance: float,
-                   max_corrections: int, log: Optional[Callable[[str], None]] = None,
-                   adaptive: bool = True) -> List[StepResult]:
+def run_experiment(
+    deltas: Sequence[float],
+    execute: Callable[[str, int, float], ScriptResult],
+    tolerance: float,
+    max_corrections: int,
+    log: Optional[Callable[[str], None]] = None,
+    adaptive: bool = True,
+) -> List[StepResult]:
     check_config(deltas, tolerance, max_corrections)
     steps = []
     for d in deltas:
@@ -211,9 +233,12 @@ def balanced_shape(rig, near, lower, upper, grid: int = 21):
     NumPy only.
     @throw ValueError when no such shape exists inside the box."""
     import numpy as np
+
     near = np.asarray(near, dtype=float)
     lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    ml = max(1e-9, sum(b.mass * (np.linalg.norm(b.pivot) + np.linalg.norm(b.com)) for b in (rig.arm1, rig.middle, rig.arm2)))
+    ml = max(
+        1e-9, sum(b.mass * (np.linalg.norm(b.pivot) + np.linalg.norm(b.com)) for b in (rig.arm1, rig.middle, rig.arm2))
+    )
 
     def X(P):  # (2, M) -> (2, M), dimensionless
         return np.asarray(rig.mass_moment(P[0], P[1]), dtype=float).reshape(2, -1) / ml
@@ -259,9 +284,14 @@ def balanced_shape(rig, near, lower, upper, grid: int = 21):
     return [float(p[0]), float(p[1])]
 
 
-def recorder_not_ready(recorder: str, topics: Sequence[str], subscribers: Mapping[str, Sequence[str]],
-                       publishers: Mapping[str, Sequence[str]], publisher_uris: Mapping[str, Optional[str]],
-                       connections: Iterable[Tuple[str, str]]) -> List[str]:
+def recorder_not_ready(
+    recorder: str,
+    topics: Sequence[str],
+    subscribers: Mapping[str, Sequence[str]],
+    publishers: Mapping[str, Sequence[str]],
+    publisher_uris: Mapping[str, Optional[str]],
+    connections: Iterable[Tuple[str, str]],
+) -> List[str]:
     """What the recorder node `recorder` still lacks before it records every one of `topics`
     ([] = ready): a topic the master does not list it as a subscriber of, and a live publisher of
     a topic it has no connection from (a message published before the connection is up is lost).

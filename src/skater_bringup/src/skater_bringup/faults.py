@@ -4,6 +4,7 @@ The same table as skater_driver's faultName()/faultNames() (src/faults.cpp, bits
 include/skater_driver/faults.h); test/test_faults_table.py parses those two C++ files and fails
 if this table drifts from them.
 """
+
 from __future__ import annotations
 
 from typing import Dict

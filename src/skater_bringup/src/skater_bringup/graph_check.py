@@ -6,6 +6,7 @@ node registered with same name") and /joint_states and /clock get two publishers
 `replay_guard` script asks the master for its system state and refuses, naming each clash;
 this module is the rule, tested without a master.
 """
+
 from __future__ import annotations
 
 from typing import Iterable, List, Sequence, Tuple
@@ -41,10 +42,11 @@ def clashes(state: SystemState, nodes: Iterable[str], topics: Iterable[str], liv
             out.append(f"node {n} is running (a live rig)")
     for n in sorted(set(nodes) - set(live_nodes)):
         if n in running:
-            out.append(f"node {n} is running (the replay would start one of the same name: the master shuts the "
-                       "running one down)")
+            out.append(
+                f"node {n} is running (the replay would start one of the same name: the master shuts the "
+                "running one down)"
+            )
     for t in sorted(set(topics)):
         if publishers.get(t):
-            out.append(f"topic {t} is published by {', '.join(publishers[t])} (the replay would be a second "
-                       "publisher)")
+            out.append(f"topic {t} is published by {', '.join(publishers[t])} (the replay would be a second publisher)")
     return out

@@ -1,10 +1,11 @@
 """PNG figures of an experiment (matplotlib, Agg): the memo's sec. 4.2 figures and more.
 
-  fig4_4_joints.png    desired vs measured arm angles (memo Fig. 4.4)
-  fig4_5_psi3.png      psi3: encoder, simulator truth, planner's prediction per script (Figs. 4.5/4.6)
-  tracking_error.png   desired - measured of both arms
-  shape_path.png       measured and desired shape-space path over the xi map (Fig. 3.1 background)
+fig4_4_joints.png    desired vs measured arm angles (memo Fig. 4.4)
+fig4_5_psi3.png      psi3: encoder, simulator truth, planner's prediction per script (Figs. 4.5/4.6)
+tracking_error.png   desired - measured of both arms
+shape_path.png       measured and desired shape-space path over the xi map (Fig. 3.1 background)
 """
+
 from __future__ import annotations
 
 import os
@@ -17,8 +18,10 @@ from .analysis import Experiment, per_loop_phases
 
 def _plt():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -109,8 +112,11 @@ def fig_shape(ex: Experiment, path: str, system, lower, upper) -> None:
     cm = ax.pcolormesh(P1, P2, X, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
     fig.colorbar(cm, ax=ax, label="xi(psi1, psi2)")
     ax.contour(P1, P2, X, levels=[0.0], colors="k", linewidths=0.8)
-    ax.add_patch(_plt().Rectangle((lower[0], lower[1]), upper[0] - lower[0], upper[1] - lower[1], fill=False,
-                                  ec="k", ls="--", lw=1.0))
+    ax.add_patch(
+        _plt().Rectangle(
+            (lower[0], lower[1]), upper[0] - lower[0], upper[1] - lower[1], fill=False, ec="k", ls="--", lw=1.0
+        )
+    )
     s = ex.samples
     k = _decimate(len(s["t"]))
     ax.plot(s["q_des"][k, 0], s["q_des"][k, 1], "C2-", lw=1.5, label="desired")
@@ -128,8 +134,11 @@ def fig_shape(ex: Experiment, path: str, system, lower, upper) -> None:
 def write_all(ex: Experiment, outdir: str, system=None, lower=None, upper=None) -> List[str]:
     os.makedirs(outdir, exist_ok=True)
     out = []
-    for name, fn in (("fig4_4_joints.png", fig_joints), ("fig4_5_psi3.png", fig_psi3),
-                     ("tracking_error.png", fig_tracking)):
+    for name, fn in (
+        ("fig4_4_joints.png", fig_joints),
+        ("fig4_5_psi3.png", fig_psi3),
+        ("tracking_error.png", fig_tracking),
+    ):
         p = os.path.join(outdir, name)
         fn(ex, p)
         out.append(p)

@@ -6,6 +6,7 @@ script time) while a script runs, and at the measured psi3 otherwise.  The trail
 the middle body's heading, psi3 unwrapped, drawn as a spiral whose radius grows with the turns
 made so that repeated passes stay apart.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,8 +31,9 @@ class PredictedHeading:
         return float(np.interp(script_time, self.t, self.p))
 
 
-def ghost_joint_state(q_desired: Sequence[float], psi3_measured: float, script_time: float,
-                      prediction: Optional[PredictedHeading]) -> Tuple[float, float, float]:
+def ghost_joint_state(
+    q_desired: Sequence[float], psi3_measured: float, script_time: float, prediction: Optional[PredictedHeading]
+) -> Tuple[float, float, float]:
     """(arm1, arm2, free_joint) of the ghost [rad]."""
     psi3 = psi3_measured
     if prediction is not None and script_time >= 0.0:
@@ -44,8 +46,10 @@ class HeadingTrail:
 
     def __init__(self, r0: float = 0.32, dr_per_turn: float = 0.02, min_step: float = 0.01, max_points: int = 20000):
         if not (r0 > 0 and dr_per_turn >= 0 and min_step > 0 and max_points >= 2):
-            raise ValueError(f"trail: r0 = {r0} > 0, dr_per_turn = {dr_per_turn} >= 0, min_step = {min_step} > 0, "
-                             f"max_points = {max_points} >= 2 required")
+            raise ValueError(
+                f"trail: r0 = {r0} > 0, dr_per_turn = {dr_per_turn} >= 0, min_step = {min_step} > 0, "
+                f"max_points = {max_points} >= 2 required"
+            )
         self.r0, self.dr, self.step, self.max_points = r0, dr_per_turn, min_step, max_points
         self.start: Optional[float] = None
         self.last: Optional[float] = None

@@ -68,7 +68,7 @@ class Printed:
         Truncation is allowed because the memo truncates elsewhere (App. B: M22 = 12.5 + 2 * 22.2
         * 0.25 + 8.88 = 32.48 is printed 32.4).
         """
-        q = 10 ** self.decimals
+        q = 10**self.decimals
         v = self.value
         rounded = abs(x - v) <= 0.5 / q * (1 + 1e-9)
         truncated = math.copysign(math.floor(abs(x) * q + 1e-9) / q, x) == v
@@ -222,11 +222,7 @@ def arm_com_inertia_upper_bound(parts: RigParts, x_bar: float, reach: float, wei
     """
     m1 = parts.m_arm
     d = (parts.m_weight * parts.x_weight + parts.m_bar * x_bar) / m1
-    j_pivot = (
-        parts.m_weight * parts.x_weight**2
-        + 0.5 * parts.m_weight * weight_radius**2
-        + parts.m_bar * x_bar * reach
-    )
+    j_pivot = parts.m_weight * parts.x_weight**2 + 0.5 * parts.m_weight * weight_radius**2 + parts.m_bar * x_bar * reach
     return j_pivot - m1 * d * d
 
 
@@ -287,9 +283,7 @@ def tube_izz(ex: Example2, side: float = 0.0) -> float:
     return ex.m * (ex.length**2 / 12.0 + side**2 / 6.0)
 
 
-def example2_correct(
-    ex: Example2 = Example2(), side: float = 0.0, folded: bool = False
-) -> model.KCoefficients:
+def example2_correct(ex: Example2 = Example2(), side: float = 0.0, folded: bool = False) -> model.KCoefficients:
     """App. D with its stated geometry: arms' centres of mass L/2 from the joints, tube inertia
     about its centre (side = wall side of the square section [m], 0 = thin rod).
 
@@ -335,15 +329,21 @@ def report() -> str:
             f"{key:8s} {ours['pinned'].as_dict()[key]:11.6f} {ours['free'].as_dict()[key]:11.6f} "
             f"{pr[key].text:>11s} {hyp.as_dict()[key]:11.6f} {hyp_own.as_dict()[key]:11.6f}"
         )
-    lines.append(f"hyp R: bar centre of mass fitted from k13: {x_bar:.5f} m; k11 residual {res:.3e} kg m^2 "
-                 f"(= 1/2 m_w R^2 with R = {math.sqrt(2 * res / parts.m_weight) * 100:.2f} cm)")
-    lines.append(f"k22 needs J2 = {middle_inertia_needed(parts, pr['k22'].value):.6f} kg m^2 "
-                 f"(plausible <= {middle_inertia_upper_bound(parts, 0.2, 0.05):.6f}); "
-                 f"k11_R(0.15) + 2 m r^2 = {k22_copy_observation(parts):.7f}")
+    lines.append(
+        f"hyp R: bar centre of mass fitted from k13: {x_bar:.5f} m; k11 residual {res:.3e} kg m^2 "
+        f"(= 1/2 m_w R^2 with R = {math.sqrt(2 * res / parts.m_weight) * 100:.2f} cm)"
+    )
+    lines.append(
+        f"k22 needs J2 = {middle_inertia_needed(parts, pr['k22'].value):.6f} kg m^2 "
+        f"(plausible <= {middle_inertia_upper_bound(parts, 0.2, 0.05):.6f}); "
+        f"k11_R(0.15) + 2 m r^2 = {k22_copy_observation(parts):.7f}"
+    )
     lines.append("App. D [kg m^2] printed     hyp D       correct(out) correct(folded)")
     for key in KEYS:
-        lines.append(f"{key:8s} {pe[key].text:>11s} {hyp_d.as_dict()[key]:11.4f} "
-                     f"{cor_d.as_dict()[key]:11.4f} {cor_df.as_dict()[key]:11.4f}")
+        lines.append(
+            f"{key:8s} {pe[key].text:>11s} {hyp_d.as_dict()[key]:11.4f} "
+            f"{cor_d.as_dict()[key]:11.4f} {cor_df.as_dict()[key]:11.4f}"
+        )
     return "\n".join(lines)
 
 

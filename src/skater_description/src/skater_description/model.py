@@ -93,8 +93,10 @@ class Rig:
         for body, a in ((self.arm1, p1), (self.arm2, p2)):
             c, s = np.cos(a), np.sin(a)
             com = np.asarray(body.com, dtype=float)
-            tot = tot + body.mass * (np.asarray(body.pivot, dtype=float).reshape(col) +
-                                     np.array([c * com[0] - s * com[1], s * com[0] + c * com[1]]))
+            tot = tot + body.mass * (
+                np.asarray(body.pivot, dtype=float).reshape(col)
+                + np.array([c * com[0] - s * com[1], s * com[0] + c * com[1]])
+            )
         return tot
 
 
@@ -183,9 +185,7 @@ def _link_inertial(link) -> Tuple[float, np.ndarray, np.ndarray]:
         raise ModelError(f"link '{link.name}': <inertia> has a non-finite entry")
     ev = np.linalg.eigvalsh(I)
     if ev.min() <= 0.0:
-        raise ModelError(
-            f"link '{link.name}': <inertia> is not positive definite (eigenvalues {ev.tolist()})"
-        )
+        raise ModelError(f"link '{link.name}': <inertia> is not positive definite (eigenvalues {ev.tolist()})")
     # principal moments must satisfy the triangle inequality of a real body
     s = np.sort(ev)
     if s[0] + s[1] < s[2] * (1 - 1e-12):
@@ -273,7 +273,7 @@ def load_rig(urdf: str, joint_names: Tuple[str, str, str] = (ARM1_JOINT, ARM2_JO
         lo, hi = float(lim.lower), float(lim.upper)
         if not (0.0 < lo < hi < 2.0 * math.pi):
             raise ModelError(
-                f"joint '{j.name}': <limit lower=\"{lo}\" upper=\"{hi}\"> must satisfy "
+                f'joint \'{j.name}\': <limit lower="{lo}" upper="{hi}"> must satisfy '
                 f"0 < lower < upper < 2 pi (the memo's angles from the folded home)"
             )
         if not (float(lim.velocity) > 0.0 and float(lim.effort) > 0.0):
@@ -284,7 +284,7 @@ def load_rig(urdf: str, joint_names: Tuple[str, str, str] = (ARM1_JOINT, ARM2_JO
     fr = float(dyn.friction or 0.0) if dyn is not None else 0.0
     da = float(dyn.damping or 0.0) if dyn is not None else 0.0
     if not (fr >= 0.0 and da >= 0.0 and math.isfinite(fr) and math.isfinite(da)):
-        raise ModelError(f"joint '{free_name}': <dynamics friction=\"{fr}\" damping=\"{da}\"> must be >= 0")
+        raise ModelError(f'joint \'{free_name}\': <dynamics friction="{fr}" damping="{da}"> must be >= 0')
 
     def planar(name: str, R: np.ndarray, p: np.ndarray, pivot: np.ndarray) -> PlanarBody:
         m, c, I = _lump(robot, name)
@@ -370,8 +370,7 @@ def k_from_mapping(values: Dict[str, float], source: str = "override") -> KCoeff
         for p2 in np.linspace(0, 2 * math.pi, 25):
             if np.linalg.eigvalsh(k.mass_matrix(p1, p2)).min() <= 0:
                 raise ModelError(
-                    f"k_ij override ({source}): mass matrix not positive definite at "
-                    f"psi = ({p1:.3f}, {p2:.3f})"
+                    f"k_ij override ({source}): mass matrix not positive definite at psi = ({p1:.3f}, {p2:.3f})"
                 )
     return k
 

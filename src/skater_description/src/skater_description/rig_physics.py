@@ -62,8 +62,9 @@ class Range:
 
     def text(self) -> str:
         """The range as written in messages, e.g. "(0, 1] rad/s"."""
-        return (f"{'(' if self.lo_open else '['}{_num(self.lo)}, {_num(self.hi)}{')' if self.hi_open else ']'}"
-                + (f" {self.unit}" if self.unit and self.unit != "1" else ""))
+        return f"{'(' if self.lo_open else '['}{_num(self.lo)}, {_num(self.hi)}{')' if self.hi_open else ']'}" + (
+            f" {self.unit}" if self.unit and self.unit != "1" else ""
+        )
 
 
 @dataclass(frozen=True)
@@ -82,13 +83,17 @@ class RigPhysics:
         an at_least bound from `values` when the value is below it)."""
         r = self.ranges.get(key)
         if r is None:
-            raise RigPhysicsError(f"rig physics key '{key}' has no range in {self.path or 'rig_physics.yaml'}; "
-                                  f"known: {sorted(self.ranges)}")
+            raise RigPhysicsError(
+                f"rig physics key '{key}' has no range in {self.path or 'rig_physics.yaml'}; "
+                f"known: {sorted(self.ranges)}"
+            )
         if not r.contains(value):
             raise RigPhysicsError(f"'{key}' = {value!r} must be in {r.text()}")
         if r.at_least and values is not None and r.at_least in values and value < values[r.at_least]:
-            raise RigPhysicsError(f"'{key}' = {value!r} must be at least '{r.at_least}' = "
-                                  f"{values[r.at_least]!r}" + (f" {r.unit}" if r.unit != "1" else ""))
+            raise RigPhysicsError(
+                f"'{key}' = {value!r} must be at least '{r.at_least}' = "
+                f"{values[r.at_least]!r}" + (f" {r.unit}" if r.unit != "1" else "")
+            )
 
     def rig_mode(self, friction: float, damping: float) -> Dict[str, float]:
         """skater_sim's "rig" mode free-joint and rotor parameters (skater_sim rigConfig) for the
@@ -100,8 +105,15 @@ class RigPhysics:
             "free_joint/static_torque": v["free_joint/static_ratio"] * float(friction),
             "free_joint/damping": float(damping),
         }
-        for key in ("free_joint/stick_velocity", "free_joint/tether_stiffness", "free_joint/tether_neutral",
-                    "free_joint/tilt_angle", "free_joint/tilt_direction", "motor/rotor_inertia", "gravity"):
+        for key in (
+            "free_joint/stick_velocity",
+            "free_joint/tether_stiffness",
+            "free_joint/tether_neutral",
+            "free_joint/tilt_angle",
+            "free_joint/tilt_direction",
+            "motor/rotor_inertia",
+            "gravity",
+        ):
             out[key] = v[key]
         for key, val in out.items():
             self.check(key, val, out)
@@ -134,19 +146,37 @@ def load(path: Optional[str] = None) -> RigPhysics:
         if unknown:
             raise RigPhysicsError(f"rig physics file '{path}': ranges/{key} has unknown entries {sorted(unknown)}")
         lo, hi = r["min"], r["max"]
-        if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in (lo, hi)) \
-                or not lo < hi:
-            raise RigPhysicsError(f"rig physics file '{path}': ranges/{key} min = {lo!r}, max = {hi!r} must be "
-                                  f"finite numbers with min < max")
-        ranges[key] = Range(str(key), float(lo), float(hi), str(r["unit"]), bool(r.get("min_open", False)),
-                            bool(r.get("max_open", False)), str(r.get("at_least", "")))
+        if (
+            not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in (lo, hi))
+            or not lo < hi
+        ):
+            raise RigPhysicsError(
+                f"rig physics file '{path}': ranges/{key} min = {lo!r}, max = {hi!r} must be "
+                f"finite numbers with min < max"
+            )
+        ranges[key] = Range(
+            str(key),
+            float(lo),
+            float(hi),
+            str(r["unit"]),
+            bool(r.get("min_open", False)),
+            bool(r.get("max_open", False)),
+            str(r.get("at_least", "")),
+        )
     for key, r in ranges.items():
         if r.at_least and r.at_least not in ranges:
             raise RigPhysicsError(f"rig physics file '{path}': ranges/{key} at_least '{r.at_least}' has no range")
     out = RigPhysics({}, ranges, path)
-    need = ("free_joint/static_ratio", "free_joint/stick_velocity", "free_joint/tether_stiffness",
-            "free_joint/tether_neutral", "free_joint/tilt_angle", "free_joint/tilt_direction",
-            "motor/rotor_inertia", "gravity")
+    need = (
+        "free_joint/static_ratio",
+        "free_joint/stick_velocity",
+        "free_joint/tether_stiffness",
+        "free_joint/tether_neutral",
+        "free_joint/tilt_angle",
+        "free_joint/tilt_direction",
+        "motor/rotor_inertia",
+        "gravity",
+    )
     missing = [k for k in need if k not in data["rig"]]
     if missing:
         raise RigPhysicsError(f"rig physics file '{path}': rig lacks {missing}")

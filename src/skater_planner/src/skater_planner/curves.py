@@ -94,8 +94,9 @@ class FourierLoop(Curve):
         self.turns = int(turns)
 
     @staticmethod
-    def circle(centre: Sequence[float], radius: float, ccw: bool = True, start_angle: float = math.pi,
-               turns: int = 1) -> "FourierLoop":
+    def circle(
+        centre: Sequence[float], radius: float, ccw: bool = True, start_angle: float = math.pi, turns: int = 1
+    ) -> "FourierLoop":
         """Circle of the given radius; starts at centre + r (cos a, sin a), a = start_angle.
 
         The memo's loop u1 = k sin t, u2 = k cos t is circle(c, k, ccw=False, start_angle=pi).
@@ -140,7 +141,7 @@ class FourierLoop(Curve):
 
     def _d2(self, cs, sn):
         w = 2.0 * math.pi * self.turns
-        n2 = (self.n ** 2)[:, None]
+        n2 = (self.n**2)[:, None]
         return -w * w * ((self.A * n2).T @ cs + (self.B * n2).T @ sn)
 
     def d0(self, s):
@@ -171,7 +172,7 @@ class FourierLoop(Curve):
             raise ValueError(f"{m} samples cannot resolve {K} harmonics")
         Z = np.zeros((2, m // 2 + 1), complex)
         Z[:, 0] = self.c
-        Z[:, 1:K + 1] = 0.5 * (self.A - 1j * self.B).T
+        Z[:, 1 : K + 1] = 0.5 * (self.A - 1j * self.B).T
         p = np.fft.irfft(Z, n=m, axis=1) * m
         dZ = Z * (2j * np.pi * np.arange(m // 2 + 1))
         dZ[:, 0] = 0.0
@@ -195,9 +196,11 @@ class FourierLoop(Curve):
         p = one.d0(np.arange(m) / m).T
         q = np.roll(p, -1, axis=0)
         d = q - p
+
         # segments i, j intersect if the endpoints of each lie on opposite sides of the other
         def cross(o, a, b):
             return (a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1]) - (a[..., 1] - o[..., 1]) * (b[..., 0] - o[..., 0])
+
         P, Q = p[:, None, :], q[:, None, :]
         R, S = p[None, :, :], q[None, :, :]
         d1 = cross(R, S, P)

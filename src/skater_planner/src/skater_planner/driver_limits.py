@@ -51,6 +51,8 @@ def check_margin(margin: float, driver_margin: float, source: str) -> None:
     """@throw ValueError when the planner's margin is below the driver's (its scripts would be
     refused), naming both values and where the driver's came from."""
     if margin < driver_margin:
-        raise ValueError(f"planner margin {margin:g} rad is below the driver's script/position_margin "
-                         f"{driver_margin:g} rad ({source}): the driver would refuse its scripts; "
-                         f"leave the planner's margin unset (it takes the driver's) or raise it")
+        raise ValueError(
+            f"planner margin {margin:g} rad is below the driver's script/position_margin "
+            f"{driver_margin:g} rad ({source}): the driver would refuse its scripts; "
+            f"leave the planner's margin unset (it takes the driver's) or raise it"
+        )

@@ -41,8 +41,12 @@ def singular_set(system: System, n: int = 181, lo: float = 0.0, hi: float = 2 * 
 def phase_vs_amplitude(system: System, centre, amplitudes, memo_direction: bool = True) -> np.ndarray:
     """Phase of one loop u1 = k sin t, u2 = k cos t (clockwise circle of radius k; memo step 3)
     around `centre` for each k; memo_direction=False gives counter-clockwise circles."""
-    return np.array([line_integral(system, FourierLoop.circle(centre, k, ccw=not memo_direction)) if k > 0 else 0.0
-                     for k in amplitudes])
+    return np.array(
+        [
+            line_integral(system, FourierLoop.circle(centre, k, ccw=not memo_direction)) if k > 0 else 0.0
+            for k in amplitudes
+        ]
+    )
 
 
 def _write_csv(path: str, header: List[str], rows) -> None:
@@ -87,8 +91,10 @@ def make_figures(system: System, box: Box, outdir: str, centre, tag: str = "") -
     out["fig3_1"] = f
     out["singular_set"] = fs
     # Fig. 3.2 and 3.3
-    for name, title, c, kmax in (("fig3_2_phase_vs_amplitude", "Fig. 3.2", centre, 3.5),
-                                 ("fig3_3_phase_at_singular", "Fig. 3.3", (0.0, 0.0), 2.5)):
+    for name, title, c, kmax in (
+        ("fig3_2_phase_vs_amplitude", "Fig. 3.2", centre, 3.5),
+        ("fig3_3_phase_at_singular", "Fig. 3.3", (0.0, 0.0), 2.5),
+    ):
         k = np.linspace(0, kmax, 126)
         ph = phase_vs_amplitude(system, c, k)
         rlim = box.radius_at(np.asarray(c, dtype=float))

@@ -98,16 +98,16 @@ def _ranges():
 class FreeJointParams:
     """Torques on the free joint and the rotor inertia (all zero: the memo's ideal rig)."""
 
-    coulomb_torque: float = 0.0   #: kinetic Coulomb friction [N m]
-    static_torque: float = 0.0    #: break-away torque [N m], >= coulomb_torque
+    coulomb_torque: float = 0.0  #: kinetic Coulomb friction [N m]
+    static_torque: float = 0.0  #: break-away torque [N m], >= coulomb_torque
     #: |psi3'| below this may stick [rad/s] (both skater_sim modes: config/rig_physics.yaml)
     stick_velocity: float = field(default_factory=lambda: _ranges().rig["free_joint/stick_velocity"])
-    damping: float = 0.0          #: viscous [N m s/rad]
+    damping: float = 0.0  #: viscous [N m s/rad]
     tether_stiffness: float = 0.0  #: [N m/rad] on the total winding
-    tether_neutral: float = 0.0   #: winding of zero tether torque [rad]
-    tilt_angle: float = 0.0       #: shaft tilt [rad]
-    tilt_direction: float = 0.0   #: world azimuth of downhill [rad]
-    rotor_inertia: float = 0.0    #: each motor's rotor, turning with its arm [kg m^2]
+    tether_neutral: float = 0.0  #: winding of zero tether torque [rad]
+    tilt_angle: float = 0.0  #: shaft tilt [rad]
+    tilt_direction: float = 0.0  #: world azimuth of downhill [rad]
+    rotor_inertia: float = 0.0  #: each motor's rotor, turning with its arm [kg m^2]
     gravity: float = field(default_factory=lambda: _ranges().rig["gravity"])  #: [m/s^2]
 
     def validate(self) -> "FreeJointParams":
@@ -161,10 +161,10 @@ class FreeJointParams:
 class BodyPrediction:
     """psi3 over a script and after it (the body coasting to rest)."""
 
-    t: np.ndarray       #: [s] from the script start (grid of the integration)
-    psi3: np.ndarray    #: [rad]
+    t: np.ndarray  #: [s] from the script start (grid of the integration)
+    psi3: np.ndarray  #: [rad]
     momentum: np.ndarray  #: p about the pivot [N m s]
-    duration: float     #: script duration [s]
+    duration: float  #: script duration [s]
     settle_time: float  #: after the script until the body stuck [s] (inf: still moving at the cap)
     friction_impulse: float  #: integral of the friction torque [N m s]
 
@@ -214,15 +214,32 @@ class BodyModel:
         a1, a2, a3 = self.a(pos[0], pos[1])
         return T, ts, T / n, a1 * vel[0] + a3 * vel[1], a1 + a2 + a3, self.mass_moment(pos[0], pos[1]), pos[:, -1]
 
-    def advance(self, psi: float, p: float, stuck: bool, L0: float, L1: float, I0: float, I1: float,
-                xm: float, ym: float, dt: float):
+    def advance(
+        self,
+        psi: float,
+        p: float,
+        stuck: bool,
+        L0: float,
+        L1: float,
+        I0: float,
+        I1: float,
+        xm: float,
+        ym: float,
+        dt: float,
+    ):
         """One step of the free joint from (psi [rad], p [N m s], stuck) over dt [s], the arms'
         momentum a1 psi1' + a3 psi2' going L0 -> L1 and the inertia I0 -> I1, the mass moment
         (xm, ym) at the midpoint; returns (psi, p, stuck, friction impulse [N m s]).  The
         definition of the scheme: `simulate` runs the same arithmetic inlined (the hot loop)."""
         par = self.params
-        kt, qn, vs, ts_, tc, c = (par.tether_stiffness, par.tether_neutral, par.stick_velocity, par.static_torque,
-                                  par.coulomb_torque, par.damping)
+        kt, qn, vs, ts_, tc, c = (
+            par.tether_stiffness,
+            par.tether_neutral,
+            par.stick_velocity,
+            par.static_torque,
+            par.coulomb_torque,
+            par.damping,
+        )
         gs = par.gravity * math.sin(par.tilt_angle)
         Im = 0.5 * (I0 + I1)
         Lm = 0.5 * (L0 + L1)
@@ -231,8 +248,9 @@ class BodyModel:
         ext = -kt * (pm - qn)
         if gs > 0.0:  # tilt: g sin(alpha) (X x d)_z with X in the world frame
             cs, sn = math.cos(pm), math.sin(pm)
-            ext += gs * ((cs * xm - sn * ym) * math.sin(par.tilt_direction) -
-                         (sn * xm + cs * ym) * math.cos(par.tilt_direction))
+            ext += gs * (
+                (cs * xm - sn * ym) * math.sin(par.tilt_direction) - (sn * xm + cs * ym) * math.cos(par.tilt_direction)
+            )
         tried = False
         if stuck or abs(w0) < vs:
             tried = True
@@ -255,7 +273,9 @@ class BodyModel:
         wm = (0.5 * (p + p1) - Lm) / Im
         return psi + dt * wm, p1, False, -tc * d * dt
 
-    def simulate(self, script, psi3_0: float = 0.0, momentum_0: float = 0.0, max_settle: float = 30.0) -> BodyPrediction:
+    def simulate(
+        self, script, psi3_0: float = 0.0, momentum_0: float = 0.0, max_settle: float = 30.0
+    ) -> BodyPrediction:
         """psi3 while the arms run `script` (skater_planner Script: eval(t) -> pos, vel, acc)
         from rest at psi3_0 (or with momentum_0), then with the arms held at the end until the
         body sticks (at most max_settle s).  Every step is `advance`'s, run by the compiled loop
@@ -275,14 +295,28 @@ class BodyModel:
         # the times T + h + h + ... of the hold: a running sum, as a step loop adds them (cumsum is sequential)
         hold_t = np.cumsum(np.concatenate([[T], np.full(k, h)]))[1:]
         settle = float(hold_t[-1]) - T if rested else math.inf
-        return BodyPrediction(np.concatenate([ts, hold_t]), np.concatenate([out_psi, hold_psi]),
-                              np.concatenate([out_p, hold_p]), T, settle, impulse)
+        return BodyPrediction(
+            np.concatenate([ts, hold_t]),
+            np.concatenate([out_psi, hold_psi]),
+            np.concatenate([out_p, hold_p]),
+            T,
+            settle,
+            impulse,
+        )
 
     def _loop_params(self):
         par = self.params
-        return (par.tether_stiffness, par.tether_neutral, par.stick_velocity, par.static_torque, par.coulomb_torque,
-                par.damping, par.gravity * math.sin(par.tilt_angle), math.cos(par.tilt_direction),
-                math.sin(par.tilt_direction))
+        return (
+            par.tether_stiffness,
+            par.tether_neutral,
+            par.stick_velocity,
+            par.static_torque,
+            par.coulomb_torque,
+            par.damping,
+            par.gravity * math.sin(par.tilt_angle),
+            math.cos(par.tilt_direction),
+            math.sin(par.tilt_direction),
+        )
 
     def _run_compiled(self, arm, inertia, X, dt, hold, psi, p, stuck):
         """`_run` by src/body_loop.c."""
@@ -291,9 +325,25 @@ class BodyModel:
         state = np.array([psi, p, 1.0 if stuck else 0.0, 0.0, 0.0])
         out_psi, out_p, hold_psi, hold_p = np.empty(n + 1), np.empty(n + 1), np.empty(m), np.empty(m)
         c = np.ascontiguousarray
-        k = _compiled_loop()(c(arm, dtype=float), c(inertia, dtype=float), c(X[0], dtype=float), c(X[1], dtype=float),
-                             n, dt, h, m, Ie, xe, ye, np.array(self._loop_params()), state, out_psi, out_p,
-                             hold_psi, hold_p)
+        k = _compiled_loop()(
+            c(arm, dtype=float),
+            c(inertia, dtype=float),
+            c(X[0], dtype=float),
+            c(X[1], dtype=float),
+            n,
+            dt,
+            h,
+            m,
+            Ie,
+            xe,
+            ye,
+            np.array(self._loop_params()),
+            state,
+            out_psi,
+            out_p,
+            hold_psi,
+            hold_p,
+        )
         return out_psi, out_p, hold_psi[:k], hold_p[:k], float(state[3]), bool(state[4])
 
     def _run(self, arm, inertia, X, dt, hold, psi, p, stuck):
@@ -316,9 +366,18 @@ class BodyModel:
         Lm_a = 0.5 * (arm[:-1] + arm[1:])
         Im_a = 0.5 * (inertia[:-1] + inertia[1:])
         g_a = 0.5 * c * dt / Im_a
-        steps = zip(arm[:-1].tolist(), arm[1:].tolist(), inertia[:-1].tolist(), Im_a.tolist(), Lm_a.tolist(),
-                    (2.0 * Lm_a).tolist(), g_a.tolist(), (1.0 + g_a).tolist(),
-                    (0.5 * (X[0, :-1] + X[0, 1:])).tolist(), (0.5 * (X[1, :-1] + X[1, 1:])).tolist())
+        steps = zip(
+            arm[:-1].tolist(),
+            arm[1:].tolist(),
+            inertia[:-1].tolist(),
+            Im_a.tolist(),
+            Lm_a.tolist(),
+            (2.0 * Lm_a).tolist(),
+            g_a.tolist(),
+            (1.0 + g_a).tolist(),
+            (0.5 * (X[0, :-1] + X[0, 1:])).tolist(),
+            (0.5 * (X[1, :-1] + X[1, 1:])).tolist(),
+        )
         hdt, tsdt, tcdt = 0.5 * dt, dt * ts_, tc * dt
         psis, ps = [psi], [p]
         add_psi, add_p = psis.append, ps.append
@@ -466,8 +525,9 @@ class _Tries:
 class FrictionAwarePlanner:
     """The geometric planner with its loops' phase solved against `BodyModel` (module doc)."""
 
-    def __init__(self, planner: Planner, body: BodyModel, tolerance: float = 5e-5, max_iterations: int = 12,
-                 extra_loops: int = 2) -> None:
+    def __init__(
+        self, planner: Planner, body: BodyModel, tolerance: float = 5e-5, max_iterations: int = 12, extra_loops: int = 2
+    ) -> None:
         if not (1e-9 <= tolerance <= 1e-2):
             raise PlanError(f"friction-aware tolerance = {tolerance!r} rad must be in [1e-9, 1e-2] rad")
         if not (isinstance(max_iterations, int) and 1 <= max_iterations <= 50):
@@ -511,11 +571,21 @@ class FrictionAwarePlanner:
         X = self.body.mass_moment(shape[0], shape[1])[:, 0]
         c, s = math.cos(psi3), math.sin(psi3)
         wx, wy = c * X[0] - s * X[1], s * X[0] + c * X[1]
-        tilt = par.gravity * math.sin(par.tilt_angle) * (wx * math.sin(par.tilt_direction) - wy * math.cos(par.tilt_direction))
+        tilt = (
+            par.gravity
+            * math.sin(par.tilt_angle)
+            * (wx * math.sin(par.tilt_direction) - wy * math.cos(par.tilt_direction))
+        )
         return tilt - par.tether_stiffness * (psi3 - par.tether_neutral)
 
-    def plan_reorient(self, start: Sequence[float], target_psi3: float, target_shape=None, method: Optional[str] = None,
-                      relative: bool = False) -> Plan:
+    def plan_reorient(
+        self,
+        start: Sequence[float],
+        target_psi3: float,
+        target_shape=None,
+        method: Optional[str] = None,
+        relative: bool = False,
+    ) -> Plan:
         """As Planner.plan_reorient, but the friction model's final psi3 (after the body comes to
         rest) is the target within `tolerance` (_plan_family).  Without `method` (the planner's
         default family) the families of `fallbacks` are tried in turn when the default's loops do
@@ -541,8 +611,9 @@ class FrictionAwarePlanner:
                 continue
         raise error
 
-    def _plan_family(self, start: Sequence[float], target_psi3: float, target_shape, method: str,
-                     relative: bool) -> Plan:
+    def _plan_family(
+        self, start: Sequence[float], target_psi3: float, target_shape, method: str, relative: bool
+    ) -> Plan:
         """plan_reorient with the loops of `method`: the friction model's final psi3 (after the
         body comes to rest) is the target within `tolerance`.  The loop count is chosen with friction in the
         model: the fewest loops whose largest phase carries the body past the goal (_count_for),
@@ -565,10 +636,13 @@ class FrictionAwarePlanner:
         par = self.body.params
         ext = self.external_torque(goal, end)
         if abs(ext) > par.static_torque:
-            raise Unreachable(f"psi3 = {goal:.6g} rad is unreachable with the arms ending at ({end[0]:.4g}, {end[1]:.4g}) "
-                              f"rad: the tilt + tether torque there, {ext:.4g} N m, exceeds the break-away torque "
-                              f"{par.static_torque:.4g} N m, so the body cannot rest there (choose another target shape)",
-                              "hold", ext)
+            raise Unreachable(
+                f"psi3 = {goal:.6g} rad is unreachable with the arms ending at ({end[0]:.4g}, {end[1]:.4g}) "
+                f"rad: the tilt + tether torque there, {ext:.4g} N m, exceeds the break-away torque "
+                f"{par.static_torque:.4g} N m, so the body cannot rest there (choose another target shape)",
+                "hold",
+                ext,
+            )
         if abs(pred.final_psi3 - goal) <= self.tolerance:
             return self._attach(base, pred, goal, 0, 0.0)
         fam = self.planner.family(method or self.config.method)
@@ -587,20 +661,28 @@ class FrictionAwarePlanner:
         tried, iters, best = [], 0, None
         tries = _Tries()
         for route, speed in routes:
-            n_star = self._count_for(self._route(tries, route, start, goal, target_shape, method, balanced, end, 1.0,
-                                                 speed), tries, goal, psi30, usable, nb)
+            n_star = self._count_for(
+                self._route(tries, route, start, goal, target_shape, method, balanced, end, 1.0, speed),
+                tries,
+                goal,
+                psi30,
+                usable,
+                nb,
+            )
             if n_star is None:
                 continue  # even max_loops loops of the largest phase fall short on this route
             for n in range(n_star, min(n_star + self.extra_loops, self.config.max_loops) + 1):
                 for stretch in self.stretches:
                     make = self._route(tries, route, start, goal, target_shape, method, balanced, end, stretch, speed)
-                    res, k, jumped = self._solve_count(make, tries, goal, n, psi30, usable, self.coarse, 0.0,
-                                                       max(self.tolerance, 2e-4))
+                    res, k, jumped = self._solve_count(
+                        make, tries, goal, n, psi30, usable, self.coarse, 0.0, max(self.tolerance, 2e-4)
+                    )
                     iters += k
                     if self.coarse.step != self.body.step:  # only the model's own result counts
                         if res is not None:
-                            res, k, jumped = self._solve_count(make, tries, goal, n, psi30, usable, self.body, res[3],
-                                                               self.tolerance)
+                            res, k, jumped = self._solve_count(
+                                make, tries, goal, n, psi30, usable, self.body, res[3], self.tolerance
+                            )
                             iters += k
                     tried.append(n)
                     if res is not None and (best is None or res[0] < best[0]):
@@ -612,18 +694,28 @@ class FrictionAwarePlanner:
                         break  # slower loops only move a jump of the stick-slip map
         miss = best[0] if best is not None else math.inf
         if not tried:
-            raise Unreachable(f"psi3 = {goal:.6g} rad is out of reach: even {self.config.max_loops} loops (max_loops) of "
-                              f"the largest phase per loop ({usable:.4g} rad) do not carry the body there under the "
-                              f"friction model", "short", ext)
+            raise Unreachable(
+                f"psi3 = {goal:.6g} rad is out of reach: even {self.config.max_loops} loops (max_loops) of "
+                f"the largest phase per loop ({usable:.4g} rad) do not carry the body there under the "
+                f"friction model",
+                "short",
+                ext,
+            )
         counts = f"{min(tried)}..{max(tried)}" if len(tried) > 1 else str(tried[0])
         if abs(ext) > par.coulomb_torque:
-            raise Unreachable(f"psi3 = {goal:.6g} rad not reached with {counts} loops (best miss {miss:.3g} rad > tolerance "
-                              f"{self.tolerance:g} rad): with the arms ending at ({end[0]:.4g}, {end[1]:.4g}) rad the tilt + "
-                              f"tether torque there, {ext:.4g} N m, exceeds the Coulomb torque {par.coulomb_torque:.4g} N m, "
-                              f"so the body slides on past it unless it stops there moving uphill (choose a more balanced "
-                              f"target shape)", "slide", ext)
-        raise NotConverged(f"friction-aware planning did not converge: simulated final psi3 misses the target by {miss:.3g} rad "
-                           f"(tolerance {self.tolerance:g} rad) with {counts} loops after {iters} iterations")
+            raise Unreachable(
+                f"psi3 = {goal:.6g} rad not reached with {counts} loops (best miss {miss:.3g} rad > tolerance "
+                f"{self.tolerance:g} rad): with the arms ending at ({end[0]:.4g}, {end[1]:.4g}) rad the tilt + "
+                f"tether torque there, {ext:.4g} N m, exceeds the Coulomb torque {par.coulomb_torque:.4g} N m, "
+                f"so the body slides on past it unless it stops there moving uphill (choose a more balanced "
+                f"target shape)",
+                "slide",
+                ext,
+            )
+        raise NotConverged(
+            f"friction-aware planning did not converge: simulated final psi3 misses the target by {miss:.3g} rad "
+            f"(tolerance {self.tolerance:g} rad) with {counts} loops after {iters} iterations"
+        )
 
     def tilt_amplitude(self, shape) -> float:
         """Largest tilt torque over psi3 with the arms held at `shape`: g sin(alpha) |X| [N m]."""
@@ -659,6 +751,7 @@ class FrictionAwarePlanner:
         its square of the acceleration limit);
         the loops run `stretch` times slower (a jump of the stick-slip map moves with it).
         Each plan is built once per request (`tries`: the same plan for the same x and n)."""
+
         def slow(plan):
             if stretch != 1.0:
                 plan.script.segments = [s.stretched(stretch) if s.kind == "loop" else s for s in plan.script.segments]
@@ -667,16 +760,27 @@ class FrictionAwarePlanner:
         if route == "direct":
             return lambda x, n: tries.plan(
                 (route, speed, stretch, x, n),
-                lambda: slow(self.planner.plan_reorient(start, goal + x, target_shape, method, relative=False,
-                                                        shorter_way=False, loop_count=n)))
+                lambda: slow(
+                    self.planner.plan_reorient(
+                        start, goal + x, target_shape, method, relative=False, shorter_way=False, loop_count=n
+                    )
+                ),
+            )
         c = self.config
-        tail = time_segment(Line(balanced, end), speed * c.max_velocity, speed ** 2 * c.max_acceleration, "move")
+        tail = time_segment(Line(balanced, end), speed * c.max_velocity, speed**2 * c.max_acceleration, "move")
         if tail is not None:
             tail.phase = line_integral(self.system, tail.curve)
 
         def build(x, n):
-            plan = self.planner.plan_reorient(start, goal + x - (tail.phase if tail else 0.0), balanced, method,
-                                              relative=False, shorter_way=False, loop_count=n)
+            plan = self.planner.plan_reorient(
+                start,
+                goal + x - (tail.phase if tail else 0.0),
+                balanced,
+                method,
+                relative=False,
+                shorter_way=False,
+                loop_count=n,
+            )
             slow(plan)
             if tail is not None:
                 plan.script.segments.append(tail)
@@ -721,8 +825,8 @@ class FrictionAwarePlanner:
 
     def _solve_count(self, make, tries, goal, n, psi30, usable, body, x0, tolerance):
         """Offset x of the loops' total phase with n loops so that `body`'s final psi3 is the goal
-        within `tolerance`, from x0: a secant until the miss changes sign, then a secant kept inside the bracket (halving
-        when it would not shrink it by 10 %).  Returns ((|miss|, plan, prediction, x) of the best
+        within `tolerance`, from x0: a secant until the miss changes sign, then a secant kept inside the
+        bracket (halving when it would not shrink it by 10 %).  Returns ((|miss|, plan, prediction, x) of the best
         try or None, iterations, True if the bracket closed on a jump of the stick-slip map)."""
         try:
             geo = make(0.0, n).phase_per_loop * n
@@ -783,8 +887,9 @@ class FrictionAwarePlanner:
             x = xn
         return best, k, a is not None  # a bracket that did not close in the budget: a jump, or steep
 
-    def plan_correction(self, measured: Sequence[float], target_psi3: float, target_shape=None,
-                        method: Optional[str] = None) -> Plan:
+    def plan_correction(
+        self, measured: Sequence[float], target_psi3: float, target_shape=None, method: Optional[str] = None
+    ) -> Plan:
         plan = self.plan_reorient(measured, target_psi3, target_shape, method)
         plan.method = "correction"
         return plan

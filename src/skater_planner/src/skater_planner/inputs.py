@@ -51,8 +51,10 @@ def read_k_override(path: str) -> Dict[str, float]:
     if isinstance(data, dict) and "k" in data:
         data = data["k"]
     if not isinstance(data, dict):
-        raise InputError(f"k_ij override '{path}': expected a mapping with k11 k12 k13 k22 k23 k33 "
-                         f"(or k: {{...}}), got {type(data).__name__} {str(data)[:60]!r}")
+        raise InputError(
+            f"k_ij override '{path}': expected a mapping with k11 k12 k13 k22 k23 k33 "
+            f"(or k: {{...}}), got {type(data).__name__} {str(data)[:60]!r}"
+        )
     for key, v in data.items():
         if key in K_KEYS and (isinstance(v, bool) or not isinstance(v, (int, float))):
             raise InputError(f"k_ij override '{path}': {key} = {v!r} is not a number")

@@ -68,8 +68,9 @@ def best_circle(system: System, box: Box, grid: int = 13) -> Tuple[np.ndarray, f
         return -sg * circle_phase(system, x[:2], x[2])
 
     cons = {"type": "ineq", "fun": lambda x: np.array([box.radius_at(x[:2]) - x[2], x[2]])}
-    res = optimize.minimize(neg, np.r_[c0, r0], method="SLSQP", constraints=[cons],
-                            options={"ftol": 1e-12, "maxiter": 200})
+    res = optimize.minimize(
+        neg, np.r_[c0, r0], method="SLSQP", constraints=[cons], options={"ftol": 1e-12, "maxiter": 200}
+    )
     x = res.x if res.success and -res.fun >= abs(ph0) else np.r_[c0, r0]
     x[2] = min(x[2], box.radius_at(x[:2]))
     return x[:2].copy(), float(x[2]), circle_phase(system, x[:2], x[2])
@@ -100,8 +101,9 @@ def _fit_factor(loop: FourierLoop, box: Box, m: int = 8192, iters: int = 40, gua
     return lo
 
 
-def max_phase_loop(system: System, box: Box, harmonics: int = 5, samples: int = 96,
-                   start: Optional[FourierLoop] = None) -> FourierLoop:
+def max_phase_loop(
+    system: System, box: Box, harmonics: int = 5, samples: int = 96, start: Optional[FourierLoop] = None
+) -> FourierLoop:
     """Option (a): the Fourier loop (given harmonics) of largest |phase| inside the box that does
     not cross itself; SLSQP from the best circle with every sample constrained to the box.
 
@@ -128,7 +130,7 @@ def max_phase_loop(system: System, box: Box, harmonics: int = 5, samples: int = 
         x0 = np.r_[best.c, A0.ravel(), B0.ravel()]
 
         def loop(x, N=N):
-            return FourierLoop(x[:2], x[2:2 + 2 * N].reshape(N, 2), x[2 + 2 * N:].reshape(N, 2))
+            return FourierLoop(x[:2], x[2 : 2 + 2 * N].reshape(N, 2), x[2 + 2 * N :].reshape(N, 2))
 
         def obj(x, loop=loop):
             return -sg * line_integral(system, loop(x))
@@ -137,8 +139,13 @@ def max_phase_loop(system: System, box: Box, harmonics: int = 5, samples: int = 
             p = loop(x).d0(s)
             return np.concatenate([(p - lo).ravel(), (hi - p).ravel()])
 
-        res = optimize.minimize(obj, x0, method="SLSQP", constraints=[{"type": "ineq", "fun": inside}],
-                                options={"ftol": 1e-10, "maxiter": 300})
+        res = optimize.minimize(
+            obj,
+            x0,
+            method="SLSQP",
+            constraints=[{"type": "ineq", "fun": inside}],
+            options={"ftol": 1e-10, "maxiter": 300},
+        )
         if not np.all(np.isfinite(res.x)):
             continue
         cand = loop(res.x)
@@ -207,11 +214,18 @@ def _prop4_rhs(system: System, lam: float):
         xi = system.xi(y[0], y[1])
         b1, b2 = system.b(y[0], y[1])
         return [y[2], y[3], -lam * xi * y[3], lam * xi * y[2], b1 * y[2] + b2 * y[3]]
+
     return f
 
 
-def prop4_loop(system: System, base, phase: float, guess: Optional[Tuple[float, float, float]] = None,
-               direction: Optional[Sequence[float]] = None, rtol: float = 1e-12):
+def prop4_loop(
+    system: System,
+    base,
+    phase: float,
+    guess: Optional[Tuple[float, float, float]] = None,
+    direction: Optional[Sequence[float]] = None,
+    rtol: float = 1e-12,
+):
     """Minimum-effort loop (Prop. 4) of one second through `base` with delta psi3 = phase.
 
     Shooting on (u1(0), u2(0), lambda) for psi(1) = base and psi3(1) - psi3(0) = phase.
@@ -240,8 +254,15 @@ def prop4_loop(system: System, base, phase: float, guess: Optional[Tuple[float, 
         guess = (u0[0], u0[1], lam)
 
     def run(x, dense=False):
-        return integrate.solve_ivp(_prop4_rhs(system, x[2]), (0.0, 1.0), [base[0], base[1], x[0], x[1], 0.0],
-                                   method="DOP853", rtol=rtol, atol=1e-13, dense_output=dense)
+        return integrate.solve_ivp(
+            _prop4_rhs(system, x[2]),
+            (0.0, 1.0),
+            [base[0], base[1], x[0], x[1], 0.0],
+            method="DOP853",
+            rtol=rtol,
+            atol=1e-13,
+            dense_output=dense,
+        )
 
     def resid(x):
         y = run(x).y[:, -1]
@@ -256,9 +277,15 @@ def prop4_loop(system: System, base, phase: float, guess: Optional[Tuple[float, 
     return OdeLoop(system, sol.sol, float(x[2]), base), effort, float(x[2])
 
 
-def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
-                       x0: Optional[np.ndarray] = None, radius_hint: float = 0.3,
-                       direction: Sequence[float] = (0.0, 1.0)):
+def fourier_min_effort(
+    system: System,
+    base,
+    phase: float,
+    harmonics: int = 24,
+    x0: Optional[np.ndarray] = None,
+    radius_hint: float = 0.3,
+    direction: Sequence[float] = (0.0, 1.0),
+):
     """Independent check of Prop. 4: minimise the effort of psi(t) = base + sum c_n sin(n pi t),
     t in [0, 1] (every such path is a loop through base), subject to phase(psi) = phase, by
     SLSQP over the 2 N coefficients.  Returns (effort [rad^2/s], coefficients (N, 2))."""
@@ -271,7 +298,9 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
         # a circle through base: psi = base + r d (1 - cos 2 pi t) + r t_perp sin 2 pi t, projected
         t = np.linspace(0, 1, 513)
         d = np.asarray(direction, float) / np.linalg.norm(direction)
-        perp = np.array([d[1], -d[0]]) * (1 if phase > 0 else -1) * (1 if system.xi(*(base + radius_hint * d)) > 0 else -1)
+        perp = (
+            np.array([d[1], -d[0]]) * (1 if phase > 0 else -1) * (1 if system.xi(*(base + radius_hint * d)) > 0 else -1)
+        )
         path = radius_hint * (np.outer(d, 1 - np.cos(2 * np.pi * t)) + np.outer(perp, np.sin(2 * np.pi * t)))
         S = np.sin(np.outer(n, np.pi * t))
         x0 = np.linalg.lstsq(S.T, path.T, rcond=None)[0].ravel()
@@ -316,13 +345,18 @@ def fourier_min_effort(system: System, base, phase: float, harmonics: int = 24,
         (d11, d12), (d21, d22) = system.db(p[0], p[1])
         G = (d11 * dp[0] + d21 * dp[1], d12 * dp[0] + d22 * dp[1])
         bj = (b1, b2)
-        return np.stack([(S_ * (wq * G[j])[None, :]).sum(1) + (C_ * (wq * bj[j])[None, :]).sum(1)
-                         for j in range(2)], axis=1).ravel()
+        return np.stack(
+            [(S_ * (wq * G[j])[None, :]).sum(1) + (C_ * (wq * bj[j])[None, :]).sum(1) for j in range(2)], axis=1
+        ).ravel()
 
-    res = optimize.minimize(effort, x0, jac=effort_grad, method="SLSQP",
-                            constraints=[{"type": "eq", "fun": lambda x: line_integral(system, _Sine(x)) - phase,
-                                          "jac": phase_jac}],
-                            options={"ftol": 1e-14, "maxiter": 500})
+    res = optimize.minimize(
+        effort,
+        x0,
+        jac=effort_grad,
+        method="SLSQP",
+        constraints=[{"type": "eq", "fun": lambda x: line_integral(system, _Sine(x)) - phase, "jac": phase_jac}],
+        options={"ftol": 1e-14, "maxiter": 500},
+    )
     return effort(res.x), res.x.reshape(N, 2), res
 
 
@@ -331,12 +365,13 @@ def prop4_from_fourier(system: System, base, phase: float, direction, radius_hin
     optimiser (u(0) = psi'(0), lambda from u' = lambda xi J u averaged along the guess).
     Returns prop4_loop's (OdeLoop, effort, lambda)."""
     base = np.asarray(base, dtype=float)
-    _, cf, _ = fourier_min_effort(system, base, phase, harmonics=harmonics, direction=direction,
-                                  radius_hint=radius_hint)
+    _, cf, _ = fourier_min_effort(
+        system, base, phase, harmonics=harmonics, direction=direction, radius_hint=radius_hint
+    )
     n = np.arange(1, cf.shape[0] + 1) * np.pi
     t = np.linspace(0.02, 0.98, 200)
     U = (cf * n[:, None]).T @ np.cos(np.outer(n, t))
-    Ud = -(cf * (n ** 2)[:, None]).T @ np.sin(np.outer(n, t))
+    Ud = -(cf * (n**2)[:, None]).T @ np.sin(np.outer(n, t))
     P = base[:, None] + cf.T @ np.sin(np.outer(n, t))
     lam = float(np.median((Ud[1] * U[0] - Ud[0] * U[1]) / (system.xi(P[0], P[1]) * np.sum(U * U, axis=0))))
     u0 = (cf * n[:, None]).sum(axis=0)

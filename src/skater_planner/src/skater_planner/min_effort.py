@@ -37,8 +37,9 @@ def _casadi():
     try:
         import casadi  # noqa: F401
     except ImportError as e:  # pragma: no cover - installed by scripts/pydeps.sh
-        raise MinEffortError("method min_effort needs casadi (scripts/pydeps.sh installs the pinned wheel "
-                             f"into .deps/python): {e}") from None
+        raise MinEffortError(
+            f"method min_effort needs casadi (scripts/pydeps.sh installs the pinned wheel into .deps/python): {e}"
+        ) from None
     return casadi
 
 
@@ -68,8 +69,8 @@ class PolygonMinEffort:
     and loses a little phase, so the NLP is asked for phase / ratio, the ratio solved by a secant
     (predicted from the nearest solution: mostly one solve), and the rest polished by
     Newton steps on the Fourier coefficients (relative phase error <= `polish` = 1e-5: moves of
-    ~1e-6 rad, inside the guard; a dense grid check confirms, else one more solve).  Warm starts (warm_start_init_point, small mu_init) reuse a neighbouring
-    solution's primal and dual values."""
+    ~1e-6 rad, inside the guard; a dense grid check confirms, else one more solve).  Warm starts
+    (warm_start_init_point, small mu_init) reuse a neighbouring solution's primal and dual values."""
 
     def __init__(self, system, box: Box, points: int = 128, sigma: float = 0.6, guard: float = 2e-5) -> None:
         ca = _casadi()
@@ -92,13 +93,26 @@ class PolygonMinEffort:
         p = ca.MX.sym("p")
         x = ca.vec(X)
         nlp = {"x": x, "p": p, "f": effort, "g": phase - p}
-        base = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
-                "ipopt.constr_viol_tol": 1e-12, "ipopt.max_iter": 300, "expand": True}
+        base = {
+            "ipopt.print_level": 0,
+            "print_time": 0,
+            "ipopt.sb": "yes",
+            "ipopt.tol": 1e-10,
+            "ipopt.constr_viol_tol": 1e-12,
+            "ipopt.max_iter": 300,
+            "expand": True,
+        }
         self._cold = ca.nlpsol("min_effort", "ipopt", nlp, base)
         warm = dict(base)
-        warm.update({"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-6,
-                     "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_mult_bound_push": 1e-9,
-                     "ipopt.warm_start_slack_bound_push": 1e-9})
+        warm.update(
+            {
+                "ipopt.warm_start_init_point": "yes",
+                "ipopt.mu_init": 1e-6,
+                "ipopt.warm_start_bound_push": 1e-9,
+                "ipopt.warm_start_mult_bound_push": 1e-9,
+                "ipopt.warm_start_slack_bound_push": 1e-9,
+            }
+        )
         self._warm = ca.nlpsol("min_effort_warm", "ipopt", nlp, warm)
         self.polish = 1e-5  #: the smoothed loop's relative phase error left to the Newton polish
         self._lbx = np.tile(np.asarray(box.lower, float) + guard, M)
@@ -125,12 +139,15 @@ class PolygonMinEffort:
         r = solver(x0=x0, p=target, lbx=self._lbx, ubx=self._ubx, lbg=0.0, ubg=0.0, **kw)
         st = dict(solver.stats())
         if not st.get("success", False):
-            raise MinEffortError(f"IPOPT found no minimum-effort loop of phase {target:.6g} rad: "
-                                 f"{st.get('return_status')}")
+            raise MinEffortError(
+                f"IPOPT found no minimum-effort loop of phase {target:.6g} rad: {st.get('return_status')}"
+            )
         lam = (np.asarray(r["lam_x"]).ravel(), np.asarray(r["lam_g"]).ravel())
         return np.asarray(r["x"]).ravel(), lam, float(r["f"]), st
 
-    def solve(self, phase: float, guess=None, start: Optional["MinEffortSolution"] = None) -> Tuple[FourierLoop, float, dict]:
+    def solve(
+        self, phase: float, guess=None, start: Optional["MinEffortSolution"] = None
+    ) -> Tuple[FourierLoop, float, dict]:
         """Minimum-effort loop of the given phase [rad], from an initial closed curve `guess`
         (about that phase; cold start) or from a neighbouring `start` solution (warm start: its
         polygon scaled about its centroid to the phase, its multipliers, its smoothing ratio).
@@ -168,11 +185,18 @@ class PolygonMinEffort:
             (t0, p0), (t1, p1) = hist[-2] if len(hist) > 1 else (0.0, 0.0), hist[-1]
             target = t1 + (phase - p1) * (t1 - t0) / (p1 - p0)  # secant (first: through the origin)
         else:
-            raise MinEffortError(f"minimum-effort loop of phase {phase:.6g} rad: no smoothed loop inside the box "
-                                 f"with that phase after {solves} solves (last phase {ph:.9g} rad)")
+            raise MinEffortError(
+                f"minimum-effort loop of phase {phase:.6g} rad: no smoothed loop inside the box "
+                f"with that phase after {solves} solves (last phase {ph:.9g} rad)"
+            )
         lp = polished
-        stats = {"iter_count": iters, "solves": solves, "discrete_effort": fd, "return_status": st.get("return_status"),
-                 "solution": MinEffortSolution(phase, x0, lam, ph / target)}
+        stats = {
+            "iter_count": iters,
+            "solves": solves,
+            "discrete_effort": fd,
+            "return_status": st.get("return_status"),
+            "solution": MinEffortSolution(phase, x0, lam, ph / target),
+        }
         return lp, loop_effort(lp), stats
 
 
@@ -202,7 +226,7 @@ def fourier_phase(system, lp: FourierLoop, m: Optional[int] = None):
     gp = np.vstack([d11 * dp[0] + d21 * dp[1], d12 * dp[0] + d22 * dp[1]])  # d(b . dp)/dp
     bb = np.vstack([b1, b2])
     # (1/m) sum_j f_j cos(2 pi n j / m) = Re F_n / m, and sin: -Im F_n / m  (F = FFT of f)
-    G, Bf = np.fft.rfft(gp, axis=1)[:, :K + 1] / m, np.fft.rfft(bb, axis=1)[:, :K + 1] / m
+    G, Bf = np.fft.rfft(gp, axis=1)[:, : K + 1] / m, np.fft.rfft(bb, axis=1)[:, : K + 1] / m
     w = 2 * np.pi * np.arange(1, K + 1)
     g_c = G[:, 0].real
     g_A = (G[:, 1:].real + w * Bf[:, 1:].imag).T  # C gp - w S bb
@@ -216,19 +240,19 @@ def _polish_phase(system, lp: FourierLoop, phase: float, iters: int = 6) -> Four
     K = lp.A.shape[0]
     x = np.r_[lp.c, lp.A.ravel(), lp.B.ravel()]
     for _ in range(iters):
-        cur = FourierLoop(x[:2], x[2:2 + 2 * K].reshape(K, 2), x[2 + 2 * K:].reshape(K, 2))
+        cur = FourierLoop(x[:2], x[2 : 2 + 2 * K].reshape(K, 2), x[2 + 2 * K :].reshape(K, 2))
         ph, g = fourier_phase(system, cur)
         if abs(ph - phase) < 1e-13:
             break
         x = x - (ph - phase) * g / float(g @ g)
-    return FourierLoop(x[:2], x[2:2 + 2 * K].reshape(K, 2), x[2 + 2 * K:].reshape(K, 2))
+    return FourierLoop(x[:2], x[2 : 2 + 2 * K].reshape(K, 2), x[2 + 2 * K :].reshape(K, 2))
 
 
 def loop_effort(loop: FourierLoop) -> float:
     """int_0^1 |psi'(t)|^2 dt of one turn of a FourierLoop run in 1 s (Parseval) [rad^2/s]."""
     n = np.arange(1, loop.A.shape[0] + 1, dtype=float)
     w2 = (2 * np.pi * n) ** 2
-    return float(0.5 * np.sum(w2[:, None] * (loop.A ** 2 + loop.B ** 2)))
+    return float(0.5 * np.sum(w2[:, None] * (loop.A**2 + loop.B**2)))
 
 
 def best_circle_of_phase(system, box: Box, phase: float, start=None) -> Tuple[np.ndarray, float, float]:
@@ -256,12 +280,22 @@ def best_circle_of_phase(system, box: Box, phase: float, start=None) -> Tuple[np
             f = lambda r: abs(circle_phase(system, c, r)) - target  # noqa: E731
             r0 = brentq(f, 1e-6, rmax, xtol=1e-12)
             x0 = np.r_[c, r0]
-            cons = [{"type": "eq", "fun": lambda x: abs(circle_phase(system, x[:2], x[2])) - target},
-                    {"type": "ineq", "fun": lambda x: np.array([box.radius_at(x[:2]) - x[2], x[2]])}]
-            res = optimize.minimize(lambda x: x[2], x0, method="SLSQP", constraints=cons,
-                                    options={"ftol": 1e-14, "maxiter": 200})
-            x = res.x if (res.success and abs(abs(circle_phase(system, res.x[:2], res.x[2])) - target) < 1e-10
-                          and box.radius_at(res.x[:2]) >= res.x[2] - 1e-12) else x0
+            cons = [
+                {"type": "eq", "fun": lambda x: abs(circle_phase(system, x[:2], x[2])) - target},
+                {"type": "ineq", "fun": lambda x: np.array([box.radius_at(x[:2]) - x[2], x[2]])},
+            ]
+            res = optimize.minimize(
+                lambda x: x[2], x0, method="SLSQP", constraints=cons, options={"ftol": 1e-14, "maxiter": 200}
+            )
+            x = (
+                res.x
+                if (
+                    res.success
+                    and abs(abs(circle_phase(system, res.x[:2], res.x[2])) - target) < 1e-10
+                    and box.radius_at(res.x[:2]) >= res.x[2] - 1e-12
+                )
+                else x0
+            )
             if best is None or x[2] < best[2]:
                 best = x.copy()
     if best is None:

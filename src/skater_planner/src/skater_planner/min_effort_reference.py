@@ -33,8 +33,12 @@ def reference_effort(system, box, phase, guess, N=320):
     phase_expr = ca.sum2(F(P, Pn, U))
     x = ca.vertcat(ca.vec(P), ca.vec(U))
     nlp = {"x": x, "f": ca.sumsqr(U) / N, "g": ca.vertcat(ca.vec(dyn), phase_expr - phase)}
-    s = ca.nlpsol("ref", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes",
-                                        "ipopt.tol": 1e-10, "ipopt.max_iter": 1000})
+    s = ca.nlpsol(
+        "ref",
+        "ipopt",
+        nlp,
+        {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10, "ipopt.max_iter": 1000},
+    )
     t = np.arange(N) / N
     P0 = guess.d0(t)
     U0 = (np.roll(P0, -1, axis=1) - P0) * N

@@ -77,8 +77,9 @@ def load_system(mode: str = "pinned", urdf: Optional[str] = None, override: Opti
     return rig, SkaterSystem(k, name)
 
 
-def make_planner(mode: str = "pinned", urdf: Optional[str] = None, override: Optional[str] = None,
-                 **config) -> Tuple[Planner, object]:
+def make_planner(
+    mode: str = "pinned", urdf: Optional[str] = None, override: Optional[str] = None, **config
+) -> Tuple[Planner, object]:
     """Planner for the rig's URDF (limits from it) with validated config overrides."""
     rig, sysm = load_system(mode, urdf, override)
     return Planner(sysm, PlannerConfig.from_rig(rig, **config), sysm.name), rig

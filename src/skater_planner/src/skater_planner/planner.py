@@ -68,11 +68,15 @@ class PlannerConfig:
                 raise PlanError(f"parameter '{key}' = {v!r} must be a finite number")
         for i in range(2):
             if not (math.isfinite(self.lower[i]) and math.isfinite(self.upper[i]) and self.lower[i] < self.upper[i]):
-                raise PlanError(f"joint limits of arm {i + 1}: [{self.lower[i]}, {self.upper[i]}] must be finite, lower < upper")
+                raise PlanError(
+                    f"joint limits of arm {i + 1}: [{self.lower[i]}, {self.upper[i]}] must be finite, lower < upper"
+                )
         width = min(self.upper[i] - self.lower[i] for i in range(2))
         if not (0.0 <= self.margin < 0.5 * width):
-            raise PlanError(f"parameter 'margin' = {self.margin} must be in [0, {0.5 * width:.4g}) rad "
-                            f"(half the narrowest joint range): limits leave no room for a loop")
+            raise PlanError(
+                f"parameter 'margin' = {self.margin} must be in [0, {0.5 * width:.4g}) rad "
+                f"(half the narrowest joint range): limits leave no room for a loop"
+            )
         vlim = min(self.velocity_limit)
         if not (0.0 < self.max_velocity <= vlim):
             raise PlanError(f"parameter 'max_velocity' = {self.max_velocity} must be in (0, {vlim}] rad/s (URDF limit)")
@@ -94,8 +98,12 @@ class PlannerConfig:
     def from_rig(rig, **overrides) -> "PlannerConfig":
         """Limits from skater_description.model.Rig (the URDF), the rest from overrides."""
         a1, a2 = rig.limits[rig.joint_names[0]], rig.limits[rig.joint_names[1]]
-        cfg = PlannerConfig(lower=(a1.lower, a2.lower), upper=(a1.upper, a2.upper),
-                            velocity_limit=(a1.velocity, a2.velocity), effort_limit=(a1.effort, a2.effort))
+        cfg = PlannerConfig(
+            lower=(a1.lower, a2.lower),
+            upper=(a1.upper, a2.upper),
+            velocity_limit=(a1.velocity, a2.velocity),
+            effort_limit=(a1.effort, a2.effort),
+        )
         for k, v in overrides.items():
             if not hasattr(cfg, k):
                 raise PlanError(f"unknown planner parameter '{k}'")
@@ -181,6 +189,7 @@ class _Family:
 
         j = int(np.searchsorted(self.mags, phase_mag))
         j = min(max(j, 1), len(self.mags) - 1)
+
         def f(x):
             return self.sign * line_integral(self.system, self.make(x)) - phase_mag
 
@@ -231,13 +240,17 @@ class Planner:
         elif method == "min_effort":
             fam = _MinEffortFamily(self)
         elif method == "time_optimal":
-            raise PlanError("method 'time_optimal' has no loop family: it plans whole frictionless reorientations "
-                            "(reorient), not loops of a given phase nor friction-aware plans")
+            raise PlanError(
+                "method 'time_optimal' has no loop family: it plans whole frictionless reorientations "
+                "(reorient), not loops of a given phase nor friction-aware plans"
+            )
         else:
             raise PlanError(f"method '{method}' unknown; use one of {METHODS}")
         if fam.max_phase < 1e-6:
-            raise PlanError(f"joint limits with margin {self.config.margin} rad leave no room for a loop "
-                            f"(largest phase per loop {fam.max_phase:.3g} rad)")
+            raise PlanError(
+                f"joint limits with margin {self.config.margin} rad leave no room for a loop "
+                f"(largest phase per loop {fam.max_phase:.3g} rad)"
+            )
         self._fam[method] = fam
         return fam
 
@@ -250,8 +263,10 @@ class Planner:
             if not math.isfinite(p[i]):
                 raise PlanError(f"{what} {name} = {p[i]} is not finite")
             if not (box.lower[i] - 1e-12 <= p[i] <= box.upper[i] + 1e-12):
-                raise PlanError(f"{what} {name} = {p[i]:.6g} rad is outside [{box.lower[i]:.6g}, {box.upper[i]:.6g}] rad "
-                                f"(joint limits{' with margin %.3g' % self.config.margin if box is self.box else ''})")
+                raise PlanError(
+                    f"{what} {name} = {p[i]:.6g} rad is outside [{box.lower[i]:.6g}, {box.upper[i]:.6g}] rad "
+                    f"(joint limits{' with margin %.3g' % self.config.margin if box is self.box else ''})"
+                )
         return p
 
     def _check_start(self, start) -> Tuple[np.ndarray, float]:
@@ -297,10 +312,12 @@ class Planner:
         h = self.config.knot_spacing()
         knots = script.duration / h
         if not knots <= self.config.max_knots:  # also catches inf/nan durations
-            raise PlanError(f"the script lasts {script.duration:.6g} s: at the knot spacing {h:.3g} s it needs "
-                            f"{knots:.4g} knots, more than max_knots = {self.config.max_knots} (raise max_velocity "
-                            f"= {self.config.max_velocity}, max_acceleration = {self.config.max_acceleration} or "
-                            f"knot_tolerance = {self.config.knot_tolerance})")
+            raise PlanError(
+                f"the script lasts {script.duration:.6g} s: at the knot spacing {h:.3g} s it needs "
+                f"{knots:.4g} knots, more than max_knots = {self.config.max_knots} (raise max_velocity "
+                f"= {self.config.max_velocity}, max_acceleration = {self.config.max_acceleration} or "
+                f"knot_tolerance = {self.config.knot_tolerance})"
+            )
         return Plan(script, method, model=self.model, knot_spacing=h, **kw)
 
     def phase_bound(self) -> float:
@@ -324,21 +341,27 @@ class Planner:
         bound = self.phase_bound()
         if count is not None:
             if abs(delta) / count > bound:
-                raise PlanError(f"phase per loop {delta / count:.6g} rad exceeds {bound:.4g} rad, the most any "
-                                f"loop inside the limits with margin {self.config.margin} can give")
+                raise PlanError(
+                    f"phase per loop {delta / count:.6g} rad exceeds {bound:.4g} rad, the most any "
+                    f"loop inside the limits with margin {self.config.margin} can give"
+                )
         elif abs(delta) > bound * self.config.max_loops:
-            raise PlanError(f"phase {delta:.6g} rad needs more than max_loops = {self.config.max_loops} loops "
-                            f"(at most {bound:.4g} rad per loop inside the limits with margin {self.config.margin}: "
-                            f"|phase| <= {bound * self.config.max_loops:.6g} rad)")
+            raise PlanError(
+                f"phase {delta:.6g} rad needs more than max_loops = {self.config.max_loops} loops "
+                f"(at most {bound:.4g} rad per loop inside the limits with margin {self.config.margin}: "
+                f"|phase| <= {bound * self.config.max_loops:.6g} rad)"
+            )
         # the loops' duration from below: |phase| <= max|xi| area <= max|xi| L^2 / (4 pi) (isoperimetric)
         # gives their length L; a rest-to-rest segment of length L takes >= max(L / v, 2 sqrt(L / a))
         c = self.config
         L = math.sqrt(4.0 * math.pi * abs(delta) / self._xi_max)
         t_min = max(L / c.max_velocity, 2.0 * math.sqrt(L / c.max_acceleration))
         if t_min / c.knot_spacing() > c.max_knots:
-            raise PlanError(f"loops of {delta:.6g} rad in total last at least {t_min:.6g} s at max_velocity = "
-                            f"{c.max_velocity} rad/s, max_acceleration = {c.max_acceleration} rad/s^2: at the knot "
-                            f"spacing {c.knot_spacing():.3g} s more than max_knots = {c.max_knots} knots")
+            raise PlanError(
+                f"loops of {delta:.6g} rad in total last at least {t_min:.6g} s at max_velocity = "
+                f"{c.max_velocity} rad/s, max_acceleration = {c.max_acceleration} rad/s^2: at the knot "
+                f"spacing {c.knot_spacing():.3g} s more than max_knots = {c.max_knots} knots"
+            )
 
     def _loops(self, script: Script, at: np.ndarray, delta: float, method: str, count: Optional[int] = None):
         """Steps 2-4 from shape `at`: transfer, loops giving `delta` in total, return."""
@@ -347,12 +370,16 @@ class Planner:
         usable = fam.max_phase * (1.0 - 1e-6)
         n = count if count is not None else max(1, int(math.ceil(abs(delta) / usable)))
         if n > self.config.max_loops:
-            raise PlanError(f"{n} loops needed for {delta:.6g} rad (max {fam.max_phase:.4g} rad per loop) "
-                            f"exceed max_loops = {self.config.max_loops}")
+            raise PlanError(
+                f"{n} loops needed for {delta:.6g} rad (max {fam.max_phase:.4g} rad per loop) "
+                f"exceed max_loops = {self.config.max_loops}"
+            )
         per = delta / n
         if abs(per) > usable:
-            raise PlanError(f"phase per loop {per:.6g} rad exceeds the largest loop's {fam.max_phase:.6g} rad "
-                            f"inside the limits with margin {self.config.margin}")
+            raise PlanError(
+                f"phase per loop {per:.6g} rad exceeds the largest loop's {fam.max_phase:.6g} rad "
+                f"inside the limits with margin {self.config.margin}"
+            )
         tries = 6 if count is None else 1
         for attempt in range(tries):
             try:
@@ -378,8 +405,11 @@ class Planner:
         for s in [tr, *segs, back]:
             if s is not None:
                 script.segments.append(s)
-        phase_one = (loop_integral(self.system, loop) if isinstance(loop, FourierLoop) and loop.A.shape[0] > 8
-                     else line_integral(self.system, loop))
+        phase_one = (
+            loop_integral(self.system, loop)
+            if isinstance(loop, FourierLoop) and loop.A.shape[0] > 8
+            else line_integral(self.system, loop)
+        )
         return n, amp, phase_one
 
     # -- public ----------------------------------------------------------------------------------
@@ -393,9 +423,16 @@ class Planner:
             script.segments.append(seg)
         return self._plan(script, "move")
 
-    def plan_reorient(self, start: Sequence[float], target_psi3: float, target_shape: Optional[Sequence[float]] = None,
-                      method: Optional[str] = None, relative: bool = False, shorter_way: bool = True,
-                      loop_count: Optional[int] = None) -> Plan:
+    def plan_reorient(
+        self,
+        start: Sequence[float],
+        target_psi3: float,
+        target_shape: Optional[Sequence[float]] = None,
+        method: Optional[str] = None,
+        relative: bool = False,
+        shorter_way: bool = True,
+        loop_count: Optional[int] = None,
+    ) -> Plan:
         """Memo sec. 3.3 steps 1-4: start (psi1, psi2, psi3) [rad] to psi3 = target (absolute, or
         start + target if relative), ending in target_shape (default: the start shape); the
         shorter way round unless shorter_way is False (then exactly target - start); loop_count
@@ -427,14 +464,17 @@ class Planner:
         target += 2 * math.pi * round((reached - target) / (2 * math.pi))
         plan_kw = dict(target_psi3=target)
         if abs(delta) > 1e-14:
-            if loop_count is not None and not (isinstance(loop_count, int) and 1 <= loop_count <= self.config.max_loops):
+            if loop_count is not None and not (
+                isinstance(loop_count, int) and 1 <= loop_count <= self.config.max_loops
+            ):
                 raise PlanError(f"loop count {loop_count!r} must be an integer in [1, {self.config.max_loops}]")
             n, amp, per = self._loops(script, p1, delta, method, count=loop_count)
             plan_kw.update(loop_count=n, loop_amplitude=amp, phase_per_loop=per)
         return self._plan(script, method, **plan_kw)
 
-    def plan_loops(self, start: Sequence[float], count: int, phase_per_loop: float,
-                   method: Optional[str] = None) -> Plan:
+    def plan_loops(
+        self, start: Sequence[float], count: int, phase_per_loop: float, method: Optional[str] = None
+    ) -> Plan:
         """`count` loops of `phase_per_loop` [rad] each from the start shape (steps 2-4 only)."""
         method = method or self.config.method
         p0, psi30 = self._check_start(start)
@@ -445,11 +485,17 @@ class Planner:
             raise PlanError(f"phase per loop {phase_per_loop} must be finite and non-zero")
         script = Script(p0, psi30)
         n, amp, per = self._loops(script, p0, phase_per_loop * count, method, count=count)
-        return self._plan(script, "loops", target_psi3=psi30 + n * per, loop_count=n, loop_amplitude=amp,
-                          phase_per_loop=per)
+        return self._plan(
+            script, "loops", target_psi3=psi30 + n * per, loop_count=n, loop_amplitude=amp, phase_per_loop=per
+        )
 
-    def plan_correction(self, measured: Sequence[float], target_psi3: float,
-                        target_shape: Optional[Sequence[float]] = None, method: Optional[str] = None) -> Plan:
+    def plan_correction(
+        self,
+        measured: Sequence[float],
+        target_psi3: float,
+        target_shape: Optional[Sequence[float]] = None,
+        method: Optional[str] = None,
+    ) -> Plan:
         """Option (c): after a run, plan the residual from the measured (psi1, psi2, psi3)."""
         plan = self.plan_reorient(measured, target_psi3, target_shape, method)
         plan.method = "correction"
@@ -506,8 +552,10 @@ class _MinEffortFamily:
             try:
                 lp, effort, _ = self._solve(phase)
             except self._error as e:
-                raise PlanError(f"no minimum-effort loop of phase {phase:.6g} rad inside the limits with margin "
-                                f"{self.p.config.margin}: {e}") from None
+                raise PlanError(
+                    f"no minimum-effort loop of phase {phase:.6g} rad inside the limits with margin "
+                    f"{self.p.config.margin}: {e}"
+                ) from None
             amp = float(np.max(np.linalg.norm(lp.d0(np.linspace(0, 1, 401)) - lp.c[:, None], axis=0)))
             self._cache[key] = (lp, amp)
         lp, amp = self._cache[key]

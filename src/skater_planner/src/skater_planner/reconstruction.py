@@ -57,8 +57,13 @@ def loop_integral(system: System, loop, m: Optional[int] = None) -> float:
     return float(loop.turns * np.mean(b1 * dp[0] + b2 * dp[1]))
 
 
-def area_integral(system: System, curve: Curve, about: Optional[Sequence[float]] = None,
-                  panels: Optional[int] = None, radial_nodes: int = 48) -> float:
+def area_integral(
+    system: System,
+    curve: Curve,
+    about: Optional[Sequence[float]] = None,
+    panels: Optional[int] = None,
+    radial_nodes: int = 48,
+) -> float:
     """iint xi(psi) w(psi) dA over the region a closed curve winds around (eq. 3.3) [rad].
 
     `about` is the cone apex (any point; default the mean of the curve).

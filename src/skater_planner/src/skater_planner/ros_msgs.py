@@ -31,8 +31,10 @@ def plan_to_msg(plan: Plan, system: System, frame_id: str = "", stamp=None):
     secs = t.astype(np.int64)
     nsecs = ((t - secs) * 1000000000).astype(np.int64)
     Point, Duration = JointTrajectoryPoint, genpy.Duration
-    traj.points = [Point(p, v, a, [], Duration(s, n)) for p, v, a, s, n in
-                   zip(k["pos"].tolist(), k["vel"].tolist(), k["acc"].tolist(), secs.tolist(), nsecs.tolist())]
+    traj.points = [
+        Point(p, v, a, [], Duration(s, n))
+        for p, v, a, s, n in zip(k["pos"].tolist(), k["vel"].tolist(), k["acc"].tolist(), secs.tolist(), nsecs.tolist())
+    ]
     msg = JointScript()
     if stamp is not None:
         msg.header.stamp = stamp
@@ -74,10 +76,15 @@ def plan_to_dict(plan: Plan, system: System) -> Dict[str, object]:
         "duration": float(plan.script.duration),
         "trajectory": {
             "joint_names": list(ARM_JOINTS),
-            "points": [{"time_from_start": float(k["t"][i]),
-                        "positions": [float(x) for x in k["pos"][i]],
-                        "velocities": [float(x) for x in k["vel"][i]],
-                        "accelerations": [float(x) for x in k["acc"][i]]} for i in range(len(k["t"]))],
+            "points": [
+                {
+                    "time_from_start": float(k["t"][i]),
+                    "positions": [float(x) for x in k["pos"][i]],
+                    "velocities": [float(x) for x in k["vel"][i]],
+                    "accelerations": [float(x) for x in k["acc"][i]],
+                }
+                for i in range(len(k["t"]))
+            ],
         },
         "predicted_psi3": [float(x) for x in k["psi3"]],
     }
@@ -96,8 +103,14 @@ def write_script(plan: Plan, system: System, path: str, topic: str = "/planner/s
     import yaml
 
     with open(path, "w", encoding="utf-8") as f:
-        yaml.dump(plan_to_dict(plan, system), f, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper),
-                  default_flow_style=None, sort_keys=False, width=120)  # libyaml: ~4x faster on long scripts
+        yaml.dump(
+            plan_to_dict(plan, system),
+            f,
+            Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper),
+            default_flow_style=None,
+            sort_keys=False,
+            width=120,
+        )  # libyaml: ~4x faster on long scripts
 
 
 def plot_plan(plan: Plan, system: System, box, path: str) -> None:

@@ -32,7 +32,7 @@ def _dh(x):
 
 
 def _ih(x):  # integral of h from 0 to x
-    return x ** 4 * (2.5 + x * (-3.0 + x))
+    return x**4 * (2.5 + x * (-3.0 + x))
 
 
 def _ascending(t: np.ndarray) -> bool:
@@ -96,8 +96,9 @@ class Segment:
         return Segment(self.curve, self.duration * f, self.ramp * f, self.kind, self.phase)
 
 
-def time_segment(curve: Curve, vmax: float, amax: float, kind: str = "move", phase: float = 0.0,
-                 samples: int = 1024) -> Optional[Segment]:
+def time_segment(
+    curve: Curve, vmax: float, amax: float, kind: str = "move", phase: float = 0.0, samples: int = 1024
+) -> Optional[Segment]:
     """Shortest-ish timing of a curve within |psi_dot_i| <= vmax [rad/s], |psi_ddot_i| <= amax
     [rad/s^2] (checked on samples, then stretched exactly: stretching time by f divides the
     velocity by f and the acceleration by f^2).  None for a zero-length curve."""
@@ -131,8 +132,9 @@ def _accelerate(v2: np.ndarray, c: np.ndarray) -> np.ndarray:
     return np.minimum(v2, (C + np.minimum.accumulate(np.tile(v2, 2) - C))[m:])
 
 
-def loop_speed_warp(loop: Curve, vmax: float, amax: float, harmonics: int = 32, normal_share: float = 0.5,
-                    m: int = 4096) -> Optional[Warp]:
+def loop_speed_warp(
+    loop: Curve, vmax: float, amax: float, harmonics: int = 32, normal_share: float = 0.5, m: int = 4096
+) -> Optional[Warp]:
     """A Warp of one turn of `loop` (a closed curve, s in [0, 1]) under which the uniform time law
     runs the loop near the speed its path allows everywhere, instead of at the speed its tightest
     bend allows (a loop with corners, such as the max-phase shape, otherwise crawls around all of
@@ -150,7 +152,7 @@ def loop_speed_warp(loop: Curve, vmax: float, amax: float, harmonics: int = 32, 
     if not np.all(speed > 1e-12 * max(1.0, float(np.max(speed)))):
         return None
     t = d1 / speed
-    k = (d2 - t * np.sum(d2 * t, axis=0)) / speed ** 2  # curvature vector [1/rad]
+    k = (d2 - t * np.sum(d2 * t, axis=0)) / speed**2  # curvature vector [1/rad]
     tmax = np.max(np.abs(t), axis=0)
     v = np.minimum(vmax / tmax, np.sqrt(normal_share * amax / np.maximum(np.max(np.abs(k), axis=0), 1e-300)))
     ds = speed / m  # arc length between samples
@@ -169,8 +171,8 @@ def loop_speed_warp(loop: Curve, vmax: float, amax: float, harmonics: int = 32, 
     K = min(harmonics, m // 2 - 1)
     kk = np.arange(1, K + 1)
     for width in (1.0, 0.7, 0.5, 0.35, 0.25, 0.0):
-        taper = np.exp(-(kk / (width * K)) ** 2) if width > 0 else np.zeros(K)
-        a, b = 2.0 * F[1:K + 1].real * taper, -2.0 * F[1:K + 1].imag * taper
+        taper = np.exp(-((kk / (width * K)) ** 2)) if width > 0 else np.zeros(K)
+        a, b = 2.0 * F[1 : K + 1].real * taper, -2.0 * F[1 : K + 1].imag * taper
         warp = Warp(a, b)
         if np.min(warp.eval(xs)[1]) >= 0.2:
             return warp

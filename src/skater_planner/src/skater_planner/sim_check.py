@@ -65,14 +65,23 @@ def sample_times(script: Script, dt: float = 1e-3) -> np.ndarray:
     return np.unique(np.concatenate(out))
 
 
-def run_prescribed(exe: str, urdf: str, mode: str, script: Script, hold: float = 0.5,
-                   options: Sequence[str] = (), dt: float = 1e-3, timeout: float = 600.0):
+def run_prescribed(
+    exe: str,
+    urdf: str,
+    mode: str,
+    script: Script,
+    hold: float = 0.5,
+    options: Sequence[str] = (),
+    dt: float = 1e-3,
+    timeout: float = 600.0,
+):
     """(physics {key: value} as the tool prints it, rows (M, 4): t, psi3 (from 0), p_psi3, stuck)."""
     t = sample_times(script, dt)
     p, v, _ = script.eval(t)
     text = "\n".join(f"{a:.9f} {b:.12f} {c:.12f} {d:.12f} {e:.12f}" for a, b, c, d, e in zip(t, p[0], p[1], v[0], v[1]))
-    out = subprocess.run([exe, urdf, mode, repr(float(hold)), *options], input=text, capture_output=True, text=True,
-                         timeout=timeout)
+    out = subprocess.run(
+        [exe, urdf, mode, repr(float(hold)), *options], input=text, capture_output=True, text=True, timeout=timeout
+    )
     if out.returncode != 0:
         raise RuntimeError(f"sim_prescribed failed ({out.returncode}): {out.stderr.strip()}")
     physics: Dict[str, float] = {}
@@ -97,25 +106,26 @@ def chord_rule_bound(system, box, script: Script, substep: float, grid: int = 12
     hess = 0.0
     for j in range(2):
         f = lambda a, b: system.b(a, b)[j]  # noqa: E731
-        h11 = (f(P1 + e, P2) - 2 * f(P1, P2) + f(P1 - e, P2)) / e ** 2
-        h22 = (f(P1, P2 + e) - 2 * f(P1, P2) + f(P1, P2 - e)) / e ** 2
+        h11 = (f(P1 + e, P2) - 2 * f(P1, P2) + f(P1 - e, P2)) / e**2
+        h22 = (f(P1, P2 + e) - 2 * f(P1, P2) + f(P1, P2 - e)) / e**2
         h12 = (f(P1 + e, P2 + e) - f(P1 + e, P2 - e) - f(P1 - e, P2 + e) + f(P1 - e, P2 - e)) / (4 * e * e)
-        hess = hess + h11 ** 2 + h22 ** 2 + 2 * h12 ** 2
+        hess = hess + h11**2 + h22**2 + 2 * h12**2
     d2b = 1.05 * float(np.sqrt(np.max(hess)))  # 5 % for the grid between its points
     t0 = np.arange(0.0, script.duration, substep)
     _, v0, a0 = script.eval(t0)
     _, v1, a1 = script.eval(np.minimum(t0 + substep, script.duration))
     vmax = np.maximum(np.linalg.norm(v0, axis=0), np.linalg.norm(v1, axis=0))
     amax = np.maximum(np.linalg.norm(a0, axis=0), np.linalg.norm(a1, axis=0))
-    ds = vmax * substep + 0.5 * amax * substep ** 2  # chord length bound
-    area = (2.0 / 3.0) * ds * amax * substep ** 2 / 8.0
-    return float(np.sum(xi_max * area + ds ** 3 * d2b / 24.0))
+    ds = vmax * substep + 0.5 * amax * substep**2  # chord length bound
+    area = (2.0 / 3.0) * ds * amax * substep**2 / 8.0
+    return float(np.sum(xi_max * area + ds**3 * d2b / 24.0))
 
 
 def mass_q(k, psi1: np.ndarray, psi2: np.ndarray) -> np.ndarray:
     """Mq (M, 3, 3) = S^T M_theta S from skater_description's KCoefficients.mass_matrix."""
-    return np.array([S.T @ k.mass_matrix(float(a), float(b)) @ S
-                     for a, b in zip(np.atleast_1d(psi1), np.atleast_1d(psi2))])
+    return np.array(
+        [S.T @ k.mass_matrix(float(a), float(b)) @ S for a, b in zip(np.atleast_1d(psi1), np.atleast_1d(psi2))]
+    )
 
 
 def _lagrangian(k, q: np.ndarray, qd: np.ndarray) -> np.ndarray:

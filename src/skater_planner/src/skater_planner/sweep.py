@@ -44,8 +44,9 @@ def random_cases(planner: Planner, n: int, seed: int = 0):
     return cases
 
 
-def run_sweep(planner: Planner, n: int = 1000, seed: int = 0, method: str = "sinusoid",
-              check_samples: bool = True) -> Dict[str, object]:
+def run_sweep(
+    planner: Planner, n: int = 1000, seed: int = 0, method: str = "sinusoid", check_samples: bool = True
+) -> Dict[str, object]:
     """Plan n cases; returns errors, plan times and the limit check."""
     cases = random_cases(planner, n, seed)
     plans, times = [], []
@@ -57,8 +58,9 @@ def run_sweep(planner: Planner, n: int = 1000, seed: int = 0, method: str = "sin
     fin = integrate_many(planner.system, [p.script for p in plans])
     t_verify = time.perf_counter() - t0
     psi_err = np.array([abs(wrap_angle(f - c[1])) for f, c in zip(fin, cases)])
-    shape_err = np.array([np.max(np.abs(p.script.eval(np.array([p.script.duration]))[0][:, 0] - c[2]))
-                          for p, c in zip(plans, cases)])
+    shape_err = np.array(
+        [np.max(np.abs(p.script.eval(np.array([p.script.duration]))[0][:, 0] - c[2])) for p, c in zip(plans, cases)]
+    )
     pred_err = np.array([abs(f - p.predicted_final_psi3) for f, p in zip(fin, plans)])
     box = planner.box
     lo, hi = np.asarray(box.lower)[:, None], np.asarray(box.upper)[:, None]
@@ -69,7 +71,15 @@ def run_sweep(planner: Planner, n: int = 1000, seed: int = 0, method: str = "sin
             q = p.script.eval(p.script.knot_times(p.knot_spacing))[0]
             n_samples += q.shape[1]
             worst = min(worst, float(np.min(q - lo)), float(np.min(hi - q)))
-    return {"cases": cases, "plans": plans, "psi3_error": psi_err, "shape_error": shape_err,
-            "prediction_error": pred_err, "plan_times": np.array(times), "verify_time": t_verify,
-            "min_margin_distance": worst, "samples": n_samples,
-            "loops": np.array([p.loop_count for p in plans])}
+    return {
+        "cases": cases,
+        "plans": plans,
+        "psi3_error": psi_err,
+        "shape_error": shape_err,
+        "prediction_error": pred_err,
+        "plan_times": np.array(times),
+        "verify_time": t_verify,
+        "min_margin_distance": worst,
+        "samples": n_samples,
+        "loops": np.array([p.loop_count for p in plans]),
+    }

@@ -81,13 +81,16 @@ class SkaterSystem(System):
         k = self.k
         a1, a2, a3 = k.a(p1, p2)
         v = 1.0 / (a1 + a2 + a3)
-        return 2 * v * v * (a1 * k.k23 * np.sin(p2) - a3 * k.k12 * np.sin(p1)
-                            + a2 * k.k13 * np.sin(np.subtract(p1, p2)))
+        return (
+            2 * v * v * (a1 * k.k23 * np.sin(p2) - a3 * k.k12 * np.sin(p1) + a2 * k.k13 * np.sin(np.subtract(p1, p2)))
+        )
 
     def grad_xi(self, p1, p2, h: float = 1e-6):
         """Gradient of xi (central differences of the closed form)."""
-        return ((self.xi(p1 + h, p2) - self.xi(p1 - h, p2)) / (2 * h),
-                (self.xi(p1, p2 + h) - self.xi(p1, p2 - h)) / (2 * h))
+        return (
+            (self.xi(p1 + h, p2) - self.xi(p1 - h, p2)) / (2 * h),
+            (self.xi(p1, p2 + h) - self.xi(p1, p2 - h)) / (2 * h),
+        )
 
 
 class UnicycleSystem(System):

@@ -62,8 +62,9 @@ def _casadi():
     try:
         import casadi
     except ImportError as e:  # pragma: no cover - installed by scripts/pydeps.sh
-        raise TimeOptimalError("method time_optimal needs casadi (scripts/pydeps.sh installs the pinned wheel "
-                               f"into .deps/python): {e}") from None
+        raise TimeOptimalError(
+            f"method time_optimal needs casadi (scripts/pydeps.sh installs the pinned wheel into .deps/python): {e}"
+        ) from None
     return casadi
 
 
@@ -134,8 +135,10 @@ class MotorModel:
         """(lowest, highest) joint torque [N m] available at speed omega [rad/s]."""
         n, g = self.gear_ratio, self.gear_ratio * self.torque_constant / self.resistance
         w = np.asarray(omega, dtype=float)
-        return (np.maximum(-effort, g * (-self.max_voltage - self.back_emf * n * w)),
-                np.minimum(effort, g * (self.max_voltage - self.back_emf * n * w)))
+        return (
+            np.maximum(-effort, g * (-self.max_voltage - self.back_emf * n * w)),
+            np.minimum(effort, g * (self.max_voltage - self.back_emf * n * w)),
+        )
 
 
 @dataclass(frozen=True)
@@ -360,8 +363,9 @@ def sample_times(script: Script, dt: float = 2e-4) -> np.ndarray:
     return t
 
 
-def check_limits(script: Script, dyn: ArmDynamics, limits: ActuatorLimits, box: Box,
-                 t: Optional[np.ndarray] = None) -> LimitReport:
+def check_limits(
+    script: Script, dyn: ArmDynamics, limits: ActuatorLimits, box: Box, t: Optional[np.ndarray] = None
+) -> LimitReport:
     """Every limit at the sample times (sample_times by default) and the box exactly (QuadraticPath
     extrema; other curves densely sampled)."""
     t = sample_times(script) if t is None else t
@@ -374,15 +378,22 @@ def check_limits(script: Script, dyn: ArmDynamics, limits: ActuatorLimits, box: 
         blo, bhi = seg.curve.bounds()
         dist = min(dist, float(np.min(np.minimum(blo - lo, hi - bhi))))
     eff, vel = np.asarray(limits.effort)[:, None], np.asarray(limits.velocity)[:, None]
-    return LimitReport(voltage=float(np.max(np.abs(volt)) / limits.voltage), torque=float(np.max(np.abs(tau) / eff)),
-                       velocity=float(np.max(np.abs(v) / vel)),
-                       acceleration=float(np.max(np.abs(a)) / limits.max_acceleration), box_distance=dist,
-                       samples=int(t.size), max_torque=float(np.max(np.abs(tau))), max_speed=float(np.max(np.abs(v))),
-                       max_accel=float(np.max(np.abs(a))))
+    return LimitReport(
+        voltage=float(np.max(np.abs(volt)) / limits.voltage),
+        torque=float(np.max(np.abs(tau) / eff)),
+        velocity=float(np.max(np.abs(v) / vel)),
+        acceleration=float(np.max(np.abs(a)) / limits.max_acceleration),
+        box_distance=dist,
+        samples=int(t.size),
+        max_torque=float(np.max(np.abs(tau))),
+        max_speed=float(np.max(np.abs(v))),
+        max_accel=float(np.max(np.abs(a))),
+    )
 
 
-def stretch_factor(script: Script, dyn: ArmDynamics, limits: ActuatorLimits, t: Optional[np.ndarray] = None,
-                   headroom: float = 1e-6) -> float:
+def stretch_factor(
+    script: Script, dyn: ArmDynamics, limits: ActuatorLimits, t: Optional[np.ndarray] = None, headroom: float = 1e-6
+) -> float:
     """Least f >= 1 such that the script run f times slower is within every torque, voltage,
     speed and acceleration limit at the sample times, with `headroom` (relative) to spare.  Under
     t -> f t: omega / f, psi'' / f^2, tau / f^2 (tau is quadratic in (omega, psi'')), so the
@@ -400,8 +411,12 @@ def stretch_factor(script: Script, dyn: ArmDynamics, limits: ActuatorLimits, t: 
 
     def ok(f):
         y = 1.0 / f
-        return (np.all(np.abs(A * y * y + B * y) <= s * limits.voltage) and np.all(np.abs(tau) * y * y <= s * eff)
-                and np.all(np.abs(v) * y <= s * vel) and np.all(np.abs(a) * y * y <= s * limits.max_acceleration))
+        return (
+            np.all(np.abs(A * y * y + B * y) <= s * limits.voltage)
+            and np.all(np.abs(tau) * y * y <= s * eff)
+            and np.all(np.abs(v) * y <= s * vel)
+            and np.all(np.abs(a) * y * y <= s * limits.max_acceleration)
+        )
 
     if ok(1.0):
         return 1.0
@@ -424,8 +439,15 @@ def stretch_script(script: Script, f: float) -> Script:
 # TOPP (baseline and initial guesses)
 
 
-def topp_segment(curve: Curve, dyn: ArmDynamics, limits: ActuatorLimits, kind: str = "move", phase: float = 0.0,
-                 grid: int = 2000, emf_iterations: int = 3) -> Optional[ToppSegment]:
+def topp_segment(
+    curve: Curve,
+    dyn: ArmDynamics,
+    limits: ActuatorLimits,
+    kind: str = "move",
+    phase: float = 0.0,
+    grid: int = 2000,
+    emf_iterations: int = 3,
+) -> Optional[ToppSegment]:
     """The curve rest-to-rest in the least time within the limits (TOPP-RA on `grid` intervals).
     Constraints, linear in (a = s'', x = s'^2) at each grid point:  |p'_j s'' + p''_j x| <= a_max,
     x p'_j^2 <= v_j^2, |alpha_j s'' + beta_j x| <= effort_j and the voltage  -V - e_j <=
@@ -547,9 +569,18 @@ class Transcription:
     """The NLP of the module doc for one interval count N, built once; solve() per (start, end,
     delta, initial guess)."""
 
-    def __init__(self, system, dyn: ArmDynamics, limits: ActuatorLimits, box: Box, N: int, guard: float = 1e-4,
-                 regularisation: float = 1e-7, max_iter: int = 3000,
-                 torque_points: Sequence[float] = (0.0, 1.0)) -> None:
+    def __init__(
+        self,
+        system,
+        dyn: ArmDynamics,
+        limits: ActuatorLimits,
+        box: Box,
+        N: int,
+        guard: float = 1e-4,
+        regularisation: float = 1e-7,
+        max_iter: int = 3000,
+        torque_points: Sequence[float] = (0.0, 1.0),
+    ) -> None:
         ca = _casadi()
         from .min_effort import skater_b_casadi
 
@@ -592,13 +623,19 @@ class Transcription:
         # smoothness: a small penalty on acceleration jumps (bang-bang optima are flat in some
         # directions; without it IPOPT's controls chatter on singular arcs), in (100 rad/s^2)^2 s
         dU = U[:, 1:] - U[:, :-1]
-        obj = T + regularisation * ca.sum2(ca.sum1(dU * dU) * H[:, 1:]) / 100.0 ** 2
+        obj = T + regularisation * ca.sum2(ca.sum1(dU * dU) * H[:, 1:]) / 100.0**2
         p = ca.MX.sym("p")  # the phase asked
         g = ca.vertcat(ca.vec(dfc), ca.sum2(phs) - p, ca.vec(lims), ca.vec(poss), ca.vec(H[:, 1:] - H[:, :-1]))
         self.ng = (4 * N, 1, 4 * len(torque_points) * N, 6 * N, N - 1)
-        opts = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-9,
-                "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": max_iter,
-                "ipopt.mu_strategy": "adaptive"}
+        opts = {
+            "ipopt.print_level": 0,
+            "print_time": 0,
+            "ipopt.sb": "yes",
+            "ipopt.tol": 1e-9,
+            "ipopt.constr_viol_tol": 1e-10,
+            "ipopt.max_iter": max_iter,
+            "ipopt.mu_strategy": "adaptive",
+        }
         self.solver = ca.nlpsol("time_optimal", "ipopt", {"x": z, "p": p, "f": obj, "g": g}, opts)
 
     def bounds(self, start, end, guard: Optional[float] = None):
@@ -626,8 +663,8 @@ class Transcription:
     def unpack(self, z: np.ndarray):
         N = self.N
         X = z[: 4 * (N + 1)].reshape(N + 1, 4).T
-        U = z[4 * (N + 1): 4 * (N + 1) + 2 * N].reshape(N, 2).T
-        return X, U, float(np.sum(z[4 * (N + 1) + 2 * N:]))
+        U = z[4 * (N + 1) : 4 * (N + 1) + 2 * N].reshape(N, 2).T
+        return X, U, float(np.sum(z[4 * (N + 1) + 2 * N :]))
 
     def solve(self, start, end, delta: float, z0: np.ndarray, guard: Optional[float] = None):
         """IPOPT from z0 for the phase delta [rad], the box `guard` [rad] inside the margin box at
@@ -698,9 +735,17 @@ class TimeOptimalPlanner:
     as few max-phase loops as give delta), stopping at the first count slower than a smaller one
     (unless not stop_when_slower), and keeps the fastest; intervals = per_loop * n + 40."""
 
-    def __init__(self, planner, limits: ActuatorLimits, per_loop: int = 64, extra_counts: int = 2,
-                 guard: float = 1e-4, phase_tolerance: float = 1e-9, max_iter: int = 3000,
-                 stop_when_slower: bool = True) -> None:
+    def __init__(
+        self,
+        planner,
+        limits: ActuatorLimits,
+        per_loop: int = 64,
+        extra_counts: int = 2,
+        guard: float = 1e-4,
+        phase_tolerance: float = 1e-9,
+        max_iter: int = 3000,
+        stop_when_slower: bool = True,
+    ) -> None:
         self.planner = planner
         self.system = planner.system
         if not hasattr(self.system, "k"):
@@ -714,8 +759,9 @@ class TimeOptimalPlanner:
 
     def transcription(self, N: int) -> Transcription:
         if N not in self._nlp:
-            self._nlp[N] = Transcription(self.system, self.dyn, self.limits, self.box, N, self.guard,
-                                         max_iter=self.max_iter)
+            self._nlp[N] = Transcription(
+                self.system, self.dyn, self.limits, self.box, N, self.guard, max_iter=self.max_iter
+            )
         return self._nlp[N]
 
     def baseline(self, start_shape, end_shape, delta: float, loops: Optional[int] = None, method: str = "max_phase"):
@@ -724,14 +770,16 @@ class TimeOptimalPlanner:
 
         s = np.asarray(start_shape, dtype=float)
         try:
-            plan = self.planner.plan_reorient([s[0], s[1], 0.0], delta, end_shape, method=method, relative=True,
-                                              shorter_way=False, loop_count=loops)
+            plan = self.planner.plan_reorient(
+                [s[0], s[1], 0.0], delta, end_shape, method=method, relative=True, shorter_way=False, loop_count=loops
+            )
         except PlanError as e:
             raise TimeOptimalError(str(e)) from None
         return plan, topp_script(plan.script, self.dyn, self.limits)
 
-    def solve_count(self, start, end, delta: float, n: int, N: Optional[int] = None,
-                    family: str = "max_phase") -> Tuple[Solution, Script]:
+    def solve_count(
+        self, start, end, delta: float, n: int, N: Optional[int] = None, family: str = "max_phase"
+    ) -> Tuple[Solution, Script]:
         """The transcription from the TOPP-timed script of n loops of `family`; (solution, that
         TOPP-timed script)."""
         plan, base = self.baseline(start, end, delta, n, method=family)
@@ -773,10 +821,12 @@ class TimeOptimalPlanner:
             raise TimeOptimalError(f"phase {delta!r} rad must be finite and non-zero")
         for name, p in (("start", start), ("end", end)):
             if not self.box.contains(p, -self.guard):
-                raise TimeOptimalError(f"{name} shape ({p[0]:.6g}, {p[1]:.6g}) rad is not inside the joint limits less "
-                                       f"the margin {self.planner.config.margin} and the guard {self.guard} rad: "
-                                       f"[{self.box.lower[0] + self.guard:.6g}, "
-                                       f"{self.box.upper[0] - self.guard:.6g}] rad")
+                raise TimeOptimalError(
+                    f"{name} shape ({p[0]:.6g}, {p[1]:.6g}) rad is not inside the joint limits less "
+                    f"the margin {self.planner.config.margin} and the guard {self.guard} rad: "
+                    f"[{self.box.lower[0] + self.guard:.6g}, "
+                    f"{self.box.upper[0] - self.guard:.6g}] rad"
+                )
         if counts is None:
             usable = self.planner.family("max_phase").max_phase * (1.0 - 1e-6)
             n0 = max(1, int(math.ceil(abs(delta) / usable)))
@@ -799,8 +849,10 @@ class TimeOptimalPlanner:
                 best = sol
         if best is None:
             if not scripts:
-                raise TimeOptimalError(f"no plan of {delta:.6g} rad with {list(counts)} loops: "
-                                       + "; ".join(f"{n}: {m}" for n, m in status.items()))
+                raise TimeOptimalError(
+                    f"no plan of {delta:.6g} rad with {list(counts)} loops: "
+                    + "; ".join(f"{n}: {m}" for n, m in status.items())
+                )
             # every solve failed: the fastest TOPP-timed geometric script (within the limits: topp_script)
             n = min(base, key=base.get)
             why = "IPOPT: " + ", ".join(f"{k} loops {v}" for k, v in status.items())
@@ -838,8 +890,15 @@ def time_optimal_planner(planner) -> TimeOptimalPlanner:
     return cached
 
 
-def plan_reorient(planner, start, target_psi3: float, target_shape=None, relative: bool = False,
-                  shorter_way: bool = True, loop_count: Optional[int] = None):
+def plan_reorient(
+    planner,
+    start,
+    target_psi3: float,
+    target_shape=None,
+    relative: bool = False,
+    shorter_way: bool = True,
+    loop_count: Optional[int] = None,
+):
     """Planner.plan_reorient for method time_optimal: the same arguments and checks (start in the
     hard limits, target shape in the margin box, the target the shorter way round unless not
     `shorter_way`); one least-time path from the start shape (a TOPP-timed straight move into
@@ -883,13 +942,23 @@ def plan_reorient(planner, start, target_psi3: float, target_shape=None, relativ
     amax = max([1e-9] + [float(np.max(np.abs(script.eval(sample_times(script, 1e-3))[2])))])
     h = min(planner.config.max_knot_spacing, 0.95 * math.sqrt(8.0 * planner.config.knot_tolerance / amax))
     if script.duration / h > planner.config.max_knots:
-        raise PlanError(f"the script lasts {script.duration:.6g} s: at the knot spacing {h:.3g} s it needs "
-                        f"{script.duration / h:.4g} knots, more than max_knots = {planner.config.max_knots}")
+        raise PlanError(
+            f"the script lasts {script.duration:.6g} s: at the knot spacing {h:.3g} s it needs "
+            f"{script.duration / h:.4g} knots, more than max_knots = {planner.config.max_knots}"
+        )
     amp = 0.0
     if segs:
         pts = script.eval(np.linspace(0.0, script.duration, 2001))[0]
         amp = float(np.max(np.linalg.norm(pts - p1[:, None], axis=0)))
-    plan = Plan(script, "time_optimal", target_psi3=target, loop_count=n, loop_amplitude=amp, phase_per_loop=per,
-                model=planner.model, knot_spacing=h)
+    plan = Plan(
+        script,
+        "time_optimal",
+        target_psi3=target,
+        loop_count=n,
+        loop_amplitude=amp,
+        phase_per_loop=per,
+        model=planner.model,
+        knot_spacing=h,
+    )
     plan.time_optimal = res  # what was compared (TimeOptimalResult; its `fallback` says if IPOPT failed)
     return plan

@@ -24,14 +24,15 @@ def integrate_script(system: System, script: Script, rtol: float = 1e-12, atol: 
     psi3 = script.start_psi3
     off = script.offsets
     for i, seg in enumerate(script.segments):
+
         def f(t, y):
             p, v, _ = script.eval(np.array([t]))
             b1, b2 = system.b(p[0, 0], p[1, 0])
             return [b1 * v[0, 0] + b2 * v[1, 0]]
+
         # evaluate strictly inside the segment (script.eval picks the segment by time)
         eps = 1e-12 * max(1.0, seg.duration)
-        sol = integrate.solve_ivp(f, (off[i] + eps, off[i + 1] - eps), [psi3], method="DOP853",
-                                  rtol=rtol, atol=atol)
+        sol = integrate.solve_ivp(f, (off[i] + eps, off[i + 1] - eps), [psi3], method="DOP853", rtol=rtol, atol=atol)
         psi3 = float(sol.y[0, -1])
     return psi3
 
@@ -48,8 +49,9 @@ def _sigma(tau, Ta):
     return s, sd
 
 
-def integrate_many(system: System, scripts: Sequence[Script], rtol: float = 1e-11, atol: float = 1e-12,
-                   chunk: int = 256) -> np.ndarray:
+def integrate_many(
+    system: System, scripts: Sequence[Script], rtol: float = 1e-11, atol: float = 1e-12, chunk: int = 256
+) -> np.ndarray:
     """Final psi3 of every script (vectorised adaptive integration of eq. 2.5) [rad]."""
     lines: List[tuple] = []
     loops: List[tuple] = []
@@ -57,13 +59,18 @@ def integrate_many(system: System, scripts: Sequence[Script], rtol: float = 1e-1
     for j, sc in enumerate(scripts):
         for seg in sc.segments:
             rec = (j, seg)
-            (lines if isinstance(seg.curve, Line) else loops if isinstance(seg.curve, (FourierLoop, Warped))
-             else others).append(rec)
+            (
+                lines
+                if isinstance(seg.curve, Line)
+                else loops
+                if isinstance(seg.curve, (FourierLoop, Warped))
+                else others
+            ).append(rec)
     out = np.array([sc.start_psi3 for sc in scripts], dtype=float)
 
     def run(recs, rhs_builder):
         for k in range(0, len(recs), chunk):
-            part = recs[k:k + chunk]
+            part = recs[k : k + chunk]
             rhs = rhs_builder([r[1] for r in part])
             sol = integrate.solve_ivp(rhs, (0.0, 1.0), np.zeros(len(part)), method="DOP853", rtol=rtol, atol=atol)
             np.add.at(out, [r[0] for r in part], sol.y[:, -1])
@@ -78,6 +85,7 @@ def integrate_many(system: System, scripts: Sequence[Script], rtol: float = 1e-1
             p = a + d * s[:, None]
             b1, b2 = system.b(p[:, 0], p[:, 1])
             return (b1 * d[:, 0] + b2 * d[:, 1]) * sd  # dpsi3/dtau = b . dpsi/dsigma dsigma/dtau
+
         return f
 
     def loop_rhs(segs):
@@ -115,6 +123,7 @@ def integrate_many(system: System, scripts: Sequence[Script], rtol: float = 1e-1
             dp = w[:, None] * np.sum((B * cs - A * sn) * n[None, :, None], axis=1)
             b1, b2 = system.b(p[:, 0], p[:, 1])
             return (b1 * dp[:, 0] + b2 * dp[:, 1]) * sd
+
         return f
 
     run(lines, line_rhs)

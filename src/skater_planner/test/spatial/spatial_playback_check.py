@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest: spatial_playback + robot_state_publisher put Example Satellite 1 on tf consistently
 with the published /joint_states (yaw-pitch-roll shoulder chain, r1 offset) and the attitude."""
+
 import sys
 import os
 import unittest
@@ -21,9 +22,13 @@ from skater_planner.spatial.io import rpy_matrix  # noqa: E402
 
 def quat_matrix(q):
     x, y, z, w = q.x, q.y, q.z, q.w
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 class TestPlaybackTf(unittest.TestCase):

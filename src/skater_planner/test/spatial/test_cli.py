@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """scripter3d end to end (no ROS master): trajectories, PNG, printed errors, bad inputs."""
+
 import os
 import subprocess
 import sys
@@ -46,8 +47,10 @@ class TestCli(unittest.TestCase):
     def test_satellite_targets_file(self):
         tf = os.path.join(self.d, "t.yaml")
         with open(tf, "w") as f:
-            yaml.safe_dump({"start": {"attitude": {"rpy": [0.1, 0.2, 0.3]}},
-                            "target": {"attitude": {"rotvec": [1.0, -2.0, 0.5]}}}, f)
+            yaml.safe_dump(
+                {"start": {"attitude": {"rpy": [0.1, 0.2, 0.3]}}, "target": {"attitude": {"rotvec": [1.0, -2.0, 0.5]}}},
+                f,
+            )
         out = os.path.join(self.d, "s.yaml")
         r = run("satellite", "--targets", tf, "--method", "circle", "--out", out)
         self.assertEqual(r.returncode, 0, r.stderr)

@@ -2,6 +2,7 @@
 """The general three-body planner (§5.2-5.3) on Example Satellite 1: 200 random start/target
 configurations verified by integrating the full 3-D kinematics (eq. 2.3, momentum equation from
 the 9x9 J, RKMK4) along the produced joint paths; joint limits on every sample; bad inputs."""
+
 import os
 import sys
 import unittest
@@ -13,8 +14,7 @@ try:
 except ImportError:  # source tree without a catkin build
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
-from skater_planner.spatial.general import (GeneralPlanner, random_configs, segment_shapes,
-                                            stack_plans, verify_plans)
+from skater_planner.spatial.general import GeneralPlanner, random_configs, segment_shapes, stack_plans, verify_plans
 
 
 class TestGeneral(unittest.TestCase):
@@ -27,8 +27,10 @@ class TestGeneral(unittest.TestCase):
         rng = np.random.default_rng(seed)
         st = random_configs(self.model, n, rng)
         tg = random_configs(self.model, n, rng)
-        plans = [self.planner.plan(st[0][i], st[1][i], st[2][i], tg[0][i], tg[1][i], tg[2][i],
-                                   method=method) for i in range(n)]
+        plans = [
+            self.planner.plan(st[0][i], st[1][i], st[2][i], tg[0][i], tg[1][i], tg[2][i], method=method)
+            for i in range(n)
+        ]
         res = verify_plans(self.model, st, plans)
         return plans, res
 
@@ -53,10 +55,12 @@ class TestGeneral(unittest.TestCase):
         loops = np.array([p.loops for p in plans])
         eff = np.array([p.effort for p in plans])
         self.assertTrue(np.all(man <= 5))
-        print(f"\n[memo, 200 plans] attitude err max {res['attitude'].max():.2e} rad, shape err max "
-              f"{res['shape'].max():.2e} rad, manoeuvres {man.min()}-{man.max()} (mean {man.mean():.2f}),"
-              f" loops mean {loops.mean():.1f} max {loops.max()}, effort median {np.median(eff):.1f} "
-              f"rad^2/s, worst shoulder angle {worst:.3f} rad")
+        print(
+            f"\n[memo, 200 plans] attitude err max {res['attitude'].max():.2e} rad, shape err max "
+            f"{res['shape'].max():.2e} rad, manoeuvres {man.min()}-{man.max()} (mean {man.mean():.2f}),"
+            f" loops mean {loops.mean():.1f} max {loops.max()}, effort median {np.median(eff):.1f} "
+            f"rad^2/s, worst shoulder angle {worst:.3f} rad"
+        )
 
     def test_euler_variant(self):
         plans, res = self._sweep(40, "euler", 22)
@@ -140,8 +144,8 @@ class TestGeneral(unittest.TestCase):
         pl = self.planner
         segs, man = pl._manoeuvre("A", 0.4, 3, "t")
         from skater_planner.spatial.general import GeneralPlan
-        plan = GeneralPlan(segs, np.eye(3), 0.0, 1, man.n_loops, 0.0, "t",
-                           (so3.rot(pl.nA, 0.4), np.eye(3), np.eye(3)))
+
+        plan = GeneralPlan(segs, np.eye(3), 0.0, 1, man.n_loops, 0.0, "t", (so3.rot(pl.nA, 0.4), np.eye(3), np.eye(3)))
         I = np.eye(3)[None]
         res = verify_plans(self.model, (I, I, I), [plan])
         self.assertLess(float(res["attitude"][0]), 1e-7)

@@ -6,6 +6,7 @@ centres of mass (positions differentiated by central finite differences along R_
 and their own inertia tensors, with the system centre of mass held fixed (zero linear momentum)
 -- none of the M_ij/K_ij algebra is used.
 """
+
 import os
 import sys
 import unittest
@@ -118,17 +119,25 @@ class TestModel(unittest.TestCase):
     def test_appb_comparison(self):
         """Computed from the stated geometry vs the memo's printed matrices (doc/spatial.md)."""
         rows = {r[0]: r for r in appb.comparison()}
-        agree = ["eps12 = eps23 [kg]", "eps13 [kg]", "J22 (body inertia) [kg m^2]", "M22 [kg m^2]",
-                 "M12 [m]", "M13 = -M12 [m]", "K12 [kg m]", "K13 [kg m]"]
+        agree = [
+            "eps12 = eps23 [kg]",
+            "eps13 [kg]",
+            "J22 (body inertia) [kg m^2]",
+            "M22 [kg m^2]",
+            "M12 [m]",
+            "M13 = -M12 [m]",
+            "K12 [kg m]",
+            "K13 [kg m]",
+        ]
         for k in agree:
             self.assertLess(rows[k][3], 0.2, k)
         # the differences the doc explains, with their explanations checked numerically
         m = self.sat
         arm = m.bodies[0]
-        about_end = arm.inertia[1, 1] + arm.mass * 0.5 ** 2
+        about_end = arm.inertia[1, 1] + arm.mass * 0.5**2
         memo = appb.memo_printed()
         self.assertAlmostEqual(about_end, memo["J11"][1, 1], delta=0.05)  # 13.49 vs 13.5
-        self.assertAlmostEqual(memo["M11"][1, 1] - m.M["11"][1, 1], arm.mass * 0.5 ** 2, delta=0.05)
+        self.assertAlmostEqual(memo["M11"][1, 1] - m.M["11"][1, 1], arm.mass * 0.5**2, delta=0.05)
         self.assertAlmostEqual(abs(memo["K23"][1, 2]), abs(m.eps23 * 0.5 + m.eps13 * -1.0), delta=0.1)
         self.assertAlmostEqual(abs(m.K["23"][1, 2]) * abs(m.M["23"][1, 2]), 10.0, places=9)
         self.assertGreater(rows["J23 block at home [kg m^2]"][3], 8.0)
@@ -156,10 +165,14 @@ class TestModel(unittest.TestCase):
             m.check_planar_axis(np.array([0.0, 0.6, 0.8]))
 
     def test_bad_inputs_named(self):
-        good = {"bodies": {"arm1": {"mass": 1.0, "inertia": [1, 1, 1]},
-                           "body": {"mass": 2.0, "inertia": [1, 1, 1]},
-                           "arm2": {"mass": 1.0, "inertia": [1, 1, 1]}},
-                "joints": {"r1": [-1, 0, 0], "r3": [1, 0, 0], "d1": [-1, 0, 0], "d3": [1, 0, 0]}}
+        good = {
+            "bodies": {
+                "arm1": {"mass": 1.0, "inertia": [1, 1, 1]},
+                "body": {"mass": 2.0, "inertia": [1, 1, 1]},
+                "arm2": {"mass": 1.0, "inertia": [1, 1, 1]},
+            },
+            "joints": {"r1": [-1, 0, 0], "r3": [1, 0, 0], "d1": [-1, 0, 0], "d3": [1, 0, 0]},
+        }
         model_from_dict(good)
         import copy
 

@@ -4,6 +4,7 @@ script, planned for the planar restriction of Example Satellite 1 (k_ij from the
 turns the 3-D body by the requested angle about the restriction axis when the full 3-D
 kinematics are integrated along it. (The 3-D planner itself uses the vectorised loops of
 spatial/planar.py; this checks that both planners see the same planar system.)"""
+
 import math
 import os
 import sys
@@ -23,6 +24,7 @@ class TestPlanarReuse(unittest.TestCase):
     def test_issue3_planner_script_in_3d(self):
         from skater_planner.planner import Planner, PlannerConfig
         from skater_planner.systems import SkaterSystem
+
         m = appb.example_satellite_1()
         nA, _ = m.planar_axes()
         k = planar_coefficients(m.planar_k(nA))

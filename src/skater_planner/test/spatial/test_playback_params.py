@@ -3,6 +3,7 @@
 node itself turns a bad parameter into its FATAL message and exit 2, not a traceback (issue 16).
 The node check starts a private rosmaster on a free loopback port; skipped (and says so) where
 rosmaster is not installed."""
+
 import os
 import shutil
 import socket
@@ -34,15 +35,17 @@ class TestPlaybackConfig(unittest.TestCase):
         self.assertEqual((c.rate, c.speedup, c.loop, c.seed), (30.0, 2.5, False, 4))
 
     def test_bad_values_named(self):
-        for key, value, words in (("~rate", "abc", ("'~rate'", "'abc'", "not a number")),
-                                  ("~rate", 0.5, ("'~rate'", "0.5", "[1, 1000]")),
-                                  ("~rate", float("nan"), ("'~rate'", "nan")),
-                                  ("~speedup", 0.0, ("'~speedup'", "(0, 1000]")),
-                                  ("~speedup", [1], ("'~speedup'", "[1]")),
-                                  ("~loop", "yes", ("'~loop'", "'yes'", "true or false")),
-                                  ("~frame_id", "", ("'~frame_id'",)),
-                                  ("~seed", 1.5, ("'~seed'", "1.5")),
-                                  ("~trajectory", 3, ("'~trajectory'", "3"))):
+        for key, value, words in (
+            ("~rate", "abc", ("'~rate'", "'abc'", "not a number")),
+            ("~rate", 0.5, ("'~rate'", "0.5", "[1, 1000]")),
+            ("~rate", float("nan"), ("'~rate'", "nan")),
+            ("~speedup", 0.0, ("'~speedup'", "(0, 1000]")),
+            ("~speedup", [1], ("'~speedup'", "[1]")),
+            ("~loop", "yes", ("'~loop'", "'yes'", "true or false")),
+            ("~frame_id", "", ("'~frame_id'",)),
+            ("~seed", 1.5, ("'~seed'", "1.5")),
+            ("~trajectory", 3, ("'~trajectory'", "3")),
+        ):
             with self.assertRaises(SpatialError) as cm:
                 PlaybackConfig.from_params(getter({key: value}))
             for w in words:
@@ -59,11 +62,16 @@ class TestPlaybackNode(unittest.TestCase):
         with socket.socket() as s:
             s.bind(("127.0.0.1", 0))
             port = s.getsockname()[1]
-        env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1",
-                   PATH="/usr/bin:" + os.environ.get("PATH", ""))
+        env = dict(
+            os.environ,
+            ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+            ROS_HOSTNAME="127.0.0.1",
+            PATH="/usr/bin:" + os.environ.get("PATH", ""),
+        )
         env.pop("ROS_IP", None)
-        master = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env,
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        master = subprocess.Popen(
+            ["rosmaster", "--core", "-p", str(port)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         try:
             deadline = time.monotonic() + 30.0
             while time.monotonic() < deadline:  # wait until the master listens
@@ -72,8 +80,9 @@ class TestPlaybackNode(unittest.TestCase):
                     break
                 except OSError:
                     time.sleep(0.1)
-            r = subprocess.run([sys.executable, NODE, "_rate:=abc"], capture_output=True, text=True,
-                               env=env, timeout=60)
+            r = subprocess.run(
+                [sys.executable, NODE, "_rate:=abc"], capture_output=True, text=True, env=env, timeout=60
+            )
         finally:
             master.terminate()
             master.wait(timeout=10)

@@ -2,6 +2,7 @@
 """Satellite with two rotors (§5.1): kinematics vs the general model, Prop. 6 (phase = enclosed
 spherical area, the three cases), the two-step planner over 1000 random start/target attitudes
 (arcs and the minimum-effort circle), and bad inputs."""
+
 import math
 import os
 import sys
@@ -16,8 +17,7 @@ except ImportError:  # source tree without a catkin build
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
 from skater_planner.spatial import appb, so3
 from skater_planner.spatial.model import Body, ThreeBodyModel
-from skater_planner.spatial.satellite import (RotorSatellite, polygon_segments,
-                                              spherical_polygon_area, twist_about)
+from skater_planner.spatial.satellite import RotorSatellite, polygon_segments, spherical_polygon_area, twist_about
 
 
 def load(name):
@@ -215,8 +215,7 @@ class TestSatellite(unittest.TestCase):
         with self.assertRaisesRegex(so3.SpatialError, "collinear"):
             RotorSatellite(np.eye(3), [np.diag([0.5, 0.3, 0.3])] * 2, [[1, 0, 0], [-2, 0, 1e-9]])
         with self.assertRaisesRegex(so3.SpatialError, "Assumption 1"):
-            RotorSatellite(np.eye(3), [np.diag([0.5, 0.3, 0.4]), np.diag([0.3, 0.5, 0.3])],
-                           [[1, 0, 0], [0, 1, 0]])
+            RotorSatellite(np.eye(3), [np.diag([0.5, 0.3, 0.4]), np.diag([0.3, 0.5, 0.3])], [[1, 0, 0], [0, 1, 0]])
         with self.assertRaisesRegex(so3.SpatialError, "method = 'spiral'"):
             s.plan(np.eye(3), np.eye(3), "spiral")
 

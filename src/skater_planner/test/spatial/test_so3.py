@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """SO(3) toolkit: exp/log, validation errors, and the Lie-group integrators against a closed form
 (a body rate turning about b0 at constant speed) and by orthogonality."""
+
 import math
 import os
 import sys

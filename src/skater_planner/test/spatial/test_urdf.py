@@ -2,6 +2,7 @@
 """URDF of Example Satellite 1: it is exactly the generator's output from the YAML model (no
 hand-copied numbers), parses back to the same M_ij/K_ij, and its yaw-pitch-roll shoulder chain
 reproduces the shoulder rotations from the joint angles the CLI/playback write."""
+
 import os
 import sys
 import unittest
@@ -67,10 +68,19 @@ class TestUrdf(unittest.TestCase):
 
 class TestPlaybackCore(unittest.TestCase):
     def doc(self):
-        return {"joint_names": ["arm1_yaw_joint", "arm1_pitch_joint", "arm1_roll_joint",
-                                "arm2_yaw_joint", "arm2_pitch_joint", "arm2_roll_joint"],
-                "t": [0.0, 1.0, 2.0], "positions": [[0] * 6, [1] * 6, [2] * 6],
-                "attitude_xyzw": [[0, 0, 0, 1], [0, 0, 1, 0], [0, 0, 0, -1]]}
+        return {
+            "joint_names": [
+                "arm1_yaw_joint",
+                "arm1_pitch_joint",
+                "arm1_roll_joint",
+                "arm2_yaw_joint",
+                "arm2_pitch_joint",
+                "arm2_roll_joint",
+            ],
+            "t": [0.0, 1.0, 2.0],
+            "positions": [[0] * 6, [1] * 6, [2] * 6],
+            "attitude_xyzw": [[0, 0, 0, 1], [0, 0, 1, 0], [0, 0, 0, -1]],
+        }
 
     def test_sample(self):
         tr = Trajectory.from_dict(self.doc())

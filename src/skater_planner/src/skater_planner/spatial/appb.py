@@ -50,6 +50,7 @@ def comparison() -> List[Tuple[str, str, str, float, str]]:
     """Rows (quantity, memo, computed, max |difference|, verdict)."""
     m = example_satellite_1()
     p = memo_printed()
+
     def fmt(a):
         a = np.asarray(a, float)
         if a.ndim == 2 and np.allclose(a, np.diag(np.diag(a))):
@@ -64,14 +65,26 @@ def comparison() -> List[Tuple[str, str, str, float, str]]:
 
     row("eps12 = eps23 [kg]", p["eps12"], m.eps12, "agree (memo rounds 22.22)")
     row("eps13 [kg]", p["eps13"], m.eps13, "agree (memo truncates 8.889)")
-    row("J11 = J33 (arm inertia) [kg m^2]", p["J11"], m.bodies[0].inertia,
+    row(
+        "J11 = J33 (arm inertia) [kg m^2]",
+        p["J11"],
+        m.bodies[0].inertia,
         "DIFFER: memo's 13.5 is the arm's inertia about its shoulder end, m(a^2/4 + L^2/3); "
-        "App. A needs it about the centre of mass, m(3a^2 + L^2)/12 = 3.49")
-    row("J22 (body inertia) [kg m^2]", p["J22"], m.bodies[1].inertia,
-        "agree to rounding (100 (3 0.25 + 1)/12 = 14.58, memo 14.5)")
-    row("M11 = M33 [kg m^2]", p["M11"], m.M["11"],
+        "App. A needs it about the centre of mass, m(3a^2 + L^2)/12 = 3.49",
+    )
+    row(
+        "J22 (body inertia) [kg m^2]",
+        p["J22"],
+        m.bodies[1].inertia,
+        "agree to rounding (100 (3 0.25 + 1)/12 = 14.58, memo 14.5)",
+    )
+    row(
+        "M11 = M33 [kg m^2]",
+        p["M11"],
+        m.M["11"],
         "DIFFER by 10.0 = m1 |d1|^2: the memo adds (eps12 + eps13)(d1 x)^T(d1 x) to the inertia "
-        "about the shoulder, counting the arm's offset twice")
+        "about the shoulder, counting the arm's offset twice",
+    )
     row("M22 [kg m^2]", p["M22"], m.M["22"], "agree to rounding/truncation (<= 0.2)")
     row("M12 [m]", p["M12"], m.M["12"], "agree: (d1 x)^T")
     row("M13 = -M12 [m]", -p["M12"], m.M["13"], "agree: (d1 x)")
@@ -83,19 +96,26 @@ def comparison() -> List[Tuple[str, str, str, float, str]]:
     J_memo_h, J_ours_h = memo_J(p, I3, I3), m.J(I3, I3)
     S3 = rot(np.array([-0.7, 0.2, 0.4]), 0.9)
     J_memo_g, J_ours_g = memo_J(p, S, S3), m.J(S, S3)
-    row("J23 block at home [kg m^2]", J_memo_h[3:6, 6:9], J_ours_h[3:6, 6:9],
+    row(
+        "J23 block at home [kg m^2]",
+        J_memo_h[3:6, 6:9],
+        J_ours_h[3:6, 6:9],
         "DIFFER: the memo's K23 = 2.3 has the eps13 term with the wrong sign "
-        "(eps23 r3 + eps13 z = 2.22 instead of eps23 r3 - eps13 z = 20.0)")
-    row("J23 block at a generic shape [kg m^2]", J_memo_g[3:6, 6:9], J_ours_g[3:6, 6:9],
+        "(eps23 r3 + eps13 z = 2.22 instead of eps23 r3 - eps13 z = 20.0)",
+    )
+    row(
+        "J23 block at a generic shape [kg m^2]",
+        J_memo_g[3:6, 6:9],
+        J_ours_g[3:6, 6:9],
         "DIFFER: also the factor order; App. A writes (d3 x)^T R23 (...) but the derivation gives "
-        "((eps23 r3 - eps13 z) x)^T R23 (d3 x)")
+        "((eps23 r3 - eps13 z) x)^T R23 (d3 x)",
+    )
     row("full J at home, max entry difference", J_memo_h, J_ours_h, "see the blocks above")
     return rows
 
 
 def markdown_table() -> str:
-    lines = ["| quantity | memo (App. B) | computed from geometry | max abs diff | verdict |",
-             "|---|---|---|---|---|"]
+    lines = ["| quantity | memo (App. B) | computed from geometry | max abs diff | verdict |", "|---|---|---|---|---|"]
     for name, a, b, d, v in comparison():
         if name.startswith("full J"):
             a = b = "(9x9)"

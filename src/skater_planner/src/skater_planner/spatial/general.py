@@ -27,8 +27,7 @@ import numpy as np
 
 from .model import ThreeBodyModel
 from .planar import PlanarLoops
-from .so3 import (SpatialError, check_rotation, expm, geodesic_distance, logm, magnus4,
-                  magnus4_nodes, rot)
+from .so3 import SpatialError, check_rotation, expm, geodesic_distance, logm, magnus4, magnus4_nodes, rot
 
 TWO_PI = 2.0 * math.pi
 
@@ -47,7 +46,7 @@ class Segment:
 
     def __post_init__(self):
         if math.isnan(self.effort):
-            self.effort = self.length ** 2 / self.T if self.T > 0 else 0.0
+            self.effort = self.length**2 / self.T if self.T > 0 else 0.0
 
     def shapes_rates(self, s: np.ndarray):
         """S (K, 2, 3, 3) and u = dS/ds rates (K, 2, 3) at parameters s (K,) in [0, 1]."""
@@ -108,8 +107,9 @@ def segment_shapes(seg_P, seg_v, seg_c, s):
     return seg_P @ expm(seg_v * h[..., None])
 
 
-def _geodesic_segment(Sa: Tuple[np.ndarray, np.ndarray], Sb: Tuple[np.ndarray, np.ndarray],
-                      step: int, label: str, speed: float) -> Segment:
+def _geodesic_segment(
+    Sa: Tuple[np.ndarray, np.ndarray], Sb: Tuple[np.ndarray, np.ndarray], step: int, label: str, speed: float
+) -> Segment:
     P, v, c = np.zeros((2, 3, 3)), np.zeros((2, 3)), np.zeros((2, 4))
     L2 = 0.0
     for i in range(2):
@@ -126,8 +126,9 @@ def _geodesic_segment(Sa: Tuple[np.ndarray, np.ndarray], Sb: Tuple[np.ndarray, n
 class GeneralPlanner:
     """Five-step planner for a ThreeBodyModel (cached planar loop data per axis)."""
 
-    def __init__(self, model: ThreeBodyModel, speed: float = 1.0, margin: float = 0.05,
-                 steps: int = 256, planar: str = "local"):
+    def __init__(
+        self, model: ThreeBodyModel, speed: float = 1.0, margin: float = 0.05, steps: int = 256, planar: str = "local"
+    ):
         if not (math.isfinite(speed) and speed > 0):
             raise SpatialError(f"speed = {speed!r} rad/s must be finite and > 0")
         self.model = model
@@ -139,22 +140,23 @@ class GeneralPlanner:
         psi_max = model.limits.max_angle - margin
         if psi_max <= 0:
             raise SpatialError(
-                f"limits.shoulder_max_angle = {model.limits.max_angle} leaves no room for loops "
-                f"with margin {margin}")
-        self.loops = {"A": PlanarLoops(model.planar_k(self.nA), psi_max),
-                      "B": PlanarLoops(model.planar_k(self.nB), psi_max)}
+                f"limits.shoulder_max_angle = {model.limits.max_angle} leaves no room for loops with margin {margin}"
+            )
+        self.loops = {
+            "A": PlanarLoops(model.planar_k(self.nA), psi_max),
+            "B": PlanarLoops(model.planar_k(self.nB), psi_max),
+        }
         if planar not in ("local", "issue3"):
-            raise SpatialError(f"planar = {planar!r}: use 'local' (circles of planar.py) or 'issue3' "
-                               f"(skater_planner.planner scripts)")
+            raise SpatialError(
+                f"planar = {planar!r}: use 'local' (circles of planar.py) or 'issue3' (skater_planner.planner scripts)"
+            )
         self.planar = planar
         if planar == "issue3":
             from skater_planner.planner import Planner, PlannerConfig
 
             lim = model.limits.max_angle
-            cfg = PlannerConfig(lower=(-lim, -lim), upper=(lim, lim), margin=margin,
-                                max_velocity=speed).validate()
-            self.issue3 = {a: Planner(pl.system, cfg, model=f"{model.name}:planar_{a}")
-                           for a, pl in self.loops.items()}
+            cfg = PlannerConfig(lower=(-lim, -lim), upper=(lim, lim), margin=margin, max_velocity=speed).validate()
+            self.issue3 = {a: Planner(pl.system, cfg, model=f"{model.name}:planar_{a}") for a, pl in self.loops.items()}
 
     # ------------------------------------------------------------------ helpers
     def _check_shape(self, S, name):
@@ -162,8 +164,10 @@ class GeneralPlanner:
         ang = float(np.linalg.norm(logm(S)))
         lim = self.model.limits.max_angle
         if ang > lim:
-            raise SpatialError(f"{name}: shoulder rotation {ang:.6g} rad exceeds the joint limit "
-                               f"limits.shoulder_max_angle = {lim:g} rad")
+            raise SpatialError(
+                f"{name}: shoulder rotation {ang:.6g} rad exceeds the joint limit "
+                f"limits.shoulder_max_angle = {lim:g} rad"
+            )
         return S
 
     @staticmethod
@@ -196,9 +200,19 @@ class GeneralPlanner:
             _, vel, _ = sc.eval(t)
             sp = np.sum(np.asarray(vel) ** 2, 0)
             length = float(np.trapz(np.sqrt(sp), t))
-            segs.append(Segment(P, v, np.zeros((2, 4)), float(sc.duration), step,
-                                f"{label}: {sc.kind}", length, script=sc,
-                                effort=float(np.trapz(sp, t))))
+            segs.append(
+                Segment(
+                    P,
+                    v,
+                    np.zeros((2, 4)),
+                    float(sc.duration),
+                    step,
+                    f"{label}: {sc.kind}",
+                    length,
+                    script=sc,
+                    effort=float(np.trapz(sp, t)),
+                )
+            )
         return segs, float(plan.predicted_final_psi3), int(plan.loop_count)
 
     def _manoeuvre(self, axis: str, phi: float, step: int, label: str):
@@ -249,14 +263,15 @@ class GeneralPlanner:
             q = Y[:, 2]  # X b0 in that frame
             beta = math.atan2(q[0], math.hypot(q[1], q[2]))
             alpha = math.atan2(-q[1], q[2])
-            Z = (rot(e2, beta).T @ rot(e1, alpha).T @ Y)
+            Z = rot(e2, beta).T @ rot(e1, alpha).T @ Y
             tau = math.atan2(Z[1, 0] - Z[0, 1], Z[0, 0] + Z[1, 1])
             # the same without the twist: Rot(e1, a) closest to Y Rot(e2, beta)^T
             M = Y @ rot(e2, beta).T
             a0 = math.atan2(M[2, 1] - M[1, 2], M[1, 1] + M[2, 2])
-            cands = [[("A", a0, 3), ("B", beta, 3)],
-                     [("A", alpha, 3), ("B", beta, 3), ("A", math.pi / 2, 4), ("B", tau, 4),
-                      ("A", -math.pi / 2, 4)]]
+            cands = [
+                [("A", a0, 3), ("B", beta, 3)],
+                [("A", alpha, 3), ("B", beta, 3), ("A", math.pi / 2, 4), ("B", tau, 4), ("A", -math.pi / 2, 4)],
+            ]
             labels = {3: {"A": "step 3: planar about nA", "B": "step 3: planar about nB"}}
             best = None
             for c in cands:
@@ -276,8 +291,18 @@ class GeneralPlanner:
                 if step == 3:
                     out.append((axis, ang, 3, labels[3][axis]))
                 else:
-                    out.append((axis, ang, 4, "step 4: arc by the twist" if axis == "B" else
-                                "step 4: arc 90 deg" if ang > 0 else "step 4: arc 90 deg back"))
+                    out.append(
+                        (
+                            axis,
+                            ang,
+                            4,
+                            "step 4: arc by the twist"
+                            if axis == "B"
+                            else "step 4: arc 90 deg"
+                            if ang > 0
+                            else "step 4: arc 90 deg back",
+                        )
+                    )
             return out
         if method == "euler":
             b = math.acos(max(-1.0, min(1.0, Y[0, 0])))
@@ -287,13 +312,15 @@ class GeneralPlanner:
             else:
                 a = math.atan2(Y[2, 1], Y[1, 1]) if b < 1 else math.atan2(Y[2, 1], Y[1, 1])
                 cc = 0.0
-            return [("A", a, 3, "euler: planar about nA"), ("B", b, 3, "euler: planar about nB"),
-                    ("A", cc, 4, "euler: planar about nA")]
+            return [
+                ("A", a, 3, "euler: planar about nA"),
+                ("B", b, 3, "euler: planar about nB"),
+                ("A", cc, 4, "euler: planar about nA"),
+            ]
         raise SpatialError(f"method = {method!r}: use 'memo' or 'euler'")
 
     # ------------------------------------------------------------------ the planner
-    def plan(self, R2_start, S1_start, S3_start, R2_target, S1_target, S3_target,
-             method: str = "memo") -> GeneralPlan:
+    def plan(self, R2_start, S1_start, S3_start, R2_target, S1_target, S3_target, method: str = "memo") -> GeneralPlan:
         """Joint paths from (R2, S1, S3) to the target (memo §5.3). Rotations validated.
         @throw SpatialError naming a bad input (non-rotation, shape outside the joint limits)."""
         R2a = check_rotation(R2_start, "R2_start")
@@ -338,11 +365,20 @@ class GeneralPlanner:
         pred = R2a @ G @ achieved @ G.T
         err = float(geodesic_distance(pred, Rt))
         effort = sum(s.effort for s in segs)
-        return GeneralPlan(segs, pred, err, n_man, n_loops, effort,
-                           method if self.planar == "local" else f"{method}+issue3", (Rt, St[0], St[1]))
+        return GeneralPlan(
+            segs,
+            pred,
+            err,
+            n_man,
+            n_loops,
+            effort,
+            method if self.planar == "local" else f"{method}+issue3",
+            (Rt, St[0], St[1]),
+        )
 
 
 # ---------------------------------------------------------------------- verification
+
 
 def momentum_omega2(model: ThreeBodyModel, S1, S3, u1, u2) -> np.ndarray:
     """w2 solving the zero-momentum equation assembled from the 9x9 J of Prop. 1 (a second code
@@ -357,8 +393,7 @@ def momentum_omega2(model: ThreeBodyModel, S1, S3, u1, u2) -> np.ndarray:
     return -np.linalg.solve(L, rhs[..., None])[..., 0]
 
 
-def integrate_plans(model: ThreeBodyModel, R2_0, S1_0, S3_0, P, v, c, steps_geo: int = 64,
-                    steps_loop: int = 64):
+def integrate_plans(model: ThreeBodyModel, R2_0, S1_0, S3_0, P, v, c, steps_geo: int = 64, steps_loop: int = 64):
     """Integrate the full 3-D kinematics (eq. 2.3) along stacked plans (N, nseg, ...).
 
     Independent of the planner: only the commanded shoulder rates u_i(s) = h_i'(s) v_i are used.
@@ -388,8 +423,9 @@ def integrate_plans(model: ThreeBodyModel, R2_0, S1_0, S3_0, P, v, c, steps_geo:
     return R2, S[:, 0], S[:, 1]
 
 
-def integrate_segments(model: ThreeBodyModel, R2_0, S1_0, S3_0, segments: List[Segment],
-                       steps_per_rad: float = 40.0, min_steps: int = 64):
+def integrate_segments(
+    model: ThreeBodyModel, R2_0, S1_0, S3_0, segments: List[Segment], steps_per_rad: float = 40.0, min_steps: int = 64
+):
     """integrate_plans for one plan whose segments may be issue-3 scripts (same method: shoulders
     propagated from the start state by the commanded rates' increments, w2 from the 9x9 J,
     RKMK4 on R2 with steps proportional to the segment's joint-path length)."""
@@ -431,21 +467,30 @@ def stack_plans(plans: List[GeneralPlan]):
         P, v, c, T = p.arrays()
         k = len(p.segments) - 4
         pad = nmid - k
+
         def padded(a, fill):
             z = np.broadcast_to(fill, (pad,) + a.shape[1:]) if pad else a[:0]
-            return np.concatenate([a[:3 + k], z, a[3 + k:]])
+            return np.concatenate([a[: 3 + k], z, a[3 + k :]])
+
         vfill = np.zeros((2, 3))
         vfill[:, 2] = 1.0
-        out.append((padded(P, np.broadcast_to(np.eye(3), (2, 3, 3))), padded(v, vfill),
-                    padded(c, np.zeros((2, 4))), padded(T, 0.0)))
+        out.append(
+            (
+                padded(P, np.broadcast_to(np.eye(3), (2, 3, 3))),
+                padded(v, vfill),
+                padded(c, np.zeros((2, 4))),
+                padded(T, 0.0),
+            )
+        )
     return tuple(np.stack([o[i] for o in out]) for i in range(4))
 
 
 def verify_plans(model: ThreeBodyModel, starts, plans: List[GeneralPlan], **kw) -> Dict[str, np.ndarray]:
     """Attitude and shape errors [rad] of plans by integrate_plans; starts = (R2, S1, S3) batches."""
     if any(sg.script is not None for p in plans for sg in p.segments):
-        out = [integrate_segments(model, starts[0][i], starts[1][i], starts[2][i], p.segments)
-               for i, p in enumerate(plans)]
+        out = [
+            integrate_segments(model, starts[0][i], starts[1][i], starts[2][i], p.segments) for i, p in enumerate(plans)
+        ]
         R2, S1, S3 = (np.stack([o[k] for o in out]) for k in range(3))
     else:
         P, v, c, _ = stack_plans(plans)
@@ -474,8 +519,7 @@ def random_configs(model: ThreeBodyModel, n: int, rng: np.random.Generator, frac
     return tuple(out)
 
 
-def sample_plan(model: ThreeBodyModel, plan: GeneralPlan, R2_start, dt: float = 0.05,
-                steps_per_sample: int = 8):
+def sample_plan(model: ThreeBodyModel, plan: GeneralPlan, R2_start, dt: float = 0.05, steps_per_sample: int = 8):
     """Time samples of a plan: t [s], S1, S3, R2 (Magnus4 between samples, eq. 2.3).
     Every segment contributes its end point, so the last sample is the plan's end."""
     S0, _ = plan.segments[0].shapes_rates(np.zeros(1))

@@ -14,9 +14,13 @@ from .so3 import SpatialError, check_rotation, expm
 def rpy_matrix(r: float, p: float, y: float) -> np.ndarray:
     """URDF convention R = Rz(y) Ry(p) Rx(r)."""
     cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
 
 
 def matrix_rpy(R: np.ndarray) -> np.ndarray:
@@ -46,8 +50,15 @@ def quaternion(R: np.ndarray) -> np.ndarray:
         Rm = R[m]
         if i == 0:
             s = np.sqrt(1.0 + np.trace(Rm, axis1=-2, axis2=-1)) * 2
-            q[m] = np.stack([(Rm[:, 2, 1] - Rm[:, 1, 2]) / s, (Rm[:, 0, 2] - Rm[:, 2, 0]) / s,
-                             (Rm[:, 1, 0] - Rm[:, 0, 1]) / s, 0.25 * s], -1)
+            q[m] = np.stack(
+                [
+                    (Rm[:, 2, 1] - Rm[:, 1, 2]) / s,
+                    (Rm[:, 0, 2] - Rm[:, 2, 0]) / s,
+                    (Rm[:, 1, 0] - Rm[:, 0, 1]) / s,
+                    0.25 * s,
+                ],
+                -1,
+            )
         else:
             a = i - 1
             b, c = (a + 1) % 3, (a + 2) % 3
@@ -78,12 +89,18 @@ def rotation_from_spec(spec, name: str) -> np.ndarray:
         if "quaternion" in spec:
             q = np.array(spec["quaternion"], dtype=float)
             if q.shape != (4,) or not np.all(np.isfinite(q)) or abs(np.linalg.norm(q) - 1) > 1e-9:
-                raise SpatialError(f"{name}.quaternion = {spec['quaternion']!r} must be a finite unit "
-                                   f"quaternion (x, y, z, w), |q| = 1 within 1e-9")
+                raise SpatialError(
+                    f"{name}.quaternion = {spec['quaternion']!r} must be a finite unit "
+                    f"quaternion (x, y, z, w), |q| = 1 within 1e-9"
+                )
             x, y, z, w = q
-            return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                             [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                             [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+            return np.array(
+                [
+                    [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+                ]
+            )
         raise SpatialError(f"{name}: give a 3x3 matrix or one of rpy, rotvec, quaternion (got {spec!r})")
     return check_rotation(spec, name)
 
@@ -99,13 +116,18 @@ def configuration_from_spec(d: Dict, name: str):
         raise SpatialError(f"{name}: unknown keys {sorted(unknown)} (use attitude, shoulder1, shoulder2)")
     out = []
     for key in ("attitude", "shoulder1", "shoulder2"):
-        out.append(check_rotation(rotation_from_spec(d.get(key, np.eye(3).tolist()), f"{name}.{key}"),
-                                  f"{name}.{key}"))
+        out.append(check_rotation(rotation_from_spec(d.get(key, np.eye(3).tolist()), f"{name}.{key}"), f"{name}.{key}"))
     return tuple(out)
 
 
-SHOULDER_JOINTS = ("arm1_yaw_joint", "arm1_pitch_joint", "arm1_roll_joint",
-                   "arm2_yaw_joint", "arm2_pitch_joint", "arm2_roll_joint")
+SHOULDER_JOINTS = (
+    "arm1_yaw_joint",
+    "arm1_pitch_joint",
+    "arm1_roll_joint",
+    "arm2_yaw_joint",
+    "arm2_pitch_joint",
+    "arm2_roll_joint",
+)
 
 
 def shoulder_joint_angles(S1: np.ndarray, S3: np.ndarray) -> np.ndarray:
@@ -125,7 +147,7 @@ def plot_sphere_path(path, png: str, title: str, extra: Sequence = ()) -> None:
 
     fig = plt.figure(figsize=(6, 6))
     ax = fig.add_subplot(111, projection="3d")
-    u, v = np.mgrid[0:2 * np.pi:36j, 0:np.pi:18j]
+    u, v = np.mgrid[0 : 2 * np.pi : 36j, 0 : np.pi : 18j]
     ax.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v), color="0.85", lw=0.5)
     p = np.asarray(path)
     ax.plot(p[:, 0], p[:, 1], p[:, 2], "b-", lw=1.5, label="R2 b0")

@@ -59,9 +59,7 @@ class Body:
             raise SpatialError(f"body '{self.name}': inertia {I.tolist()} is not symmetric")
         ev = np.sort(np.linalg.eigvalsh(I))
         if ev[0] <= 0:
-            raise SpatialError(
-                f"body '{self.name}': inertia eigenvalues {ev.tolist()} must be > 0 (positive definite)"
-            )
+            raise SpatialError(f"body '{self.name}': inertia eigenvalues {ev.tolist()} must be > 0 (positive definite)")
         if ev[0] + ev[1] < ev[2] * (1 - 1e-9):
             raise SpatialError(
                 f"body '{self.name}': principal moments {ev.tolist()} violate the triangle "
@@ -88,9 +86,7 @@ class ShoulderLimits:
 
     def validate(self) -> "ShoulderLimits":
         if not (math.isfinite(self.max_angle) and 0.0 < self.max_angle < math.pi):
-            raise SpatialError(
-                f"limits.shoulder_max_angle = {self.max_angle!r} rad must be in (0, pi)"
-            )
+            raise SpatialError(f"limits.shoulder_max_angle = {self.max_angle!r} rad must be in (0, pi)")
         return self
 
 
@@ -143,8 +139,18 @@ class ThreeBodyModel:
         }
         K = {"12": hat(e12 * r1 + e13 * z), "13": e13 * hat(d3), "23": hat(d3)}
         return ThreeBodyModel(
-            name, tuple(bodies), r1, r3, d1, d3, (limits or ShoulderLimits()).validate(),
-            e12, e13, e23, M, K,
+            name,
+            tuple(bodies),
+            r1,
+            r3,
+            d1,
+            d3,
+            (limits or ShoulderLimits()).validate(),
+            e12,
+            e13,
+            e23,
+            M,
+            K,
         )
 
     # ---------------------------------------------------------------- Prop. 1
@@ -256,8 +262,12 @@ class ThreeBodyModel:
         I3 = np.eye(3)
         J11, J22, J33, J12, J13, J23 = self.blocks(I3, I3)
         k = {
-            "k11": float(n @ J11 @ n), "k22": float(n @ J22 @ n), "k33": float(n @ J33 @ n),
-            "k12": float(n @ J12 @ n), "k13": float(n @ J13 @ n), "k23": float(n @ J23 @ n),
+            "k11": float(n @ J11 @ n),
+            "k22": float(n @ J22 @ n),
+            "k33": float(n @ J33 @ n),
+            "k12": float(n @ J12 @ n),
+            "k13": float(n @ J13 @ n),
+            "k23": float(n @ J23 @ n),
         }
         from .so3 import rot
 
@@ -265,8 +275,7 @@ class ThreeBodyModel:
             S = rot(n, a)
             _, _, _, J12a, J13a, J23a = self.blocks(S, S.T)
             # S1 = rot(n, a), S3 = rot(n, -a): psi1 - psi2 = 2a
-            for key, Ja, c in (("k12", J12a, math.cos(a)), ("k13", J13a, math.cos(2 * a)),
-                               ("k23", J23a, math.cos(a))):
+            for key, Ja, c in (("k12", J12a, math.cos(a)), ("k13", J13a, math.cos(2 * a)), ("k23", J23a, math.cos(a))):
                 val = float(n @ Ja @ n)
                 scale = max(1.0, abs(k[key]))
                 if abs(val - k[key] * c) > tol * scale:
@@ -319,6 +328,7 @@ class ThreeBodyModel:
 
 # ------------------------------------------------------------------------------ loading
 
+
 def _body_from_yaml(name: str, d: dict) -> Body:
     if not isinstance(d, dict):
         raise SpatialError(f"bodies.{name}: expected a mapping, got {d!r}")
@@ -370,7 +380,12 @@ def model_from_dict(data: dict, source: str = "yaml") -> ThreeBodyModel:
     except (TypeError, ValueError):
         raise SpatialError(f"limits.shoulder_max_angle = {ma!r} is not a number") from None
     m = ThreeBodyModel.build(
-        str(data.get("name", source)), b, vec["r1"], vec["r3"], vec["d1"], vec["d3"],
+        str(data.get("name", source)),
+        b,
+        vec["r1"],
+        vec["r3"],
+        vec["d1"],
+        vec["d3"],
         ShoulderLimits(ma),
     )
     m.check()

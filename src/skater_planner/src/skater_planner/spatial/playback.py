@@ -96,8 +96,10 @@ class Trajectory:
         if t.ndim != 1 or len(t) < 2:
             raise SpatialError(f"{source}: 't' needs at least 2 samples (got shape {t.shape})")
         if p.shape != (len(t), len(names)) or q.shape != (len(t), 4):
-            raise SpatialError(f"{source}: positions {p.shape} / attitude_xyzw {q.shape} must be "
-                               f"({len(t)}, {len(names)}) / ({len(t)}, 4)")
+            raise SpatialError(
+                f"{source}: positions {p.shape} / attitude_xyzw {q.shape} must be "
+                f"({len(t)}, {len(names)}) / ({len(t)}, 4)"
+            )
         for key, a in (("t", t), ("positions", p), ("attitude_xyzw", q)):
             if not np.all(np.isfinite(a)):
                 i = int(np.argwhere(~np.isfinite(a))[0][0])

@@ -51,8 +51,7 @@ class SatellitePlan:
 class RotorSatellite:
     """Rigid body with two symmetric rotors (Assumptions 1 and 2 of §5.1)."""
 
-    def __init__(self, body_inertia, rotor_inertias, axes, name: str = "satellite",
-                 max_rate: float = 1.0):
+    def __init__(self, body_inertia, rotor_inertias, axes, name: str = "satellite", max_rate: float = 1.0):
         self.name = name
         J2 = np.array(body_inertia, dtype=float)
         Jr = [np.array(j, dtype=float) for j in rotor_inertias]
@@ -121,8 +120,11 @@ class RotorSatellite:
         try:
             r = d["rotors"]
             return RotorSatellite(
-                d["body_inertia"], [inertia(0, r[0]), inertia(1, r[1])], [r[0]["axis"], r[1]["axis"]],
-                name=str(d.get("name", name)), max_rate=float(d.get("max_rate", 1.0)),
+                d["body_inertia"],
+                [inertia(0, r[0]), inertia(1, r[1])],
+                [r[0]["axis"], r[1]["axis"]],
+                name=str(d.get("name", name)),
+                max_rate=float(d.get("max_rate", 1.0)),
             )
         except (KeyError, IndexError, TypeError) as e:
             raise SpatialError(f"{name}: satellite model needs body_inertia and rotors[2].inertia/axis ({e})") from e
@@ -171,8 +173,11 @@ class RotorSatellite:
         W, K, T, labels = [ax * phi[:, None]], [np.zeros(N)], [], ["great circle to target projection"]
         if method == "arcs":
             # Rot(e1, pi/2) Rot(e2, tau) Rot(e1, -pi/2) = Rot(b0, tau)   (§5.1.2, Fig. 5.3)
-            W += [np.broadcast_to(e1 * math.pi / 2, (N, 3)), e2[None] * tau[:, None],
-                  np.broadcast_to(-e1 * math.pi / 2, (N, 3))]
+            W += [
+                np.broadcast_to(e1 * math.pi / 2, (N, 3)),
+                e2[None] * tau[:, None],
+                np.broadcast_to(-e1 * math.pi / 2, (N, 3)),
+            ]
             K += [np.zeros(N)] * 3
             labels += ["arc 90 deg", "arc along the equator by the twist", "arc 90 deg back"]
         else:
@@ -214,6 +219,7 @@ class RotorSatellite:
         """Rotor angles th(t) [rad] from 0, closed form of the integral of the rates."""
         t = np.asarray(t, float)
         edges = np.concatenate([[0.0], np.cumsum(plan.T)])
+
         # angle increment of each whole segment
         def incr(w0, kap, tl):
             small = np.abs(kap * tl) < 1e-9
@@ -222,6 +228,7 @@ class RotorSatellite:
             b = np.where(small, 0.5 * kap * tl * tl, (1 - np.cos(ks * tl)) / ks)
             v = a[..., None] * w0 + b[..., None] * np.cross(self.b0, w0)
             return self.rotor_rates(v)
+
         seg = incr(plan.w0, plan.kappa, plan.T)
         base = np.concatenate([np.zeros((1, 2)), np.cumsum(seg, 0)])
         k = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, len(plan.T) - 1)

@@ -29,17 +29,13 @@ def hat(w: np.ndarray) -> np.ndarray:
     w = np.asarray(w, dtype=float)
     z = np.zeros(w.shape[:-1])
     x, y, zz = w[..., 0], w[..., 1], w[..., 2]
-    return np.stack(
-        [np.stack([z, -zz, y], -1), np.stack([zz, z, -x], -1), np.stack([-y, x, z], -1)], -2
-    )
+    return np.stack([np.stack([z, -zz, y], -1), np.stack([zz, z, -x], -1), np.stack([-y, x, z], -1)], -2)
 
 
 def vee(m: np.ndarray) -> np.ndarray:
     """Inverse of hat (antisymmetric part): (..., 3, 3) -> (..., 3)."""
     m = np.asarray(m, dtype=float)
-    return 0.5 * np.stack(
-        [m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]], -1
-    )
+    return 0.5 * np.stack([m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]], -1)
 
 
 def expm(w: np.ndarray) -> np.ndarray:
