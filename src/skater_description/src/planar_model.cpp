@@ -306,6 +306,7 @@ Rig loadRig(const std::string& urdf, const std::array<std::string, 3>& joint_nam
     throw ModelError("joint '" + free_name + "': <dynamics friction=\"" + pyFloat(fr) + "\" damping=\"" + pyFloat(da) +
                      "\"> must be >= 0");
   rig.free_joint = FreeJointDynamics{ fr, da };
+  rig.free_joint_z = jf->parent_to_joint_origin_transform.position.z;
 
   rig.middle = planar(*robot, middle, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
   std::array<PlanarBody, 2> arms;

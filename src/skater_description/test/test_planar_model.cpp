@@ -109,6 +109,16 @@ TEST(PlanarModel, BodiesAndKMatchPython)
   }
 }
 
+TEST(PlanarModel, FreeJointHeightIsTheUrdfOrigin)
+{
+  // the simulator's middle_body tf reads it from the Rig (it parsed the URDF a second time before)
+  const std::string text = readFile(SKATER_URDF);
+  EXPECT_DOUBLE_EQ(sd::loadRig(text).free_joint_z, 0.10);
+  const std::string moved = replaceOnce(text, "<origin xyz=\"0 0 0.10\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>",
+                                        "<origin xyz=\"0 0 0.37\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>");
+  EXPECT_DOUBLE_EQ(sd::loadRig(moved).free_joint_z, 0.37);
+}
+
 TEST(PlanarModel, PropTwoFunctionsAreConsistent)
 {
   const sd::KCoefficients k = sd::inertiaCoefficients(sd::loadRig(SKATER_URDF), sd::InertiaMode::kFree);

@@ -67,6 +67,7 @@ struct Rig
   PlanarBody arm2;                            ///< body 3
   std::map<std::string, JointLimits> limits;  ///< keyed by arm joint name
   FreeJointDynamics free_joint;
+  double free_joint_z = 0.0;  ///< height of the free joint's origin above its parent link's frame [m] (tf only)
   std::array<std::string, 3> joint_names{ { kArm1Joint, kArm2Joint, kFreeJoint } };
 
   /// Total mass [kg].

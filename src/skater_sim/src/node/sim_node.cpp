@@ -17,7 +17,6 @@
 #include <skater_msgs/SimReset.h>
 #include <skater_msgs/SimSetPhysics.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <atomic>
 #include <cmath>
@@ -113,13 +112,6 @@ public:
       throw std::invalid_argument("parameter '~transport' = '" + cfg_.transport +
                                   "' (in-process) needs '~clock' = lockstep; real time runs its own box thread on "
                                   "udp:// or SocketCAN");
-    {
-      auto model =
-          urdf_text.find('<') == std::string::npos ? urdf::parseURDFFile(urdf_text) : urdf::parseURDF(urdf_text);
-      auto j = model ? model->getJoint(rig_.joint_names[2]) : nullptr;
-      if (j)
-        joint_z_ = j->parent_to_joint_origin_transform.position.z;
-    }
     box_ = std::make_unique<Box>(rig_, cfg_.physics, cfg_.box);
     box_->physics().reset(cfg_.initial_q);
     const uint64_t every =
@@ -318,7 +310,7 @@ private:
       geometry_msgs::TransformStamped t;
       t.header = m.header;
       t.child_frame_id = "middle_body";
-      t.transform.translation.z = joint_z_;
+      t.transform.translation.z = rig_.free_joint_z;
       t.transform.rotation.z = std::sin(0.5 * g.q(0));
       t.transform.rotation.w = std::cos(0.5 * g.q(0));
       tf_->sendTransform(t);
@@ -328,7 +320,6 @@ private:
   ros::NodeHandle nh_, pnh_;
   skater_description::Rig rig_;
   NodeConfig cfg_;
-  double joint_z_ = 0.0;
   std::unique_ptr<Box> box_;
   std::unique_ptr<skater_can::Bus> bus_;
   std::unique_ptr<BoxRunner> runner_;
