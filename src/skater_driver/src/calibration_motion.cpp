@@ -13,6 +13,7 @@ void CalibrationMotion::start(uint32_t id, double t, const std::array<double, 2>
   ref_ = q[0];
   t0_ = t;
   rest_ = 0;
+  anchor_ = q[0];
   id_ = id;
   for (auto& a : data_.n)
     a = { { 0, 0 } };
@@ -23,6 +24,7 @@ void CalibrationMotion::next(double t, double q)
   ref_ = q;
   t0_ = t;
   rest_ = 0;
+  anchor_ = q;
 }
 
 void CalibrationMotion::seek(double t, double q, uint16_t pot, Reference& r, std::array<double, 2>& tau_max)
@@ -36,11 +38,14 @@ void CalibrationMotion::seek(double t, double q, uint16_t pot, Reference& r, std
   r.q[a] = ref_;
   r.qd[a] = ahead < 1.5 * p_.stall_error ? dir * p_.speed : 0.0;
   tau_max[a] = std::min(tau_max[a], p_.torque);
-  // blocked: the reference is well ahead and the arm has not moved (beyond pot noise) for a while
+  int& n = data_.n[a][stop_];
+  // blocked: the reference is well ahead and the arm has not moved (beyond pot noise) for a while.
+  // An arm that moves again was not at its stop: the readings taken so far at this stop go.
   if (std::abs(q - anchor_) > p_.stall_motion || ahead <= p_.stall_error)
   {
     anchor_ = q;
     rest_ = 0;
+    n = 0;
   }
   else
   {
@@ -48,7 +53,6 @@ void CalibrationMotion::seek(double t, double q, uint16_t pot, Reference& r, std
   }
   if (rest_ <= p_.settle_cycles)
     return;
-  int& n = data_.n[a][stop_];
   if (n < kMaxCalSamples)
     data_.counts[a][stop_][n++] = pot;
   if (n >= std::min(p_.samples, kMaxCalSamples))

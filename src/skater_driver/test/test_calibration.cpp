@@ -208,6 +208,37 @@ TEST(CalibrationMotion, SamplesBothStopsOfEachArmAndTheFitRecoversThePot)
   }
 }
 
+TEST(CalibrationMotion, AnArmThatMovesWhileSampledIsSampledAgainFromItsNewRest)
+{
+  // arm 1 against its lower stop from the start; after 100 readings it gives way by 0.03 rad
+  // (> stall_motion) and rests there: every reading kept is from the second rest
+  ModelArms arms;
+  CalibrationParams p;
+  const double T = 4e-4;
+  CalibrationMotion m(p, arms.lim, T);
+  std::array<double, 2> q{ { 0.848, 3.5 } }, hold = q;
+  std::array<uint16_t, 2> pot{ { 500, 2000 } };
+  m.start(1, 0.0, q);
+  bool moved = false;
+  int k = 0;
+  for (; k < 20000 && m.data().n[0][0] < p.samples; ++k)
+  {
+    if (!moved && m.data().n[0][0] == 100)
+    {
+      moved = true;
+      q[0] = 0.878;
+      pot[0] = 520;
+    }
+    Reference r;
+    std::array<double, 2> tau_max{ { 0.6, 0.6 } };
+    ASSERT_EQ(m.step(k * T, q, pot, hold, r, tau_max), CalibrationMotion::Status::kRunning);
+  }
+  ASSERT_TRUE(moved);
+  ASSERT_EQ(m.data().n[0][0], p.samples) << k << " cycles";
+  for (int i = 0; i < p.samples; ++i)
+    ASSERT_EQ(m.data().counts[0][0][i], 520) << "reading " << i;
+}
+
 TEST(CalibrationMotion, FailsWhenAStopIsNotFoundInTime)
 {
   ModelArms arms;

@@ -1,7 +1,8 @@
 // The calibration motion of the controller's reference (the calibrate service, doc/driver.md):
 // each arm in turn is driven slowly, with limited torque, to its lower and then its upper hard
 // stop; once blocked and at rest there its pot readings are sampled; then it returns to the
-// middle of its travel. The readings are fitted on the non-real-time side
+// middle of its travel. The samples of one stop come from one rest: an arm that moves again
+// (more than stall_motion) while being sampled discards them and settles anew. The readings are fitted on the non-real-time side
 // (calibration_procedure.h). ROS-free, RT-safe: the readings' storage is part of the object.
 #pragma once
 
