@@ -17,6 +17,8 @@ PKGS=(
   libtrajectory-msgs-dev python3-trajectory-msgs libdiagnostic-msgs-dev python3-diagnostic-msgs
   libdiagnostic-updater-dev python3-diagnostic-updater libactionlib-dev libactionlib-msgs-dev
   python3-actionlib python3-actionlib-msgs libvisualization-msgs-dev python3-visualization-msgs
+  libstd-srvs-dev python3-std-srvs  # Trigger: the driver's argument-free services
+  libdiagnostic-aggregator-dev libdiagnostic-aggregator-tools rosdiagnostic python3-dateutil  # the rig's health
   libtf2-ros-dev python3-tf2-ros libtf2-msgs-dev python3-tf2-msgs libtf2-dev
   librosbag-dev python3-rosbag ros-robot-state-publisher joint-state-publisher
   libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev  # driver + sim in one process (lockstep)

@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs skater_can
-  skater_description skater_msgs skater_params)
+  skater_description skater_msgs skater_params std_srvs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
@@ -14,7 +14,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp sensor_msgs skater_can skater_description
-    skater_msgs skater_params
+    skater_msgs skater_params std_srvs
   DEPENDS EIGEN3 YAML_CPP)
 
 include_directories(include SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})

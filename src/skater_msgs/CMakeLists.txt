@@ -5,7 +5,7 @@ find_package(catkin REQUIRED COMPONENTS actionlib_msgs message_generation std_ms
 
 add_message_files(FILES ControllerState.msg InertiaCoefficients.msg JointScript.msg ScriptProgress.msg
   SimGroundTruth.msg)
-add_service_files(FILES DriverAdvance.srv DriverCalibrate.srv DriverCommand.srv DriverGetState.srv DriverLoadScript.srv
+add_service_files(FILES DriverAdvance.srv DriverCalibrate.srv DriverGetState.srv DriverLoadScript.srv
   DriverMove.srv DriverRunScript.srv DriverSaveData.srv PlanReorient.srv SimInjectFault.srv SimReset.srv
   SimSetPhysics.srv)
 add_action_files(FILES Reorient.action)

@@ -20,9 +20,9 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 from skater_msgs.msg import ControllerState, JointScript, ScriptProgress, SimGroundTruth
+from std_srvs.srv import Trigger
 from skater_msgs.srv import (
     DriverCalibrate,
-    DriverCommand,
     DriverGetState,
     DriverLoadScript,
     DriverMove,
@@ -54,11 +54,11 @@ class DriverSimTest(unittest.TestCase):
         rospy.init_node("test_driver_sim")
         cls.move = srv(D + "move", DriverMove)
         cls.state = srv(D + "get_state", DriverGetState)
-        cls.estop = srv(D + "estop", DriverCommand)
-        cls.reset = srv(D + "reset", DriverCommand)
-        cls.hold = srv(D + "hold", DriverCommand)
-        cls.disable = srv(D + "disable", DriverCommand)
-        cls.abort = srv(D + "abort", DriverCommand)
+        cls.estop = srv(D + "estop", Trigger)
+        cls.reset = srv(D + "reset", Trigger)
+        cls.hold = srv(D + "hold", Trigger)
+        cls.disable = srv(D + "disable", Trigger)
+        cls.abort = srv(D + "abort", Trigger)
         cls.load = srv(D + "load_script", DriverLoadScript)
         cls.run_script = srv(D + "run_script", DriverRunScript)
         cls.save = srv(D + "save_data", DriverSaveData)

@@ -11,7 +11,6 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <skater_msgs/DriverCalibrate.h>
-#include <skater_msgs/DriverCommand.h>
 #include <skater_msgs/DriverGetState.h>
 #include <skater_msgs/DriverLoadScript.h>
 #include <skater_msgs/DriverMove.h>
@@ -19,6 +18,7 @@
 #include <skater_msgs/DriverSaveData.h>
 #include <skater_msgs/JointScript.h>
 #include <skater_msgs/ScriptProgress.h>
+#include <std_srvs/Trigger.h>
 #include <yaml-cpp/yaml.h>
 
 #include <unistd.h>
@@ -63,7 +63,7 @@ bool call(const std::string& name, S& srv)
 
 bool command(const std::string& name)
 {
-  skater_msgs::DriverCommand s;
+  std_srvs::Trigger s;
   if (!call(name, s))
     return false;
   std::printf("%s: %s\n", name.c_str(), s.response.message.c_str());

@@ -22,12 +22,12 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <std_srvs/Trigger.h>
 #include <skater_can/loopback_bus.h>
 #include <skater_params/ros_params.h>
 #include <skater_msgs/ControllerState.h>
 #include <skater_msgs/DriverAdvance.h>
 #include <skater_msgs/DriverCalibrate.h>
-#include <skater_msgs/DriverCommand.h>
 #include <skater_msgs/DriverGetState.h>
 #include <skater_msgs/DriverLoadScript.h>
 #include <skater_msgs/DriverMove.h>
@@ -302,11 +302,11 @@ private:
   }
 
   // ------------------------------------------------------------------------- services
-  /// A DriverCommand service that hands one request to the loop and answers with its reply.
+  /// A std_srvs/Trigger service that hands one request to the loop and answers with its reply.
   ros::ServiceServer command(const std::string& name, Request::Type type, double timeout = 2.0)
   {
-    return pnh_.advertiseService<skater_msgs::DriverCommand::Request, skater_msgs::DriverCommand::Response>(
-        name, [this, type, timeout](skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res) {
+    return pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        name, [this, type, timeout](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
           Request r;
           r.type = type;
           const Reply rep = client_->call(r, timeout);
@@ -316,7 +316,7 @@ private:
         });
   }
 
-  bool abort(skater_msgs::DriverCommand::Request&, skater_msgs::DriverCommand::Response& res)
+  bool abort(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
   {
     Request r;
     r.type = Request::kAbort;
