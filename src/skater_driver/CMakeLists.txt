@@ -4,7 +4,7 @@ project(skater_driver)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs skater_can
+find_package(catkin REQUIRED COMPONENTS actionlib diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs skater_can
   skater_description skater_msgs skater_params std_srvs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -13,7 +13,7 @@ find_package(Threads REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp sensor_msgs skater_can skater_description
+  CATKIN_DEPENDS actionlib diagnostic_msgs diagnostic_updater nodelet pluginlib rosbag roscpp sensor_msgs skater_can skater_description
     skater_msgs skater_params std_srvs
   DEPENDS EIGEN3 YAML_CPP)
 

@@ -11,6 +11,7 @@
   <depend>skater_can</depend>
   <depend>skater_params</depend>
   <depend>skater_msgs</depend>
+  <depend>actionlib</depend>
   <depend>std_srvs</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>

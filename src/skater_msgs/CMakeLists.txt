@@ -8,7 +8,7 @@ add_message_files(FILES ControllerState.msg InertiaCoefficients.msg JointScript.
 add_service_files(FILES DriverAdvance.srv DriverCalibrate.srv DriverGetState.srv DriverLoadScript.srv
   DriverMove.srv DriverRunScript.srv DriverSaveData.srv PlanReorient.srv SimInjectFault.srv SimReset.srv
   SimSetPhysics.srv)
-add_action_files(FILES Reorient.action)
+add_action_files(FILES FollowScript.action Reorient.action)
 generate_messages(DEPENDENCIES actionlib_msgs std_msgs trajectory_msgs)
 
 catkin_package(CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs trajectory_msgs)

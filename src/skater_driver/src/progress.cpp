@@ -26,6 +26,27 @@ const char* progressStateName(ProgressReport::State s)
   return "?";
 }
 
+RunOutcome runOutcome(uint32_t script_id, const ProgressReport& report)
+{
+  if (report.script_id != script_id)
+    return RunOutcome::kReplaced;
+  switch (report.state)
+  {
+    case ProgressReport::kDone:
+      return RunOutcome::kSucceeded;
+    case ProgressReport::kAborted:
+      return RunOutcome::kAborted;
+    case ProgressReport::kWaiting:
+    case ProgressReport::kRunning:
+      return RunOutcome::kPending;
+    case ProgressReport::kNone:
+    case ProgressReport::kLoaded:
+      break;
+  }
+  // none: a later script was refused (the tracker keeps the id); loaded: this one again
+  return RunOutcome::kReplaced;
+}
+
 void ProgressTracker::loaded(uint32_t script_id, double duration)
 {
   std::lock_guard<std::mutex> l(m_);

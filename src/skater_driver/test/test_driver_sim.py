@@ -14,12 +14,21 @@ import tempfile
 import time
 import unittest
 
+import actionlib
 import rosbag
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
-from skater_msgs.msg import ControllerState, JointScript, ScriptProgress, SimGroundTruth
+from actionlib_msgs.msg import GoalStatus
+from skater_msgs.msg import (
+    ControllerState,
+    FollowScriptAction,
+    FollowScriptGoal,
+    JointScript,
+    ScriptProgress,
+    SimGroundTruth,
+)
 from std_srvs.srv import Trigger
 from skater_msgs.srv import (
     DriverCalibrate,
@@ -65,6 +74,8 @@ class DriverSimTest(unittest.TestCase):
         cls.calibrate = srv(D + "calibrate", DriverCalibrate)
         cls.sim_reset = srv("/sim/reset", SimReset)
         cls.sim_fault = srv("/sim/inject_fault", SimInjectFault)
+        cls.follow = actionlib.SimpleActionClient(D + "follow_script", FollowScriptAction)
+        assert cls.follow.wait_for_server(rospy.Duration(30.0)), "no " + D + "follow_script action"
         cls.truth = None
         cls.progress = None
         rospy.Subscriber("/sim/ground_truth", SimGroundTruth, cls._on_truth)
@@ -253,6 +264,63 @@ class DriverSimTest(unittest.TestCase):
         self.assertEqual(self.progress.state, ScriptProgress.STATE_DONE, self.progress.message)
         self.assertAlmostEqual(self.progress.duration, 1.5, places=6)
         pub.unregister()
+
+    def follow_script(self, script, cancel_after=None):
+        """Sends a FollowScript goal; returns (state, result, feedback list). With cancel_after,
+        cancels once the feedback shows the run that far in [s]."""
+        feedback = []
+        self.follow.send_goal(FollowScriptGoal(script=script), feedback_cb=feedback.append)
+        deadline = time.time() + 60
+        while time.time() < deadline and not self.follow.wait_for_result(rospy.Duration(0.02)):
+            if cancel_after is not None and feedback and feedback[-1].progress.elapsed >= cancel_after:
+                self.follow.cancel_goal()
+                cancel_after = None
+        return self.follow.get_state(), self.follow.get_result(), feedback
+
+    def test_follow_script_action(self):
+        s = self.state()
+        state, res, fb = self.follow_script(self.script(s.desired[0], s.desired[1]))
+        self.assertEqual(state, GoalStatus.SUCCEEDED, res.message if res else "no result")
+        self.assertTrue(res.success)
+        self.assertAlmostEqual(res.duration, 3.0, places=6)
+        # the last running record is within a cycle of the end (400 us)
+        self.assertAlmostEqual(res.elapsed, res.duration, delta=4e-4 + 1e-9)
+        for j in range(2):
+            self.assertLess(res.rms_error[j], SCRIPT_RMS)
+            self.assertGreaterEqual(res.max_error[j], res.rms_error[j])
+        self.assertTrue(fb, "no feedback")
+        self.assertEqual({f.progress.script_id for f in fb}, {res.script_id})
+        running = [f.progress.elapsed for f in fb if f.progress.state == ScriptProgress.STATE_RUNNING]
+        self.assertTrue(running, "no feedback while running")
+        self.assertEqual(running, sorted(running), "feedback's elapsed went backwards")
+
+    def test_follow_script_refused_goal_causes_no_motion(self):
+        s = self.state()
+        t0 = (self.truth.psi1, self.truth.psi2)
+        state, res, _ = self.follow_script(self.script(s.desired[0], s.desired[1], bad_knot=150))
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertFalse(res.success)
+        self.assertIn("knot 150", res.message)
+        self.assertIn("arm1_joint", res.message)
+        time.sleep(0.5)
+        self.assertLess(abs(self.truth.psi1 - t0[0]), 3e-3)
+        self.assertLess(abs(self.truth.psi2 - t0[1]), 3e-3)
+
+    def test_follow_script_preempted_aborts_the_run(self):
+        s = self.state()
+        state, res, fb = self.follow_script(self.script(s.desired[0], s.desired[1]), cancel_after=0.5)
+        self.assertEqual(state, GoalStatus.PREEMPTED, res.message if res else "no result")
+        self.assertFalse(res.success)
+        self.assertIn("preempted", res.message)
+        self.assertGreaterEqual(res.elapsed, 0.5)
+        self.assertLess(res.elapsed, res.duration)
+        deadline = time.time() + 1.0  # get_state reads the pump's latest record: poll
+        while time.time() < deadline and self.state().mode != "hold":
+            time.sleep(0.01)
+        st = self.state()
+        self.assertEqual(st.mode, "hold")
+        self.assertEqual(st.script_state, "aborted")
+        self.assertEqual(st.faults, 0, st.fault_names)
 
     def test_rejected_script_causes_no_motion(self):
         s = self.state()

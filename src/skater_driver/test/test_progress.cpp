@@ -122,3 +122,27 @@ TEST(ProgressTracker, AScriptLoadedWhileAnotherRunsStartsItsStatisticsWithItsOwn
   EXPECT_EQ(r.rms_error[1], 0.02);
   EXPECT_EQ(r.psi3_start, 0.5);
 }
+
+TEST(ProgressTracker, RunOutcomeOfOneScript)
+{
+  // the FollowScript action's view: its own script pending, done or aborted; any other = replaced
+  ProgressTracker p;
+  p.loaded(3, 1.0);
+  EXPECT_EQ(runOutcome(3, p.snapshot()), RunOutcome::kReplaced) << "loaded but not started: not this run";
+  p.starting(false);
+  EXPECT_EQ(runOutcome(3, p.snapshot()), RunOutcome::kPending);
+  p.add(rec(0.0, 0.0, 0.0, 0.0));
+  EXPECT_EQ(runOutcome(3, p.snapshot()), RunOutcome::kPending);
+  EXPECT_EQ(runOutcome(2, p.snapshot()), RunOutcome::kReplaced);
+  p.done();
+  EXPECT_EQ(runOutcome(3, p.snapshot()), RunOutcome::kSucceeded);
+  p.loaded(4, 1.0);
+  EXPECT_EQ(runOutcome(3, p.snapshot()), RunOutcome::kReplaced);
+  p.starting(true);
+  EXPECT_TRUE(p.abort("fault: estop"));
+  EXPECT_EQ(runOutcome(4, p.snapshot()), RunOutcome::kAborted);
+  p.loaded(5, 1.0);
+  p.starting(false);
+  p.refused("script rejected: knot 2");
+  EXPECT_EQ(runOutcome(5, p.snapshot()), RunOutcome::kReplaced) << "a later script was refused: its report";
+}

@@ -39,6 +39,17 @@ struct ProgressReport
 /// "none", "loaded", "waiting", "running", "done", "aborted".
 const char* progressStateName(ProgressReport::State s);
 
+/// Where one run stands for whoever follows it (the FollowScript action).
+enum class RunOutcome : uint8_t
+{
+  kPending,    ///< waiting for its start or running
+  kSucceeded,  ///< ran to its end
+  kAborted,    ///< aborted or stopped by a fault (the report's message says which)
+  kReplaced,   ///< another script was loaded meanwhile (the report is that script's)
+};
+/// The outcome of the run of script `script_id` as `report` shows it.
+RunOutcome runOutcome(uint32_t script_id, const ProgressReport& report);
+
 class ProgressTracker
 {
 public:

@@ -18,11 +18,11 @@
 #include "skater_driver/script_store.h"
 #include "skater_driver/script_validator.h"
 
+#include <actionlib/server/simple_action_server.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
-#include <std_srvs/Trigger.h>
 #include <skater_can/loopback_bus.h>
 #include <skater_params/ros_params.h>
 #include <skater_msgs/ControllerState.h>
@@ -33,8 +33,10 @@
 #include <skater_msgs/DriverMove.h>
 #include <skater_msgs/DriverRunScript.h>
 #include <skater_msgs/DriverSaveData.h>
+#include <skater_msgs/FollowScriptAction.h>
 #include <skater_msgs/JointScript.h>
 #include <skater_msgs/ScriptProgress.h>
+#include <std_srvs/Trigger.h>
 
 #include <atomic>
 #include <cerrno>
@@ -137,6 +139,8 @@ public:
     if (cfg_.loop.gated)
       srv_.push_back(pnh_.advertiseService("advance", &DriverNode::advance, this));
     script_sub_ = nh_.subscribe(script_topic_, 2, &DriverNode::scriptCallback, this);
+    follow_.reset(new FollowServer(
+        pnh_, "follow_script", [this](const auto& goal) { followScript(goal); }, false));
 
     updater_.setHardwareID("skater interface box on " + cfg_.bus);
     diagnostics_.reset(new DriverDiagnostics(updater_, cfg_, *loop_, *recorder_, *calibration_));
@@ -149,6 +153,7 @@ public:
     else
       startLoop();
     pump_ = std::thread(&DriverNode::pumpThread, this);
+    follow_->start();
   }
 
   void shutdown()
@@ -161,6 +166,8 @@ public:
       for (auto& f : saves_)
         f.wait();
     }
+    if (follow_)
+      follow_->shutdown();  // a goal being followed ends (running_ is false)
     if (client_)
       client_->stop();  // waiting service calls give up
     if (loop_)
@@ -495,6 +502,75 @@ private:
     }
   }
 
+  /// The FollowScript action (its own thread): load, run, feedback at ~progress_rate (wall time),
+  /// result = the run's tracking summary. A refused goal is aborted before anything moves; a
+  /// preempted one aborts the run (the arms hold).
+  void followScript(const skater_msgs::FollowScriptGoalConstPtr& goal)
+  {
+    skater_msgs::FollowScriptResult res;
+    uint32_t id = 0, knots = 0;
+    double duration = 0.0;
+    std::string err = load(goal->script, id, duration, knots);
+    if (err.empty())
+      err = run(goal->start_time, id);
+    if (!err.empty())
+    {
+      progress_.refused(err);
+      res.message = err;
+      follow_->setAborted(res, err);
+      return;
+    }
+    ROS_INFO("follow_script: script %u: %.3f s, %u knots", id, duration, knots);
+    const ros::WallDuration period(1.0 / std::max(1.0, cfg_.progress_rate));
+    for (;;)
+    {
+      const ProgressReport p = progress_.snapshot();
+      const RunOutcome o = runOutcome(id, p);
+      res.script_id = id;
+      res.duration = duration;
+      if (o != RunOutcome::kReplaced)
+      {
+        res.elapsed = p.elapsed;
+        for (int j = 0; j < 2; ++j)
+        {
+          res.rms_error[j] = p.rms_error[j];
+          res.max_error[j] = p.max_error[j];
+        }
+        res.psi3_start = p.psi3_start;
+        res.psi3 = p.psi3;
+      }
+      if (o == RunOutcome::kSucceeded)
+      {
+        res.success = true;
+        res.message = "done";
+        follow_->setSucceeded(res, res.message);
+        return;
+      }
+      if (o != RunOutcome::kPending)
+      {
+        res.message = o == RunOutcome::kAborted ? p.message :
+                                                  "another script was loaded meanwhile (script " +
+                                                      std::to_string(p.script_id) + "): " + p.message;
+        follow_->setAborted(res, res.message);
+        return;
+      }
+      if (follow_->isPreemptRequested() || !running_ || !ros::ok())
+      {
+        Request r;
+        r.type = Request::kAbort;
+        const Reply rep = client_->call(r);
+        progress_.abort("preempted");
+        res.message = rep.ok() ? "preempted: run aborted, holding" : "preempted; abort: " + rep.text();
+        follow_->setPreempted(res, res.message);
+        return;
+      }
+      skater_msgs::FollowScriptFeedback fb;
+      fb.progress = toMsg(p);
+      follow_->publishFeedback(fb);
+      period.sleep();
+    }
+  }
+
   /// Gated lockstep: run the clock `seconds` (or, with still_velocity, in steps until the body is
   /// still), answer with the state where it stood still again.
   bool advance(skater_msgs::DriverAdvance::Request& req, skater_msgs::DriverAdvance::Response& res)
@@ -618,6 +694,8 @@ private:
   // ROS
   ros::Publisher js_pub_, cs_pub_, progress_pub_, clock_pub_;
   std::vector<ros::ServiceServer> srv_;
+  using FollowServer = actionlib::SimpleActionServer<skater_msgs::FollowScriptAction>;
+  std::unique_ptr<FollowServer> follow_;
   ros::Subscriber script_sub_;
   ros::Timer diag_timer_;
   std::atomic<bool> running_{ false };
@@ -646,7 +724,9 @@ const char* driverUsage()
          "  ~safety/* ~script/* ~hold/* ~calibration/* ~motor/* ~pot/*   limits, gains and models\n"
          "  ~joint_states_rate ~controller_state_rate ~progress_rate ~record_seconds ~data_dir   outputs\n"
          "Services ~move ~get_state ~estop ~reset ~abort ~hold ~disable ~calibrate ~load_script ~run_script\n"
-         "~save_data; topics /joint_states ~controller_state ~script_progress /diagnostics.\n"
+         "~save_data (~advance when gated); action ~follow_script (skater_msgs/FollowScript: a script,\n"
+         "feedback = progress, result = its tracking summary, preemptable); topics /joint_states\n"
+         "~controller_state ~script_progress /diagnostics.\n"
          "The CLI: rosrun skater_driver monitor.\n";
 }
 
