@@ -8,9 +8,10 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS nodes/experiment nodes/view_helpers nodes/live_view scripts/plot_experiment scripts/identify_friction scripts/replay_guard
+  scripts/rosdiagnostic
   bench/bench_measured_arms
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch rviz
+install(DIRECTORY config launch rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -24,6 +24,8 @@
   <exec_depend>skater_driver</exec_depend>
   <exec_depend>skater_planner</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>diagnostic_aggregator</exec_depend>
+  <exec_depend>rosdiagnostic</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

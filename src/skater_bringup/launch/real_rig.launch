@@ -17,6 +17,7 @@
        doc="potentiometer calibration: loaded at start if it exists, written by the calibrate service (default under ROS_HOME, else ~/.ros); none = nominal pot map, calibrate does not save"/>
   <arg name="friction_file" default="none"
        doc="friction-aware planning: a free-joint model YAML in skater_sim's key names (e.g. what identify_friction wrote from an earlier run, README 'Real hardware'); none = the frictionless geometric planner"/>
+  <arg name="diagnostics" default="true" doc="true: diagnostic_aggregator groups the driver's /diagnostics under Rig/Driver on /diagnostics_agg (rosrun skater_bringup rosdiagnostic); on the operator part"/>
   <arg name="part" default="all" doc="all: the whole graph on this host | rig: the host wired to the box, the driver on the box's CAN | operator: the planner, robot_state_publisher, the ghost, view_helpers and rviz (run the experiment there too); README 'Two machines'"/>
   <arg name="rig_part" value="$(eval part in ('all', 'rig') if part in ('all', 'rig', 'operator') else arg('part:=' + part + ' is not one of all, rig, operator'))"/>
   <arg name="operator_part" value="$(eval part in ('all', 'operator'))"/>
@@ -39,6 +40,7 @@
       <rosparam command="load" file="$(arg friction_file)" ns="planner/friction"/>
       <param name="planner/friction_source" value="~friction"/>
     </group>
+    <include if="$(arg diagnostics)" file="$(find skater_bringup)/launch/diagnostics.launch"/>
     <include file="$(find skater_bringup)/launch/view.launch">
       <arg name="rviz" value="$(arg rviz)"/>
     </include>

@@ -46,6 +46,7 @@
   <arg name="gated" default="true"
        doc="lockstep only: the gated clock - simulated time stands still while nothing needs it (planning, the experiment deciding, the recorder subscribing), so a run is a function of its inputs (skater_driver doc/driver.md)"/>
   <arg name="gated_clock" value="$(eval gated and clock == 'lockstep')"/>
+  <arg name="diagnostics" default="true" doc="true: diagnostic_aggregator groups the driver's /diagnostics under Rig/Driver on /diagnostics_agg (rosrun skater_bringup rosdiagnostic); on the operator part"/>
   <arg name="part" default="all" doc="all: the whole graph on this host | rig: the host wired to the box, the sim and the driver (the rig manager) | operator: the planner, robot_state_publisher, the ghost, view_helpers and rviz (run the experiment there too); README 'Two machines'"/>
   <arg name="rig_part" value="$(eval part in ('all', 'rig') if part in ('all', 'rig', 'operator') else arg('part:=' + part + ' is not one of all, rig, operator'))"/>
   <arg name="operator_part" value="$(eval part in ('all', 'operator'))"/>
@@ -86,6 +87,7 @@
     </include>
     <param name="planner/method" value="$(arg method)"/>
 
+    <include if="$(arg diagnostics)" file="$(find skater_bringup)/launch/diagnostics.launch"/>
     <include file="$(find skater_bringup)/launch/view.launch">
       <arg name="rviz" value="$(arg rviz)"/>
     </include>

@@ -77,8 +77,7 @@ CalibrationOutcome CalibrationProcedure::run(const std::string& file, const std:
   }
   if (e.type != Event::kAccepted)
   {
-    out.message =
-        std::string("calibration refused: ") + codeText(e.code) + (e.faults ? ": " + faultNames(e.faults) : "");
+    out.message = "calibration refused: " + refusalText(e);
     return out;
   }
   // each arm: two stops and the way back, each within the timeout

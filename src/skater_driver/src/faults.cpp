@@ -63,6 +63,66 @@ std::string faultNames(uint32_t bits)
   return s;
 }
 
+const char* faultMeaning(uint32_t bit)
+{
+  switch (bit)
+  {
+    case fault::kMissingFrames:
+      return "no sensor frame from the box for more than safety/max_missed_frames cycles (the box or its link "
+             "stalled; in real time on a loaded machine the driver or the simulator missed its deadlines: give the "
+             "driver SCHED_FIFO (README, real time without root) or run the simulator with clock:=lockstep)";
+    case fault::kSequence:
+      return "the box answered other commands than the ones sent for more than safety/max_sequence_errors cycles "
+             "(frames delayed or lost: as for missing_frames)";
+    case fault::kPotRange:
+      return "a potentiometer reads outside its calibrated range (a broken wire reads 0 or 4095)";
+    case fault::kTracking:
+      return "an arm lagged its reference by more than safety/tracking_error_max (arm blocked, motor or amplifier "
+             "off, or a motion too fast for the motors)";
+    case fault::kCommandLimit:
+      return "the reference left the joint limits minus safety/limit_margin";
+    case fault::kMeasuredLimit:
+      return "an arm is beyond its joint limits minus safety/limit_margin (pushed, or a wrong calibration: "
+             "calibrate)";
+    case fault::kBoxFault:
+      return "the interface box latched a fault of its own (its watchdog after late commands, an amplifier "
+             "overcurrent or its e-stop button: the box's flags are in /diagnostics, can)";
+    case fault::kBusOff:
+      return "the CAN interface is down or bus-off (cable, termination, `ip -details link show`)";
+    case fault::kEstop:
+      return "an emergency stop was requested (the estop service or the monitor)";
+    case fault::kHeartbeatLost:
+      return "no valid heartbeat from the box within the link's heartbeat timeout (box stopped or link cut)";
+    case fault::kVersion:
+      return "the box speaks another protocol version than this driver (protocol.md): update one of them";
+    case fault::kBoxReset:
+      return "the box power-cycled and lost its state";
+    case fault::kForeignCommander:
+      return "another node sends Commands on this bus (only one driver may command the box: stop the other)";
+    case fault::kSensorJump:
+      return "an encoder or pot reading jumped farther than the rig can move in one sample (noise on the sensor "
+             "lines, or the simulator was reset)";
+    case fault::kSensorStuck:
+      return "a potentiometer did not move while its motor's torque should have moved it (pot loose on its shaft, "
+             "or the motor not driving)";
+  }
+  return "";
+}
+
+std::string faultAdvice(uint32_t bits)
+{
+  std::string s;
+  for (uint32_t i = 0; i < 32; ++i)
+  {
+    const uint32_t b = 1U << i;
+    if (!(bits & b))
+      continue;
+    const char* n = faultName(b);
+    s += (*n ? std::string(n) : "bit" + std::to_string(i)) + ": " + (*faultMeaning(b) ? faultMeaning(b) : "?") + "; ";
+  }
+  return s + kClearFault;
+}
+
 uint32_t SafetyMonitor::update(const SafetyInput& in)
 {
   uint32_t cause = 0;

@@ -45,6 +45,12 @@ const char* codeText(Event::Code c)
   return "?";
 }
 
+std::string refusalText(const Event& e)
+{
+  return std::string(codeText(e.code)) + (e.faults ? ": " + faultNames(e.faults) : "") +
+         (e.code == Event::kFaultLatched ? ". " + faultAdvice(e.faults) : "");
+}
+
 std::string Reply::text() const
 {
   switch (status)
@@ -52,7 +58,7 @@ std::string Reply::text() const
     case kAccepted:
       return "ok";
     case kRejected:
-      return std::string(codeText(event.code)) + (event.faults ? ": " + faultNames(event.faults) : "");
+      return refusalText(event);
     case kQueueFull:
       return "request queue full";
     case kNoAnswer:

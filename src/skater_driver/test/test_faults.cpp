@@ -206,3 +206,20 @@ TEST(Faults, MeasuredLimitDisarmsWhileIdle)
   in.allow_lo = { { 0.86, 1e300 } };
   EXPECT_EQ(m.update(in), 0u);
 }
+
+TEST(Faults, EveryFaultIsExplainedWithHowToClearIt)
+{
+  for (uint32_t i = 0; i < fault::kCount; ++i)
+  {
+    const uint32_t b = 1U << i;
+    EXPECT_STRNE(faultName(b), "") << "bit " << i;
+    EXPECT_GT(std::string(faultMeaning(b)).size(), 20u) << faultName(b);
+  }
+  EXPECT_STREQ(faultMeaning(1U << fault::kCount), "");
+  const std::string a = faultAdvice(fault::kMissingFrames | fault::kBoxFault);
+  EXPECT_EQ(a.find("missing_frames: "), 0u) << a;
+  EXPECT_NE(a.find("; box_fault: "), std::string::npos) << a;
+  EXPECT_NE(a.find("SCHED_FIFO"), std::string::npos) << a;
+  EXPECT_EQ(a.substr(a.size() - std::string(kClearFault).size()), kClearFault) << a;
+  EXPECT_NE(std::string(kClearFault).find("/skater_driver/reset"), std::string::npos);
+}

@@ -154,7 +154,7 @@ TEST(LoopClient, AnswersByIdWithTheirReasons)
   EXPECT_TRUE(r.client->call(e).ok());
   const Reply refused = r.client->call(h);
   EXPECT_EQ(refused.status, Reply::kRejected);
-  EXPECT_EQ(refused.text(), "a fault is latched (reset first): estop");
+  EXPECT_EQ(refused.text(), "a fault is latched (reset first): estop. " + faultAdvice(fault::kEstop));
   EXPECT_TRUE(r.heardType(Event::kFault)) << "the listener hears the fault";
 }
 
@@ -298,5 +298,6 @@ TEST(CalibrationProcedure, RecoversThePotErrorsAppliesAndSaves)
   const CalibrationOutcome refused = proc.run("", "x");
   EXPECT_FALSE(refused.success);
   EXPECT_FALSE(refused.applied);
-  EXPECT_EQ(refused.message, "calibration refused: a fault is latched (reset first): estop");
+  EXPECT_EQ(refused.message,
+            "calibration refused: a fault is latched (reset first): estop. " + faultAdvice(fault::kEstop));
 }

@@ -34,6 +34,15 @@ constexpr uint32_t kCount = 15;
 const char* faultName(uint32_t bit);
 /// Comma-separated names of all set bits, "none" if zero. Allocates (not for the RT loop).
 std::string faultNames(uint32_t bits);
+/// What one fault bit means and what to look at ("" for an unknown bit).
+const char* faultMeaning(uint32_t bit);
+/// For a user: each set bit's name and meaning ("name: meaning; ..."), then how to clear the
+/// latch (kClearFault). Allocates (not for the RT loop).
+std::string faultAdvice(uint32_t bits);
+/// How a latched fault is cleared.
+constexpr const char* kClearFault = "clear it with the driver's reset service (rosservice call /skater_driver/reset, "
+                                    "or `reset` in rosrun "
+                                    "skater_driver monitor) once the cause is gone; reset refuses while it is present";
 
 /// Thresholds of the detectors.
 struct SafetyConfig

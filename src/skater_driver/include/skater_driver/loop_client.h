@@ -23,6 +23,9 @@ namespace skater_driver
 {
 /// What a refusal code means, for a user.
 const char* codeText(Event::Code c);
+/// A refusal for a user: its code's text, the faults it names and, for a latched fault, what
+/// each means and how to clear it (faultAdvice).
+std::string refusalText(const Event& e);
 
 /// The loop's answer to one request.
 struct Reply

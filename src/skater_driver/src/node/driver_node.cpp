@@ -223,8 +223,9 @@ private:
   {
     if (e.type == Event::kFault)
     {
-      ROS_ERROR("skater_driver: fault latched, motors off: %s", faultNames(e.faults).c_str());
-      if (progress_.abort("fault: " + faultNames(e.faults)))
+      ROS_ERROR("skater_driver: fault latched, motors off: %s. %s", faultNames(e.faults).c_str(),
+                faultAdvice(e.faults).c_str());
+      if (progress_.abort("fault: " + faultNames(e.faults) + ". " + faultAdvice(e.faults)))
         publishProgress();
     }
     if (e.type == Event::kScriptDone)
@@ -374,7 +375,7 @@ private:
     if (cur.faults)
     {
       res.success = false;
-      res.message = "move stopped by a fault: " + faultNames(cur.faults);
+      res.message = "move stopped by a fault: " + faultNames(cur.faults) + ". " + faultAdvice(cur.faults);
       return true;
     }
     char buf[160];
