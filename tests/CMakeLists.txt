@@ -35,5 +35,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_two_hosts.py TIMEOUT 600 DEPENDENCIES driver sim)
   # issue 15: every node answers --help without a master
   catkin_add_nosetests(test/test_node_help.py DEPENDENCIES driver sim monitor)
+  # issue 15: the rig's health on /diagnostics_agg (skater_bringup analyzers) and rosdiagnostic
+  add_rostest(test/diagnostics.test)
   add_rostest(test/replay_rviz_bringup.test ARGS bag:=${REPLAY_BAG} DEPENDENCIES ${PROJECT_NAME}_replay_bag)
 endif()

@@ -12,6 +12,8 @@
   <test_depend>rospkg</test_depend>
   <test_depend>rviz</test_depend>
   <test_depend>sensor_msgs</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>std_srvs</test_depend>
   <test_depend>tf2_ros</test_depend>
   <test_depend>skater_description</test_depend>
   <test_depend>skater_msgs</test_depend>

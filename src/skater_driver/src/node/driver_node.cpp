@@ -64,7 +64,8 @@ static_assert(sameStates(), "ProgressReport's states are skater_msgs/ScriptProgr
 class DriverNode
 {
 public:
-  DriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
+  // statuses named after this driver ("skater_driver: loop"), not the process (a nodelet manager)
+  DriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh, pnh.getNamespace())
   {
   }
 
