@@ -140,6 +140,54 @@ class TestCli(unittest.TestCase):
             r = run("loops", "--count", "2", "--phase", "-0.1", "--out", "l.yaml", "--no-png", cwd=d)
             self.assertEqual(r.returncode, 0, r.stderr)
 
+    def test_friction_aware_reorient(self):
+        """--friction rig and --friction FILE (the same model written as identify_friction writes
+        it) give the same script, whose predicted psi3 at rest is the target within the
+        tolerance; bad uses are refused naming the option, the path or the key."""
+        from skater_description.model import load_rig
+        from skater_planner.friction import FreeJointParams
+        from skater_planner.models import default_urdf
+
+        fast = ("--max-velocity", "5", "--max-acceleration", "60", "--no-png")
+        with tempfile.TemporaryDirectory() as d:
+            r = run("reorient", "--by", "1.0", "--friction", "rig", *fast, "--out", "rig.yaml", cwd=d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("friction model (rig)", r.stdout)
+            with open(os.path.join(d, "rig.yaml")) as f:
+                s = yaml.safe_load(f)
+            self.assertEqual(s["model"], "pinned+friction")
+            self.assertLessEqual(abs(s["predicted_final_psi3"] - 1.0), 5e-5)  # --friction-tolerance default
+            model = FreeJointParams.for_rig(load_rig(default_urdf())).as_mapping()
+            with open(os.path.join(d, "fit.yaml"), "w") as f:
+                yaml.safe_dump(model, f)
+            r = run("reorient", "--by", "1.0", "--friction", "fit.yaml", *fast, "--out", "file.yaml", cwd=d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(d, "file.yaml")) as f:
+                t = yaml.safe_load(f)
+            self.assertEqual(t["trajectory"], s["trajectory"])
+            self.assertEqual(t["predicted_final_psi3"], s["predicted_final_psi3"])
+            # frictionless, the same request plans another script
+            r = run("reorient", "--by", "1.0", *fast, "--out", "geo.yaml", cwd=d)
+            with open(os.path.join(d, "geo.yaml")) as f:
+                self.assertNotEqual(yaml.safe_load(f)["trajectory"], s["trajectory"])
+            with open(os.path.join(d, "typo.yaml"), "w") as f:
+                yaml.safe_dump(dict(model, **{"free_joint/coulomb": 1e-4}), f)
+            for args, words in (
+                (("--friction", "nosuch.yaml"), ("--friction", "nosuch.yaml", "does not exist")),
+                (("--friction", "typo.yaml"), ("typo.yaml", "free_joint/coulomb", "unknown")),
+                (("--friction", "rig", "--model", "free"), ("--friction", "pinned", "free")),
+                (("--friction", "rig", "--friction-tolerance", "1"), ("tolerance", "1")),
+            ):
+                r = run("reorient", "--by", "1.0", *args, *fast, "--out", "bad.yaml", cwd=d)
+                self.assertEqual(r.returncode, 2, (args, r.stdout, r.stderr))
+                for w in words:
+                    self.assertIn(w, r.stderr, args)
+                self.assertNotIn("Traceback", r.stderr)
+            r = run("loops", "--count", "2", "--phase", "0.1", "--friction", "rig", "--out", "bad.yaml", cwd=d)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--friction applies to reorient and move", r.stderr)
+            self.assertFalse(os.path.exists(os.path.join(d, "bad.yaml")))
+
     def test_bad_input(self):
         with tempfile.TemporaryDirectory() as d:
             r = run("reorient", "--by", "nan", cwd=d)

@@ -585,8 +585,9 @@ class FrictionAwarePlanner:
         target_shape=None,
         method: Optional[str] = None,
         relative: bool = False,
+        shorter_way: bool = True,
     ) -> Plan:
-        """As Planner.plan_reorient, but the friction model's final psi3 (after the body comes to
+        """As Planner.plan_reorient (shorter_way as there), but the friction model's final psi3 (after the body comes to
         rest) is the target within `tolerance` (_plan_family).  Without `method` (the planner's
         default family) the families of `fallbacks` are tried in turn when the default's loops do
         not reach the target under the model (Unreachable 'short' or 'slide', or NotConverged):
@@ -596,23 +597,29 @@ class FrictionAwarePlanner:
         @throw the default family's error when no family reaches the target; 'hold' (the body
         cannot rest there) at once, as no loop can change it."""
         if method is not None:
-            return self._plan_family(start, target_psi3, target_shape, method, relative)
+            return self._plan_family(start, target_psi3, target_shape, method, relative, shorter_way)
         first = self.config.method
         try:
-            return self._plan_family(start, target_psi3, target_shape, first, relative)
+            return self._plan_family(start, target_psi3, target_shape, first, relative, shorter_way)
         except (Unreachable, NotConverged) as e:
             if isinstance(e, Unreachable) and e.reason == "hold":
                 raise
             error = e
         for other in self.fallbacks.get(first, ()):
             try:
-                return self._plan_family(start, target_psi3, target_shape, other, relative)
+                return self._plan_family(start, target_psi3, target_shape, other, relative, shorter_way)
             except (Unreachable, NotConverged):
                 continue
         raise error
 
     def _plan_family(
-        self, start: Sequence[float], target_psi3: float, target_shape, method: str, relative: bool
+        self,
+        start: Sequence[float],
+        target_psi3: float,
+        target_shape,
+        method: str,
+        relative: bool,
+        shorter_way: bool = True,
     ) -> Plan:
         """plan_reorient with the loops of `method`: the friction model's final psi3 (after the
         body comes to rest) is the target within `tolerance`.  The loop count is chosen with friction in the
@@ -626,7 +633,7 @@ class FrictionAwarePlanner:
         when no loop count reaches it and that torque exceeds the Coulomb torque (the body slides
         on whenever it arrives moving downhill), or when max_loops loops fall short; PlanError as
         the planner, or when the solve fails."""
-        base = self.planner.plan_reorient(start, target_psi3, target_shape, method, relative)
+        base = self.planner.plan_reorient(start, target_psi3, target_shape, method, relative, shorter_way)
         goal = base.target_psi3
         psi30 = base.script.start_psi3
         pred = self.body.simulate(base.script, psi30)
