@@ -33,6 +33,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_readme_by_hand.py TIMEOUT 900 DEPENDENCIES driver sim)
   # issue 15: the README's two-machine split on 127.0.0.1 (rig) and 127.0.0.2 (operator)
   catkin_add_nosetests(test/test_two_hosts.py TIMEOUT 600 DEPENDENCIES driver sim)
+  # issue 14: the documented start-up refusals (sim/driver on loopback:// outside their use, the
+  # driver nodelet's 60 s wait for its box), each on a master of its own
+  catkin_add_nosetests(test/test_startup_refusals.py TIMEOUT 600 DEPENDENCIES driver sim skater_driver_nodelet)
   # issue 15: every node answers --help without a master
   catkin_add_nosetests(test/test_node_help.py DEPENDENCIES driver sim monitor)
   # issue 15: the rig's health on /diagnostics_agg (skater_bringup analyzers) and rosdiagnostic

@@ -28,15 +28,14 @@ import os
 import re
 import select
 import signal
-import socket
 import subprocess
 import tempfile
 import time
 import unittest
-import xmlrpc.client
 
 import rospkg
 import yaml
+from graph_tools import Master, free_tcp_port, free_udp_ports
 
 WS = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 # another README (a changed copy) to show that the test fails on a broken block
@@ -103,21 +102,6 @@ def by_hand_block(text):
             raise AssertionError(f"README.md by-hand block: no comments in the lines ('{line}'): they are run as is")
         out.append((role, line, bg))
     return out
-
-
-def free_tcp_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def free_udp_ports(n):
-    ports = set()
-    while len(ports) < n:
-        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-            s.bind(("127.0.0.1", 0))
-            ports.add(s.getsockname()[1])
-    return sorted(ports)
 
 
 def proc_start(pid):
@@ -241,33 +225,6 @@ class Shell:
         if self.proc.poll() is None:
             self.proc.wait(timeout=10)
         os.close(self.r)
-
-
-class Master:
-    def __init__(self, uri):
-        self.uri = uri
-
-    def _call(self, name, *args):
-        code, msg, val = getattr(xmlrpc.client.ServerProxy(self.uri), name)("/test_readme_by_hand", *args)
-        if code != 1:
-            raise AssertionError(f"master {name}{args}: {msg}")
-        return val
-
-    def up(self):
-        try:
-            self._call("getPid")
-            return True
-        except OSError:
-            return False
-
-    def state(self):
-        """(nodes, {topic: publishers})"""
-        pubs, subs, srvs = self._call("getSystemState")
-        nodes = {n for section in (pubs, subs, srvs) for _, ns in section for n in ns}
-        return nodes, {t: sorted(ns) for t, ns in pubs}
-
-    def param(self, name):
-        return self._call("getParam", name)
 
 
 class ReadmeByHand(unittest.TestCase):

@@ -25,7 +25,6 @@ compared.
 import os
 import signal
 import struct
-import socket
 import subprocess
 import tempfile
 import time
@@ -33,45 +32,15 @@ import unittest
 
 import rosbag
 import yaml
+from graph_tools import free_tcp_port, free_udp_ports, kill_group
 
 EXPERIMENT = ["--steps", "0.5", "--max-corrections", "2", "--calibrate"]
 
 
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def free_udp_pair():
-    ports = []
-    while len(ports) < 2:
-        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-            s.bind(("127.0.0.1", 0))
-            p = s.getsockname()[1]
-        if p not in ports:
-            ports.append(p)
-    return ports
-
-
-def kill_group(proc, sig=signal.SIGINT, wait=30.0):
-    if proc.poll() is not None:
-        return
-    try:
-        os.killpg(proc.pid, sig)
-        proc.wait(timeout=wait)
-    except (ProcessLookupError, subprocess.TimeoutExpired):
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        proc.wait()
-
-
 def run_once(outdir, busy, transport="in_process"):
     """One experiment on its own master; returns (summary, {cycle: truth tuple})."""
-    port = free_port()
-    sim_port, drv_port = free_udp_pair()
+    port = free_tcp_port()
+    sim_port, drv_port = free_udp_ports(2)
     env = dict(
         os.environ,
         ROS_MASTER_URI=f"http://127.0.0.1:{port}",

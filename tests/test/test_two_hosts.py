@@ -19,8 +19,6 @@ same; and the planner's bus info shows its /joint_states coming from the rig's /
 """
 
 import os
-import signal
-import socket
 import subprocess
 import tempfile
 import time
@@ -29,17 +27,12 @@ import xmlrpc.client
 from urllib.parse import urlparse
 
 import yaml
+from graph_tools import Master, free_tcp_port, kill_group
 
 RIG_IP, OPERATOR_IP = "127.0.0.1", "127.0.0.2"
 RIG_NODES = ["/rig", "/sim", "/skater_driver"]
 OPERATOR_NODES = ["/planner", "/robot_state_publisher", "/desired/robot_state_publisher", "/view_helpers"]
 EXPERIMENT = ["--steps", "0.5", "--max-corrections", "2", "--calibrate"]
-
-
-def free_port(host="127.0.0.1"):
-    with socket.socket() as s:
-        s.bind((host, 0))
-        return s.getsockname()[1]
 
 
 def loopback_ok():
@@ -48,41 +41,10 @@ def loopback_ok():
     if "inet 127.0.0.1/8" not in r.stdout:
         return f"lo does not carry 127.0.0.1/8 (ip addr: {r.stdout.strip() or r.stderr.strip()})"
     try:
-        free_port(OPERATOR_IP)
+        free_tcp_port(OPERATOR_IP)
     except OSError as e:
         return f"cannot bind {OPERATOR_IP}: {e}"
     return ""
-
-
-def kill_group(proc, sig=signal.SIGINT, wait=60.0):
-    if proc.poll() is not None:
-        return
-    try:
-        os.killpg(proc.pid, sig)
-        proc.wait(timeout=wait)
-    except (ProcessLookupError, subprocess.TimeoutExpired):
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        proc.wait()
-
-
-class Master:
-    def __init__(self, uri):
-        self.proxy = xmlrpc.client.ServerProxy(uri)
-
-    def call(self, name, *args):
-        """The master's answer, None on an error code or when no master answers (yet)."""
-        try:
-            code, msg, val = getattr(self.proxy, name)("/test_two_hosts", *args)
-        except OSError:
-            return None
-        return val if code == 1 else None
-
-    def nodes(self):
-        state = self.call("getSystemState") or [[], [], []]
-        return {n for section in state for _, ns in section for n in ns}
 
 
 def host_of(uri):
@@ -93,7 +55,7 @@ def host_of(uri):
 class TwoHosts(unittest.TestCase):
     def test_rig_and_operator_on_two_addresses(self):
         base = tempfile.mkdtemp(prefix="skater_two_hosts_")
-        port = free_port()
+        port = free_tcp_port()
         master_uri = f"http://{RIG_IP}:{port}"
         common = {k: v for k, v in os.environ.items() if k not in ("ROS_IP", "ROS_HOSTNAME", "ROS_NAMESPACE")}
         common.update(ROS_MASTER_URI=master_uri, PATH="/usr/bin:" + os.environ.get("PATH", ""))

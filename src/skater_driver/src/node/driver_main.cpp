@@ -13,6 +13,19 @@ int main(int argc, char** argv)
       return 0;
     }
   ros::init(argc, argv, "skater_driver");
+  // loopback:// is the bus of one nodelet manager: in a process of its own no box can be beside
+  // the driver, so say so at once instead of waiting for one
+  // (one handle held: the last NodeHandle going away shuts ROS, and its logging, down)
+  const ros::NodeHandle pnh("~");
+  std::string bus;
+  if (pnh.getParam("bus", bus) && bus.rfind("loopback://", 0) == 0)
+  {
+    ROS_FATAL("skater_driver: parameter '%s' = '%s' is the in-process bus of a nodelet manager: the driver in "
+              "its own process has no box beside it. Load skater_driver/Driver into the simulator's manager "
+              "(sim_rig.launch, transport:=in_process) or use udp://... or a CAN interface",
+              pnh.resolveName("bus").c_str(), bus.c_str());
+    return 1;
+  }
   skater_driver::DriverRosNode node{ ros::NodeHandle(), ros::NodeHandle("~") };
   try
   {
