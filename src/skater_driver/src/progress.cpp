@@ -6,26 +6,6 @@
 
 namespace skater_driver
 {
-const char* progressStateName(ProgressReport::State s)
-{
-  switch (s)
-  {
-    case ProgressReport::kNone:
-      return "none";
-    case ProgressReport::kLoaded:
-      return "loaded";
-    case ProgressReport::kWaiting:
-      return "waiting";
-    case ProgressReport::kRunning:
-      return "running";
-    case ProgressReport::kDone:
-      return "done";
-    case ProgressReport::kAborted:
-      return "aborted";
-  }
-  return "?";
-}
-
 RunOutcome runOutcome(uint32_t script_id, const ProgressReport& report)
 {
   if (report.script_id != script_id)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "skater_driver/controller.h"
+#include "skater_driver/progress_report.h"
 
 #include <array>
 #include <cstdint>
@@ -13,32 +14,6 @@
 
 namespace skater_driver
 {
-struct ProgressReport
-{
-  enum State : uint8_t
-  {
-    kNone = 0,     ///< no script loaded (or the last one was refused: message says why)
-    kLoaded = 1,   ///< validated, not running
-    kWaiting = 2,  ///< run requested, waiting for its start time
-    kRunning = 3,
-    kDone = 4,
-    kAborted = 5,  ///< aborted or stopped by a fault
-  };
-  State state = kNone;
-  uint32_t script_id = 0;
-  double duration = 0.0;                        ///< [s]
-  double elapsed = 0.0;                         ///< [s] into the script (its last running record)
-  double fraction = 0.0;                        ///< elapsed / duration in [0, 1] (1 once done)
-  std::array<double, 2> rms_error{ { 0, 0 } };  ///< RMS of e = q_d - q over the run so far [rad]
-  std::array<double, 2> max_error{ { 0, 0 } };  ///< max |e| [rad]
-  double psi3_start = 0.0;                      ///< free joint at the first running record [rad]
-  double psi3 = 0.0;                            ///< free joint at the last record [rad]
-  std::string message;
-};
-
-/// "none", "loaded", "waiting", "running", "done", "aborted".
-const char* progressStateName(ProgressReport::State s);
-
 /// Where one run stands for whoever follows it (the FollowScript action).
 enum class RunOutcome : uint8_t
 {

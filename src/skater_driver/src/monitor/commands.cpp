@@ -278,8 +278,9 @@ std::string checkReadable(const std::string& file)
 
 std::string stateName(int state)
 {
-  static const char* n[] = { "none", "loaded", "waiting", "running", "done", "aborted" };
-  return state >= 0 && state < 6 ? n[state] : "state " + std::to_string(state);
+  return state >= Progress::kNone && state <= Progress::kAborted ?
+             progressStateName(static_cast<Progress::State>(state)) :
+             "state " + std::to_string(state);
 }
 
 bool finished(const Progress& p)
@@ -291,15 +292,15 @@ std::string progressLine(const Progress& p)
 {
   char b[256];
   std::snprintf(b, sizeof b, "script %u %-8s %5.1f %%  %.3f/%.3f s  rms %.2f %.2f mrad  psi3 %+.2f deg", p.script_id,
-                stateName(p.state).c_str(), 100.0 * p.fraction, p.elapsed, p.duration, 1e3 * p.rms_error[0],
-                1e3 * p.rms_error[1], p.psi3 * 180.0 / M_PI);
+                stateName(static_cast<int>(p.state)).c_str(), 100.0 * p.fraction, p.elapsed, p.duration,
+                1e3 * p.rms_error[0], 1e3 * p.rms_error[1], p.psi3 * 180.0 / M_PI);
   return b;
 }
 
 std::string runSummary(const Progress& p)
 {
-  std::string s = "script " + std::to_string(p.script_id) + " " + stateName(p.state);
-  if (!p.message.empty() && p.message != stateName(p.state))
+  std::string s = "script " + std::to_string(p.script_id) + " " + stateName(static_cast<int>(p.state));
+  if (!p.message.empty() && p.message != stateName(static_cast<int>(p.state)))
     s += " (" + p.message + ")";
   s += "\n  duration      " + fmt("%.3f s", p.elapsed) + " of " + fmt("%.3f s", p.duration);
   char b[256];

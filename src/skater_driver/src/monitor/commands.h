@@ -4,6 +4,8 @@
 // history file's path. Tested by test/test_monitor_commands.cpp without a master.
 #pragma once
 
+#include "skater_driver/progress_report.h"
+
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -61,29 +63,8 @@ std::string parseNumber(const std::string& word, const char* what, double& value
 /// "'FILE' is a directory".
 std::string checkReadable(const std::string& file);
 
-/// The script progress, as skater_msgs/ScriptProgress carries it (no ROS types here).
-struct Progress
-{
-  enum State : int
-  {
-    kNone = 0,
-    kLoaded = 1,
-    kWaiting = 2,
-    kRunning = 3,
-    kDone = 4,
-    kAborted = 5
-  };
-  int state = kNone;
-  unsigned script_id = 0;
-  double elapsed = 0.0;   ///< [s]
-  double duration = 0.0;  ///< [s]
-  double fraction = 0.0;
-  double rms_error[2] = { 0.0, 0.0 };  ///< [rad]
-  double max_error[2] = { 0.0, 0.0 };  ///< [rad]
-  double psi3_start = 0.0;             ///< [rad]
-  double psi3 = 0.0;                   ///< [rad]
-  std::string message;
-};
+/// The driver's ~script_progress, read back (skater_driver::copyProgress from the message).
+using Progress = skater_driver::ProgressReport;
 
 /// "none", "loaded", ..., "aborted"; "state N" for another value.
 std::string stateName(int state);

@@ -129,19 +129,7 @@ bool readScript(const std::string& file, skater_msgs::JointScript& out, std::str
 mon::Progress fromMsg(const skater_msgs::ScriptProgress& m)
 {
   mon::Progress p;
-  p.state = m.state;
-  p.script_id = m.script_id;
-  p.elapsed = m.elapsed;
-  p.duration = m.duration;
-  p.fraction = m.fraction;
-  for (int j = 0; j < 2; ++j)
-  {
-    p.rms_error[j] = m.rms_error[j];
-    p.max_error[j] = m.max_error[j];
-  }
-  p.psi3_start = m.psi3_start;
-  p.psi3 = m.psi3;
-  p.message = m.message;
+  skater_driver::copyProgress(m, p);
   return p;
 }
 

@@ -56,19 +56,7 @@ skater_msgs::ControllerState toMsg(const CycleRecord& r)
 skater_msgs::ScriptProgress toMsg(const ProgressReport& p)
 {
   skater_msgs::ScriptProgress m;
-  m.state = p.state;
-  m.script_id = p.script_id;
-  m.elapsed = p.elapsed;
-  m.duration = p.duration;
-  m.fraction = p.fraction;
-  for (int j = 0; j < 2; ++j)
-  {
-    m.rms_error[j] = p.rms_error[j];
-    m.max_error[j] = p.max_error[j];
-  }
-  m.psi3_start = p.psi3_start;
-  m.psi3 = p.psi3;
-  m.message = p.message;
+  copyProgress(p, m);
   return m;
 }
 
