@@ -4,6 +4,8 @@
 // acceleration limits, bad durations and targets, the message naming joint, value and limit.
 #include "skater_driver/move.h"
 
+#include "script_limits_fixture.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,16 +17,7 @@ namespace
 {
 ScriptLimits limits()
 {
-  ScriptLimits l;
-  for (auto& j : l.joint)
-  {
-    j.lower = 0.848;
-    j.upper = 5.370;
-  }
-  l.position_margin = 0.05;
-  l.max_velocity = 6.0;
-  l.max_acceleration = 60.0;
-  return l;
+  return test::scriptLimits();
 }
 }  // namespace
 

@@ -1,5 +1,7 @@
 // Script validator: a good script passes (joints reordered); every rejection names the sample
 // or knot and the limit.
+#include "script_limits_fixture.h"
+
 #include <gtest/gtest.h>
 
 #include "skater_driver/script_validator.h"
@@ -12,19 +14,7 @@ namespace
 {
 ScriptLimits limits()
 {
-  ScriptLimits l;
-  for (auto& j : l.joint)
-  {
-    j.lower = 0.848;
-    j.upper = 5.370;
-    j.velocity = 8.0;
-    j.effort = 0.6;
-  }
-  l.position_margin = 0.05;
-  l.max_velocity = 6.0;
-  l.max_acceleration = 60.0;
-  l.start_tolerance = 0.05;
-  return l;
+  return test::scriptLimits();
 }
 
 Script good()
