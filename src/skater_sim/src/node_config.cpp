@@ -1,6 +1,7 @@
 // Parameter loading and validation of the sim node (node_config.h).
 #include "skater_sim/node_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -147,13 +148,19 @@ void validateInitialState(const Vec3& q, const Vec3& qd, const skater_descriptio
   }
 }
 
-NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig& rig)
+namespace
 {
-  NodeConfig c;
-  const auto get = [&](const std::string& k) -> const ParamValue* {
-    const auto it = params.find(k);
-    return it == params.end() ? nullptr : &it->second;
-  };
+const ParamValue* lookup(const ParamMap& params, const std::string& k)
+{
+  const auto it = params.find(k);
+  return it == params.end() ? nullptr : &it->second;
+}
+
+/// The node's own top-level keys (mode, clock, transport, ..., initial/*); the physics and the
+/// box start from the mode's defaults.
+void readTopLevel(const ParamMap& params, const skater_description::Rig& rig, NodeConfig& c)
+{
+  const auto get = [&](const std::string& k) { return lookup(params, k); };
   if (auto v = get("mode"))
     c.mode = asString("mode", *v);
   if (c.mode != "memo-ideal" && c.mode != "rig")
@@ -204,7 +211,10 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
   for (int i = 0; i < 3; ++i)
     if (auto v = get(init_keys[i]))
       c.initial_q(i) = asDouble(init_keys[i], *v);
+}
 
+bool isTopLevelKey(const std::string& k)
+{
   static const std::vector<std::string> top = { "mode",         "clock",
                                                 "transport",    "inertia",
                                                 "seed",         "ground_truth_rate",
@@ -212,76 +222,65 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
                                                 "watchdog_ms",  "initial/psi3",
                                                 "initial/psi1", "initial/psi2",
                                                 "urdf" };
-  for (const auto& kv : params)
+  return std::find(top.begin(), top.end(), k) != top.end();
+}
+
+/// ~physics/NAME (sub = NAME) onto c.physics.
+void applyPhysicsOption(const std::string& k, const std::string& sub, const ParamValue& v, NodeConfig& c)
+{
+  if (!physicsOptions().count(sub))
   {
-    const std::string& k = kv.first;
-    if (k.rfind("effective_physics/", 0) == 0)
-      continue;  // written by the node itself (the physics in use), not an input
-    if (k.rfind("physics/", 0) == 0)
+    std::string n;
+    for (const auto& s : physicsOptionNames())
+      n += (n.empty() ? "" : ", ") + s;
+    fail(k, "unknown physics option; known: physics/{" + n + "}");
+  }
+  const double d = integral(sub) && v.type == ParamValue::Type::kBool ? (v.b ? 1 : 0) : asDouble(k, v);
+  try
+  {
+    setPhysicsOption(c.physics, sub, d);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    fail(k, e.what());
+  }
+}
+
+/// ~sensors/NAME (sub = NAME) onto c.box's pots and encoder.
+void applySensorOption(const std::string& k, const std::string& sub, const ParamValue& v, NodeConfig& c)
+{
+  const double d = asDouble(k, v);
+  for (int i = 0; i < 2; ++i)
+  {
+    const std::string p = "pot" + std::to_string(i + 1) + "/";
+    if (sub.rfind(p, 0) != 0)
+      continue;
+    const std::string f = sub.substr(p.size());
+    auto& pp = c.box.pots[i];
+    double* field = f == "gain_error"   ? &pp.gain_error :
+                    f == "offset_error" ? &pp.offset_error :
+                    f == "noise_counts" ? &pp.noise_counts :
+                    f == "zero_angle"   ? &pp.zero_angle :
+                    f == "range"        ? &pp.range :
+                                          nullptr;
+    if (field)
     {
-      const std::string sub = k.substr(8);
-      if (!physicsOptions().count(sub))
-        fail(
-            k, "unknown physics option; known: physics/{" + [] {
-              std::string n;
-              for (const auto& s : physicsOptionNames())
-                n += (n.empty() ? "" : ", ") + s;
-              return n;
-            }() + "}");
-      const double d =
-          integral(sub) && kv.second.type == ParamValue::Type::kBool ? (kv.second.b ? 1 : 0) : asDouble(k, kv.second);
-      try
-      {
-        setPhysicsOption(c.physics, sub, d);
-      }
-      catch (const std::invalid_argument& e)
-      {
-        fail(k, e.what());
-      }
-    }
-    else if (k.rfind("sensors/", 0) == 0)
-    {
-      const std::string sub = k.substr(8);
-      const double d = asDouble(k, kv.second);
-      const auto setSensor = [&]() {
-        for (int i = 0; i < 2; ++i)
-        {
-          const std::string p = "pot" + std::to_string(i + 1) + "/";
-          if (sub.rfind(p, 0) != 0)
-            continue;
-          const std::string f = sub.substr(p.size());
-          auto& pp = c.box.pots[i];
-          double* field = f == "gain_error"   ? &pp.gain_error :
-                          f == "offset_error" ? &pp.offset_error :
-                          f == "noise_counts" ? &pp.noise_counts :
-                          f == "zero_angle"   ? &pp.zero_angle :
-                          f == "range"        ? &pp.range :
-                                                nullptr;
-          if (!field)
-            return false;
-          *field = d;
-          return true;
-        }
-        if (sub != "encoder/counts_per_rev")
-          return false;
-        c.box.encoder.counts_per_rev = int(asInt(k, kv.second));
-        return true;
-      };
-      const bool known = setSensor();
-      if (!known)
-        fail(k, "unknown sensor option; known: sensors/pot{1,2}/{gain_error, offset_error, noise_counts, "
-                "zero_angle, range}, sensors/encoder/counts_per_rev");
-    }
-    else
-    {
-      bool ok = false;
-      for (const auto& t : top)
-        ok = ok || k == t;
-      if (!ok)
-        fail(k, "unknown parameter of the sim node");
+      *field = d;
+      return;
     }
   }
-  // the cores name their keys relative to their own config: prefix them with the node's
+  if (sub == "encoder/counts_per_rev")
+  {
+    c.box.encoder.counts_per_rev = int(asInt(k, v));
+    return;
+  }
+  fail(k, "unknown sensor option; known: sensors/pot{1,2}/{gain_error, offset_error, noise_counts, "
+          "zero_angle, range}, sensors/encoder/counts_per_rev");
+}
+
+/// The cores' own checks, their keys prefixed with the node's.
+void validate(NodeConfig& c, const skater_description::Rig& rig)
+{
   const auto rekey = [](const std::invalid_argument& e, const std::string& prefix) {
     std::string m = e.what();
     const std::string tag = "parameter '";
@@ -313,6 +312,26 @@ NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig&
   {
     fail("initial", e.what());
   }
+}
+}  // namespace
+
+NodeConfig loadNodeConfig(const ParamMap& params, const skater_description::Rig& rig)
+{
+  NodeConfig c;
+  readTopLevel(params, rig, c);
+  for (const auto& kv : params)
+  {
+    const std::string& k = kv.first;
+    if (k.rfind("effective_physics/", 0) == 0)
+      continue;  // written by the node itself (the physics in use), not an input
+    if (k.rfind("physics/", 0) == 0)
+      applyPhysicsOption(k, k.substr(8), kv.second, c);
+    else if (k.rfind("sensors/", 0) == 0)
+      applySensorOption(k, k.substr(8), kv.second, c);
+    else if (!isTopLevelKey(k))
+      fail(k, "unknown parameter of the sim node");
+  }
+  validate(c, rig);
   return c;
 }
 
