@@ -53,7 +53,8 @@ add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
 # The roscpp shell (src/node/driver_node.h), once, for the node (rosrun skater_driver driver) and
 # the nodelet skater_driver/Driver (nodelet_plugins.xml: the in-process lockstep rig)
-add_library(${PROJECT_NAME}_node src/node/driver_diagnostics.cpp src/node/driver_node.cpp src/node/ros_adapters.cpp)
+add_library(${PROJECT_NAME}_node src/node/driver_diagnostics.cpp src/node/driver_node.cpp src/node/follow_script_server.cpp
+  src/node/ros_adapters.cpp)
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
 add_executable(driver src/node/driver_main.cpp)

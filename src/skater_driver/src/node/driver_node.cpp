@@ -8,6 +8,7 @@
 #include "driver_node.h"
 
 #include "driver_diagnostics.h"
+#include "follow_script_server.h"
 #include "ros_adapters.h"
 #include "skater_driver/calibration_procedure.h"
 #include "skater_driver/config.h"
@@ -18,7 +19,6 @@
 #include "skater_driver/script_store.h"
 #include "skater_driver/script_validator.h"
 
-#include <actionlib/server/simple_action_server.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -33,7 +33,6 @@
 #include <skater_msgs/DriverMove.h>
 #include <skater_msgs/DriverRunScript.h>
 #include <skater_msgs/DriverSaveData.h>
-#include <skater_msgs/FollowScriptAction.h>
 #include <skater_msgs/JointScript.h>
 #include <skater_msgs/ScriptProgress.h>
 #include <std_srvs/Trigger.h>
@@ -140,8 +139,11 @@ public:
     if (cfg_.loop.gated)
       srv_.push_back(pnh_.advertiseService("advance", &DriverNode::advance, this));
     script_sub_ = nh_.subscribe(script_topic_, 2, &DriverNode::scriptCallback, this);
-    follow_.reset(new FollowServer(
-        pnh_, "follow_script", [this](const auto& goal) { followScript(goal); }, false));
+    follow_.reset(new FollowScriptServer(
+        pnh_, "follow_script",
+        [this](const skater_msgs::JointScript& m, uint32_t& id, double& d, uint32_t& k) { return load(m, id, d, k); },
+        [this](const ros::Time& start, uint32_t& id) { return run(start, id); }, progress_, *client_,
+        cfg_.progress_rate, running_));
 
     updater_.setHardwareID("skater interface box on " + cfg_.bus);
     diagnostics_.reset(new DriverDiagnostics(updater_, cfg_, *loop_, *recorder_, *calibration_));
@@ -504,75 +506,6 @@ private:
     }
   }
 
-  /// The FollowScript action (its own thread): load, run, feedback at ~progress_rate (wall time),
-  /// result = the run's tracking summary. A refused goal is aborted before anything moves; a
-  /// preempted one aborts the run (the arms hold).
-  void followScript(const skater_msgs::FollowScriptGoalConstPtr& goal)
-  {
-    skater_msgs::FollowScriptResult res;
-    uint32_t id = 0, knots = 0;
-    double duration = 0.0;
-    std::string err = load(goal->script, id, duration, knots);
-    if (err.empty())
-      err = run(goal->start_time, id);
-    if (!err.empty())
-    {
-      progress_.refused(err);
-      res.message = err;
-      follow_->setAborted(res, err);
-      return;
-    }
-    ROS_INFO("follow_script: script %u: %.3f s, %u knots", id, duration, knots);
-    const ros::WallDuration period(1.0 / std::max(1.0, cfg_.progress_rate));
-    for (;;)
-    {
-      const ProgressReport p = progress_.snapshot();
-      const RunOutcome o = runOutcome(id, p);
-      res.script_id = id;
-      res.duration = duration;
-      if (o != RunOutcome::kReplaced)
-      {
-        res.elapsed = p.elapsed;
-        for (int j = 0; j < 2; ++j)
-        {
-          res.rms_error[j] = p.rms_error[j];
-          res.max_error[j] = p.max_error[j];
-        }
-        res.psi3_start = p.psi3_start;
-        res.psi3 = p.psi3;
-      }
-      if (o == RunOutcome::kSucceeded)
-      {
-        res.success = true;
-        res.message = "done";
-        follow_->setSucceeded(res, res.message);
-        return;
-      }
-      if (o != RunOutcome::kPending)
-      {
-        res.message = o == RunOutcome::kAborted ? p.message :
-                                                  "another script was loaded meanwhile (script " +
-                                                      std::to_string(p.script_id) + "): " + p.message;
-        follow_->setAborted(res, res.message);
-        return;
-      }
-      if (follow_->isPreemptRequested() || !running_ || !ros::ok())
-      {
-        Request r;
-        r.type = Request::kAbort;
-        const Reply rep = client_->call(r);
-        progress_.abort("preempted");
-        res.message = rep.ok() ? "preempted: run aborted, holding" : "preempted; abort: " + rep.text();
-        follow_->setPreempted(res, res.message);
-        return;
-      }
-      skater_msgs::FollowScriptFeedback fb;
-      fb.progress = toMsg(p);
-      follow_->publishFeedback(fb);
-      period.sleep();
-    }
-  }
-
   /// Gated lockstep: run the clock `seconds` (or, with still_velocity, in steps until the body is
   /// still), answer with the state where it stood still again.
   bool advance(skater_msgs::DriverAdvance::Request& req, skater_msgs::DriverAdvance::Response& res)
@@ -592,30 +525,14 @@ private:
     return true;
   }
 
-  /// Writes a window's samples (rosbag) and frames (candump log, on another thread: each takes
-  /// about as long; the gated clock stands still while an experiment saves) as NAME.partial, then
-  /// renames them. @throw std::runtime_error naming the file
-  void writeWindow(const Recorder::Window& w, const SavePaths& to) const
+  /// save_data's files for a window (writeWindow): stamps on /clock with ~publish_clock, else
+  /// the last sample is now. @throw std::runtime_error naming the file
+  void save(const Recorder::Window& w, const SavePaths& to) const
   {
-    const std::string candump_tmp = to.candump + ".partial", bag_tmp = to.bag + ".partial";
-    auto candump = std::async(std::launch::async, [&] { writeCandump(w, candump_tmp, iface_name_); });
-    try
-    {
-      // stamps: the loop's time on /clock with ~publish_clock, else the last sample is now
-      const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
-      writeSamplesBag(w, bag_tmp, [&](const CycleRecord& r) {
-        return publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
-      });
-    }
-    catch (...)
-    {
-      candump.wait();  // it reads the window: finish before it goes out of scope
-      throw;
-    }
-    candump.get();  // rethrows its error
-    // complete files appear under their names (a background save is waited for by name)
-    if (std::rename(candump_tmp.c_str(), to.candump.c_str()) != 0 || std::rename(bag_tmp.c_str(), to.bag.c_str()) != 0)
-      throw std::runtime_error("cannot rename " + bag_tmp + ": " + std::strerror(errno));
+    const ros::Time t0 = ros::Time::now() - ros::Duration(w.records.back().time - w.records.front().time);
+    writeWindow(w, to, iface_name_, [&](const CycleRecord& r) {
+      return publish_clock_ ? stampOf(r) : t0 + ros::Duration(r.time - w.records.front().time);
+    });
   }
 
   bool saveData(skater_msgs::DriverSaveData::Request& req, skater_msgs::DriverSaveData::Response& res)
@@ -641,7 +558,7 @@ private:
       saves_.push_back(std::async(std::launch::async, [this, shared, to] {
         try
         {
-          writeWindow(*shared, to);
+          save(*shared, to);
         }
         catch (const std::exception& e)
         {
@@ -653,7 +570,7 @@ private:
     {
       try
       {
-        writeWindow(w, to);
+        save(w, to);
       }
       catch (const std::exception& e)
       {
@@ -696,8 +613,7 @@ private:
   // ROS
   ros::Publisher js_pub_, cs_pub_, progress_pub_, clock_pub_;
   std::vector<ros::ServiceServer> srv_;
-  using FollowServer = actionlib::SimpleActionServer<skater_msgs::FollowScriptAction>;
-  std::unique_ptr<FollowServer> follow_;
+  std::unique_ptr<FollowScriptServer> follow_;
   ros::Subscriber script_sub_;
   ros::Timer diag_timer_;
   std::atomic<bool> running_{ false };

@@ -3,6 +3,12 @@
 
 #include <rosbag/bag.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <future>
+#include <stdexcept>
+
 namespace skater_driver
 {
 skater_description::Rig loadRig(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
@@ -96,6 +102,25 @@ void writeSamplesBag(const Recorder::Window& w, const std::string& path,
     bag.write("/skater_driver/samples", t, m);
   }
   bag.close();
+}
+
+void writeWindow(const Recorder::Window& w, const SavePaths& to, const std::string& iface,
+                 const std::function<ros::Time(const CycleRecord&)>& stamp)
+{
+  const std::string candump_tmp = to.candump + ".partial", bag_tmp = to.bag + ".partial";
+  auto candump = std::async(std::launch::async, [&] { writeCandump(w, candump_tmp, iface); });
+  try
+  {
+    writeSamplesBag(w, bag_tmp, stamp);
+  }
+  catch (...)
+  {
+    candump.wait();  // it reads the window: finish before it goes out of scope
+    throw;
+  }
+  candump.get();  // rethrows its error
+  if (std::rename(candump_tmp.c_str(), to.candump.c_str()) != 0 || std::rename(bag_tmp.c_str(), to.bag.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + bag_tmp + ": " + std::strerror(errno));
 }
 
 }  // namespace skater_driver

@@ -36,4 +36,11 @@ Script toScript(const skater_msgs::JointScript& js);
 void writeSamplesBag(const Recorder::Window& w, const std::string& path,
                      const std::function<ros::Time(const CycleRecord&)>& stamp);
 
+/// save_data's two files for a window: its samples (writeSamplesBag, stamped stamp(record)) and
+/// its frames (writeCandump, on another thread: each takes about as long, and the gated clock
+/// stands still while an experiment saves), each written as NAME.partial and then renamed, so a
+/// complete file appears under its name. @throw std::runtime_error naming the file
+void writeWindow(const Recorder::Window& w, const SavePaths& to, const std::string& iface,
+                 const std::function<ros::Time(const CycleRecord&)>& stamp);
+
 }  // namespace skater_driver
