@@ -29,12 +29,15 @@ import re
 import select
 import signal
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
 
 import rospkg
 import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # graph_tools beside this file
 from graph_tools import Master, free_tcp_port, free_udp_ports
 
 WS = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))

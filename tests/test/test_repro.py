@@ -26,12 +26,15 @@ import os
 import signal
 import struct
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
 
 import rosbag
 import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # graph_tools beside this file
 from graph_tools import free_tcp_port, free_udp_ports, kill_group
 
 EXPERIMENT = ["--steps", "0.5", "--max-corrections", "2", "--calibrate"]

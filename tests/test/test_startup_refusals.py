@@ -11,11 +11,14 @@ Each names the parameter and the value. Nothing is left running.
 
 import os
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
 
 import rospkg
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # graph_tools beside this file
 from graph_tools import free_tcp_port, kill_group
 
 URDF = os.path.join(rospkg.RosPack().get_path("skater_description"), "urdf", "skater.urdf")

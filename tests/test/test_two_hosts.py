@@ -20,6 +20,7 @@ same; and the planner's bus info shows its /joint_states coming from the rig's /
 
 import os
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
@@ -27,6 +28,8 @@ import xmlrpc.client
 from urllib.parse import urlparse
 
 import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # graph_tools beside this file
 from graph_tools import Master, free_tcp_port, kill_group
 
 RIG_IP, OPERATOR_IP = "127.0.0.1", "127.0.0.2"

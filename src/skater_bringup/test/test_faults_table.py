@@ -22,6 +22,11 @@ def cpp_fault_table(driver_dir):
     """{bit index: name} from skater_driver's faults.h and faults.cpp."""
     h = open(os.path.join(driver_dir, "include", "skater_driver", "faults.h")).read()
     cpp = open(os.path.join(driver_dir, "src", "faults.cpp")).read()
+    # faultName()'s body only (faultMeaning() has the same cases, returning the explanations)
+    m = re.search(r"const char\* faultName\(uint32_t bit\)\n\{\n(.*?)\n\}\n", cpp, re.S)
+    if not m:
+        raise AssertionError("faults.cpp: no 'const char* faultName(uint32_t bit)' definition")
+    cpp = m.group(1)
     bits = {
         m.group(1): int(m.group(2)) for m in re.finditer(r"constexpr\s+uint32_t\s+(k\w+)\s*=\s*1U\s*<<\s*(\d+)\s*;", h)
     }

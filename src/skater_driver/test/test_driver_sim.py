@@ -265,16 +265,19 @@ class DriverSimTest(unittest.TestCase):
         self.assertAlmostEqual(self.progress.duration, 1.5, places=6)
         pub.unregister()
 
-    def follow_script(self, script, cancel_after=None):
-        """Sends a FollowScript goal; returns (state, result, feedback list). With cancel_after,
-        cancels once the feedback shows the run that far in [s]."""
+    def follow_script(self, script, start_time=None, cancel_on_feedback=False):
+        """Sends a FollowScript goal; returns (state, result, feedback list). With
+        cancel_on_feedback, cancels the goal once its first feedback has arrived."""
         feedback = []
-        self.follow.send_goal(FollowScriptGoal(script=script), feedback_cb=feedback.append)
+        goal = FollowScriptGoal(script=script)
+        if start_time is not None:
+            goal.start_time = start_time
+        self.follow.send_goal(goal, feedback_cb=feedback.append)
         deadline = time.time() + 60
         while time.time() < deadline and not self.follow.wait_for_result(rospy.Duration(0.02)):
-            if cancel_after is not None and feedback and feedback[-1].progress.elapsed >= cancel_after:
+            if cancel_on_feedback and feedback:
                 self.follow.cancel_goal()
-                cancel_after = None
+                cancel_on_feedback = False
         return self.follow.get_state(), self.follow.get_result(), feedback
 
     def test_follow_script_action(self):
@@ -288,11 +291,12 @@ class DriverSimTest(unittest.TestCase):
         for j in range(2):
             self.assertLess(res.rms_error[j], SCRIPT_RMS)
             self.assertGreaterEqual(res.max_error[j], res.rms_error[j])
+        # feedback at ~progress_rate of wall time, the first at once (how many depends on how fast
+        # the lockstep run goes): this script's, never going back
         self.assertTrue(fb, "no feedback")
         self.assertEqual({f.progress.script_id for f in fb}, {res.script_id})
-        running = [f.progress.elapsed for f in fb if f.progress.state == ScriptProgress.STATE_RUNNING]
-        self.assertTrue(running, "no feedback while running")
-        self.assertEqual(running, sorted(running), "feedback's elapsed went backwards")
+        elapsed = [f.progress.elapsed for f in fb]
+        self.assertEqual(elapsed, sorted(elapsed), "feedback's elapsed went backwards")
 
     def test_follow_script_refused_goal_causes_no_motion(self):
         s = self.state()
@@ -307,13 +311,18 @@ class DriverSimTest(unittest.TestCase):
         self.assertLess(abs(self.truth.psi2 - t0[1]), 3e-3)
 
     def test_follow_script_preempted_aborts_the_run(self):
+        # a run that waits for its start time (a minute from now) is pending until cancelled,
+        # however fast the lockstep clock goes
         s = self.state()
-        state, res, fb = self.follow_script(self.script(s.desired[0], s.desired[1]), cancel_after=0.5)
+        start = rospy.Time.now() + rospy.Duration(60.0)
+        state, res, fb = self.follow_script(
+            self.script(s.desired[0], s.desired[1]), start_time=start, cancel_on_feedback=True
+        )
         self.assertEqual(state, GoalStatus.PREEMPTED, res.message if res else "no result")
         self.assertFalse(res.success)
-        self.assertIn("preempted", res.message)
-        self.assertGreaterEqual(res.elapsed, 0.5)
-        self.assertLess(res.elapsed, res.duration)
+        self.assertIn("preempted: run aborted, holding", res.message)
+        self.assertEqual(fb[0].progress.state, ScriptProgress.STATE_WAITING)
+        self.assertEqual(res.elapsed, 0.0)
         deadline = time.time() + 1.0  # get_state reads the pump's latest record: poll
         while time.time() < deadline and self.state().mode != "hold":
             time.sleep(0.01)

@@ -54,6 +54,10 @@ void FollowScriptServer::execute(const skater_msgs::FollowScriptGoalConstPtr& go
   {
     const ProgressReport p = progress_.snapshot();
     const RunOutcome o = runOutcome(id, p);
+    // every pass reports, the first at once: a goal gets feedback however fast the run ends
+    skater_msgs::FollowScriptFeedback fb;
+    fb.progress = toMsg(p);
+    server_->publishFeedback(fb);
     if (o != RunOutcome::kReplaced)  // the report is this run's
     {
       res.elapsed = p.elapsed;
@@ -90,9 +94,6 @@ void FollowScriptServer::execute(const skater_msgs::FollowScriptGoalConstPtr& go
       server_->setPreempted(res, res.message);
       return;
     }
-    skater_msgs::FollowScriptFeedback fb;
-    fb.progress = toMsg(p);
-    server_->publishFeedback(fb);
     period.sleep();
   }
 }
