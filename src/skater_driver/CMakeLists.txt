@@ -99,6 +99,9 @@ install(DIRECTORY config doc launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/benchmark_jitter
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# the real-time soak (sim + driver on their own master; prints figures, not a test)
+catkin_install_python(PROGRAMS scripts/soak_realtime
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

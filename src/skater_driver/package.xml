@@ -23,6 +23,7 @@
   <depend>pluginlib</depend>
   <depend>diagnostic_msgs</depend>
   <test_depend>rostest</test_depend>
+  <exec_depend>rospy</exec_depend>  <!-- scripts/soak_realtime -->
   <test_depend>rospy</test_depend>
   <depend>skater_sim</depend>
   <depend>yaml-cpp</depend>

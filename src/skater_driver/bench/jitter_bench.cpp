@@ -1,11 +1,14 @@
-// Real-time jitter benchmark of the driver's loop (issue #6 "Must show"): for each configuration
-// (SCHED_FIFO on/off x bounded background load on/off, plus "sleep early + spin"), first a bare
-// clock_nanosleep(TIMER_ABSTIME) loop at the same rate (the machine's own floor), then the
-// driver's RtLoop + Controller in real-time mode against a box over a transport (by default the
+// Real-time jitter benchmark of the driver's loop (issue #6 "Must show", issue 15 part 1). For each
+// configuration (SCHED_FIFO on/off x background load off/on, the load being N busy-loop processes
+// at normal priority), alternating short runs of the bare floor and of the driver, same settings:
+// the floor is a bare clock_nanosleep(TIMER_ABSTIME) loop at the same rate; the driver is its
+// RtLoop + Controller in real-time mode against a box over a transport (by default the
 // simulator's box, skater_sim::Box + BoxRunner in real time with its own 2500 Hz clock, over UDP
 // loopback in this process, its thread SCHED_FIFO when the driver's is; --bus to use an external
-// box such as the sim node). Prints wake-up latency p50/p99/p99.9/max, late cycles, compute time per cycle
-// and the loop thread's CPU use. Timings here are noisy: compare ratios within one run.
+// box such as the sim node). Each pair gives the ratios driver/floor of the p99 wake-up latency
+// and of the late-cycle share; the medians of those ratios over the pairs survive a noisy VM
+// where absolute figures drift between runs. Prints figures; no thresholds.
+#include "skater_driver/config.h"
 #include "skater_driver/rt_loop.h"
 
 #include <skater_can/bus.h>
@@ -14,9 +17,13 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <signal.h>
 #include <sys/mman.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -34,7 +41,10 @@ struct Result
   std::string name;
   double p50, p99, p999, max, late_pct, compute_p50, compute_p99, compute_max, cpu_pct, work_p99, work_max;
   uint64_t cycles, late, skipped;
+  uint64_t stalls;  ///< wake-ups late by the watchdog's tolerance or more (kStallUs)
   bool fifo;
+  std::string faults;        ///< faults the driver latched during the run (empty: none)
+  double first_fault = 0.0;  ///< [s] into the run when the first latched (0: in the warm-up)
 };
 
 void printHeader()
@@ -48,7 +58,21 @@ void print(const Result& r)
               r.name.c_str(), r.fifo ? "yes" : "no", (unsigned long long)r.cycles, r.p50, r.p99, r.p999, r.max,
               (unsigned long long)r.late, r.late_pct, r.compute_p50, r.compute_p99, r.compute_max, r.work_p99,
               r.work_max, r.cpu_pct);
+  if (!r.faults.empty())
+    std::printf("  (driver faults during the run: %s; the first %.2f s into it)\n", r.faults.c_str(), r.first_fault);
   std::fflush(stdout);
+}
+
+/// A wake-up this late stops the box (its watchdog: safety/max_missed_frames 5 x 400 us, the
+/// shipped defaults): counted per run, for floor and driver alike.
+constexpr double kStallUs = 2000.0;
+template <class Snapshot>
+uint64_t stallsOf(const Snapshot& s)
+{
+  uint64_t n = 0;
+  for (std::size_t i = static_cast<std::size_t>(kStallUs); i < s.bins.size(); ++i)
+    n += s.bins[i];
+  return n;
 }
 
 double threadCpu()
@@ -73,12 +97,21 @@ Result bareLoop(double seconds, double period, bool fifo, int prio, double spin_
     Histogram<5000> h;
     const int64_t per = static_cast<int64_t>(period * 1e9);
     const int64_t spin = static_cast<int64_t>(spin_us * 1e3);
-    const int64_t n = static_cast<int64_t>(seconds / period);
+    const int64_t nw = static_cast<int64_t>(0.3 / period);  // warm-up, as the driver's 0.3 s before measuring
+    const int64_t n = nw + static_cast<int64_t>(seconds / period);
     int64_t next = monotonicNs() + per;
     uint64_t late = 0, skipped = 0, cycles = 0;
-    const double cpu0 = threadCpu();
+    double cpu0 = threadCpu();
+    bool measuring = false;
     for (int64_t i = 0; i < n; ++i)
     {
+      if (!measuring && i >= nw)
+      {
+        measuring = true;
+        h.clear();
+        late = skipped = cycles = 0;
+        cpu0 = threadCpu();
+      }
       timespec ts{ (next - spin) / 1000000000LL, (next - spin) % 1000000000LL };
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR)
       {
@@ -106,6 +139,7 @@ Result bareLoop(double seconds, double period, bool fifo, int prio, double spin_
     res.p999 = s.percentile(0.999);
     res.max = s.max_us;
     res.late = late;
+    res.stalls = stallsOf(s);
     res.skipped = skipped;
     res.late_pct = 100.0 * late / std::max<uint64_t>(1, cycles);
   });
@@ -117,14 +151,13 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
                   const std::string& name, int port_base)
 {
   const skater_description::Rig rig = skater_description::loadRig(SKATER_URDF);
-  ControllerParams p;
+  // the node's configuration: driver.yaml's values are the defaults (test_config checks it)
+  const skater_params::ParamMap none;
+  const DriverConfig dc = DriverConfig::load(skater_params::ParamReader(none), rig);
+  ControllerParams p = dc.controller;
   p.period = period;
   PotCalibration cal;
-  for (auto& m : cal.arm)
-  {
-    m.gain = 5.93 / 4095;
-    m.offset = 0.2;
-  }
+  cal.arm = dc.nominal_pot;
   Controller ctl(rig, p, cal);
   std::unique_ptr<skater_can::Bus> box_bus;
   std::unique_ptr<skater_sim::Box> box;
@@ -139,6 +172,13 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
     skater_sim::BoxConfig bc = skater_sim::BoxConfig::defaults();
     bc.lockstep = false;  // the box keeps its own 2500 Hz clock, as the hardware does
     box.reset(new skater_sim::Box(rig, skater_sim::rigConfig(rig), bc));
+    // the arms at the middle of their ranges, as the sim node starts them (at 0 the pots would
+    // read below their range: pot_out_of_range)
+    auto mid = [&](int i) {
+      const auto& l = rig.limits.at(rig.joint_names[i]);
+      return 0.5 * (l.lower + l.upper);
+    };
+    box->physics().reset(skater_sim::Vec3(0.0, mid(0), mid(1)));
     runner.reset(new skater_sim::BoxRunner(*box, *box_bus));
     runner->start(fifo);  // the box is hardware on the rig: give its thread priority too
     if (!runner->warning().empty())
@@ -147,7 +187,7 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
   }
   skater_can::BusOptions dro;
   dro.rx_ids = skater_can::driverRxIds();
-  LoopConfig lc;
+  LoopConfig lc = dc.loop;
   lc.period = period;
   lc.sched_fifo = fifo;
   lc.priority = prio;
@@ -168,11 +208,17 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
   const auto t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   CycleRecord r;
   RawFrame f;
+  const auto t_start = std::chrono::steady_clock::now();
+  double first_fault = -1.0;  // [s] into the measurement (0: latched during the warm-up)
   while (std::chrono::steady_clock::now() < t_end)
   {
     while (loop.popRecord(r))
     {
     }
+    Event ev;
+    while (loop.popEvent(ev))
+      if (ev.type == Event::kFault && first_fault < 0)
+        first_fault = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     while (loop.popFrame(f))
     {
     }
@@ -194,6 +240,7 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
   res.p999 = w.percentile(0.999);
   res.max = w.max_us;
   res.late = t.late.load();
+  res.stalls = stallsOf(w);
   res.skipped = t.skipped.load();
   res.late_pct = 100.0 * res.late / std::max<uint64_t>(1, res.cycles);
   res.compute_p50 = c.percentile(0.5);
@@ -205,43 +252,98 @@ Result driverLoop(double seconds, double period, bool fifo, int prio, double spi
   res.work_max = wk.max_us;
   res.cpu_pct = 100.0 * cpu / seconds;
   if (ctl.faults())
-    std::printf("  (driver faults during the run: %s)\n", faultNames(ctl.faults()).c_str());
+  {
+    res.faults = faultNames(ctl.faults());
+    res.first_fault = std::max(0.0, first_fault);
+  }
   return res;
 }
 
-/// Bounded background load: `threads` threads busy `duty` of every 10 ms at normal priority.
-struct Load
+/// Background load: `n` busy-loop processes at normal priority (not niced), spinning without
+/// sleeping, like `while :; do :; done` in a shell; separate processes, so that the scheduler's
+/// autogroups and the process's own mlockall do not favour them.
+struct BusyLoops
 {
-  std::atomic<bool> stop{ false };
-  std::vector<std::thread> th;
-  void start(int threads, double duty)
+  std::vector<pid_t> pids;
+  void start(int n)
   {
-    for (int i = 0; i < threads; ++i)
-      th.emplace_back([this, duty] {
-        while (!stop)
-        {
-          const int64_t t0 = monotonicNs();
-          volatile double x = 1.0;
-          while (monotonicNs() - t0 < static_cast<int64_t>(duty * 1e7))
-            x = x * 1.0000001 + 1e-9;
-          std::this_thread::sleep_for(std::chrono::nanoseconds(static_cast<int64_t>((1 - duty) * 1e7)));
-        }
-      });
+    for (int i = 0; i < n; ++i)
+    {
+      const pid_t pid = fork();
+      if (pid == 0)
+      {
+        munlockall();
+        volatile uint64_t x = 0;
+        for (;;)
+          x = x + 1;
+      }
+      if (pid > 0)
+        pids.push_back(pid);
+    }
   }
   void end()
   {
-    stop = true;
-    for (auto& t : th)
-      t.join();
-    th.clear();
+    for (pid_t p : pids)
+    {
+      kill(p, SIGKILL);
+      waitpid(p, nullptr, 0);
+    }
+    pids.clear();
   }
+  ~BusyLoops()
+  {
+    end();
+  }
+};
+
+double median(std::vector<double> v)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Late-cycle share with one late cycle added to each side (so that a run without any late cycle
+/// gives a finite ratio; with 12 500 cycles per 5 s run, one cycle is 0.008 %).
+double lateShare(const Result& r)
+{
+  return (r.late + 1.0) / std::max<uint64_t>(1, r.cycles);
+}
+
+std::string loadavg()
+{
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f)
+    return "?";
+  char buf[128] = { 0 };
+  const bool ok = std::fgets(buf, sizeof buf, f) != nullptr;
+  std::fclose(f);
+  std::string s = ok ? buf : "?";
+  // the three averages only
+  std::size_t sp = 0;
+  for (int k = 0; k < 3 && sp != std::string::npos; ++k)
+    sp = s.find(' ', sp + 1);
+  return s.substr(0, sp);
+}
+
+struct Summary
+{
+  std::string name;
+  std::vector<double> bare_p99, drv_p99, ratio_p99, bare_late, drv_late, ratio_late, bare_max, drv_max;
+  uint64_t bare_stalls = 0, drv_stalls = 0;
+  double bare_s = 0.0, drv_s = 0.0;  ///< measured seconds
+  int faulted_runs = 0;
+  std::string faults;
 };
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  double seconds = 60.0, rate = 2500.0, duty = 0.7, spin_us = 60.0;
-  int prio = 80, load_threads = 1;
+  double seconds = 5.0, rate = 2500.0, spin_us = 0.0;
+  int prio = 80, busy = 2, pairs = 10, port = 21000;
+  bool quiet = false;
   std::string bus, only;
   for (int i = 1; i < argc; ++i)
   {
@@ -256,33 +358,40 @@ int main(int argc, char** argv)
     };
     if (a == "--seconds")
       seconds = std::atof(next().c_str());
+    else if (a == "--pairs")
+      pairs = std::atoi(next().c_str());
     else if (a == "--rate")
       rate = std::atof(next().c_str());
     else if (a == "--priority")
       prio = std::atoi(next().c_str());
-    else if (a == "--load-threads")
-      load_threads = std::atoi(next().c_str());
-    else if (a == "--load-duty")
-      duty = std::atof(next().c_str());
+    else if (a == "--busy")
+      busy = std::atoi(next().c_str());
     else if (a == "--spin-us")
       spin_us = std::atof(next().c_str());
     else if (a == "--bus")
       bus = next();
+    else if (a == "--port")
+      port = std::atoi(next().c_str());
     else if (a == "--only")
       only = next();
+    else if (a == "--quiet")
+      quiet = true;
     else
     {
-      std::printf("usage: jitter_bench [--seconds S=60] [--rate HZ=2500] [--priority P=80] [--load-threads N=1]\n"
-                  "       [--load-duty D=0.7] [--spin-us US=60] [--bus SPEC (external box, e.g. the simulator)]\n"
-                  "       [--only idle|load|spin]\n");
+      std::printf("usage: jitter_bench [--pairs N=10] [--seconds S=5 (per run)] [--busy N=2 (busy loops of the +load "
+                  "runs)]\n"
+                  "       [--only fifo|nofifo|idle|load|fifo-idle|fifo-load|nofifo-idle|nofifo-load] [--rate HZ=2500]\n"
+                  "       [--priority P=80] [--spin-us US=0] [--bus SPEC (external box, e.g. the simulator)]\n"
+                  "       [--port BASE=21000 (UDP pair of the in-process box)] [--quiet (summaries only)]\n");
       return a == "-h" || a == "--help" ? 0 : 2;
     }
   }
   const double period = 1.0 / rate;
-  std::printf("jitter_bench: %.0f Hz, %.0f s per run, box: %s, %u CPUs, background load: %d thread(s) at %.0f %% "
-              "duty\n",
-              rate, seconds, bus.empty() ? "emulation over UDP loopback (in process)" : bus.c_str(),
-              std::thread::hardware_concurrency(), load_threads, duty * 100);
+  std::printf("jitter_bench: %.0f Hz, %d pairs x (%.0f s floor, %.0f s driver) per configuration, order alternating, "
+              "box: %s, %u CPUs, load: %d busy loop(s), spin %.0f us, load average %s\n",
+              rate, pairs, seconds, seconds,
+              bus.empty() ? "the simulator's Box + BoxRunner over UDP loopback (in process)" : bus.c_str(),
+              std::thread::hardware_concurrency(), busy, spin_us, loadavg().c_str());
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     std::printf("(mlockall refused: %s)\n", std::strerror(errno));
   std::printf("latency = wake-up - deadline; late = woke more than one period (%.0f us) after the deadline;\n"
@@ -291,31 +400,81 @@ int main(int argc, char** argv)
               "work = whole cycle after wake-up incl. UDP receive/send syscalls; cpu%% = loop thread CPU time / wall "
               "time\n",
               period * 1e6);
-  printHeader();
-  int port = 21000;
+  if (!quiet)
+    printHeader();
+  std::vector<Summary> sums;
+  int run = 0;
   for (int with_load = 0; with_load < 2; ++with_load)
-  {
-    if (!only.empty() && only != (with_load ? "load" : "idle"))
-      continue;
-    Load load;
-    if (with_load)
-      load.start(load_threads, duty);
-    const std::string tag = with_load ? " +load" : "";
     for (int fifo = 1; fifo >= 0; --fifo)
     {
-      print(bareLoop(seconds, period, fifo, prio, 0.0, std::string("bare clock_nanosleep") + tag));
-      print(driverLoop(seconds, period, fifo, prio, 0.0, bus, std::string("driver") + tag, port));
-      port += 2;
+      const std::string f = fifo ? "fifo" : "nofifo", l = with_load ? "load" : "idle";
+      if (!only.empty() && only != f && only != l && only != f + "-" + l)
+        continue;
+      BusyLoops load;
+      if (with_load)
+        load.start(busy);
+      Summary sum;
+      sum.name = std::string(fifo ? "SCHED_FIFO" : "SCHED_OTHER") +
+                 (with_load ? " +" + std::to_string(busy) + " busy" : " idle");
+      const std::string tag = with_load ? " +load" : "";
+      for (int k = 0; k < pairs; ++k)
+      {
+        Result b, d;
+        auto runBare = [&] { b = bareLoop(seconds, period, fifo, prio, spin_us, "bare" + tag); };
+        auto runDriver = [&] {
+          const int pb = port + 2 * (run++ % 8);
+          d = driverLoop(seconds, period, fifo, prio, spin_us, bus, "driver" + tag, pb);
+        };
+        if (k % 2 == 0)
+        {
+          runBare();
+          runDriver();
+        }
+        else
+        {
+          runDriver();
+          runBare();
+        }
+        if (!quiet)
+        {
+          print(b);
+          print(d);
+        }
+        sum.bare_p99.push_back(b.p99);
+        sum.drv_p99.push_back(d.p99);
+        sum.ratio_p99.push_back(d.p99 / std::max(1.0, b.p99));
+        sum.bare_late.push_back(100.0 * b.late / std::max<uint64_t>(1, b.cycles));
+        sum.drv_late.push_back(d.late_pct);
+        sum.ratio_late.push_back(lateShare(d) / lateShare(b));
+        sum.bare_max.push_back(b.max);
+        sum.bare_stalls += b.stalls;
+        sum.drv_stalls += d.stalls;
+        sum.bare_s += b.cycles * period;
+        sum.drv_s += d.cycles * period;
+        sum.drv_max.push_back(d.max);
+        if (!d.faults.empty())
+        {
+          ++sum.faulted_runs;
+          if (sum.faults.find(d.faults) == std::string::npos)
+            sum.faults += (sum.faults.empty() ? "" : "; ") + d.faults;
+        }
+      }
+      sums.push_back(sum);
     }
-    if (with_load)
-      load.end();
-  }
-  if (only.empty() || only == "spin")
-  {
-    print(
-        bareLoop(seconds, period, true, prio, spin_us, "bare sleep-early+spin " + std::to_string(int(spin_us)) + "us"));
-    print(driverLoop(seconds, period, true, prio, spin_us, bus,
-                     "driver sleep-early+spin " + std::to_string(int(spin_us)) + "us", port));
-  }
+  std::printf("\nmedians over %d pairs (ratio = median of the per-pair ratios driver/floor; late-share ratio with one "
+              "late cycle added to each side), load average at the end %s\n",
+              pairs, loadavg().c_str());
+  std::printf("%-24s %9s %9s %9s %10s %9s %10s %9s %9s %11s %11s %s\n", "configuration", "p99 bare", "p99 drv",
+              "p99 ratio", "late% bare", "late% drv", "late ratio", "max bare", "max drv", "stalls bare", "stalls drv",
+              "driver runs with a fault");
+  for (const auto& s : sums)
+    std::printf("%-24s %9.0f %9.0f %9.2f %10.3f %9.3f %10.2f %9.0f %9.0f %11.1f %11.1f %d/%zu%s%s\n", s.name.c_str(),
+                median(s.bare_p99), median(s.drv_p99), median(s.ratio_p99), median(s.bare_late), median(s.drv_late),
+                median(s.ratio_late), median(s.bare_max), median(s.drv_max), 600.0 * s.bare_stalls / s.bare_s,
+                600.0 * s.drv_stalls / s.drv_s, s.faulted_runs, s.ratio_p99.size(), s.faults.empty() ? "" : ": ",
+                s.faults.c_str());
+  std::printf("(stalls = wake-ups late by %.0f us or more, the box watchdog's tolerance, per 10 min of measured "
+              "time)\n",
+              kStallUs);
   return 0;
 }

@@ -8,8 +8,10 @@
 #include <sys/mman.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -63,6 +65,8 @@ RtLoop::RtLoop(Controller& controller, std::unique_ptr<skater_can::Bus> bus, con
 {
   if (!bus_)
     throw std::invalid_argument("RtLoop needs a bus");
+  if (!cfg_.lockstep && cfg_.startup_check > 0.0 && cfg_.period > 0.0)
+    startup_latency_.resize(static_cast<std::size_t>(std::ceil(cfg_.startup_check / cfg_.period)));
 }
 
 RtLoop::~RtLoop()
@@ -74,6 +78,130 @@ std::string RtLoop::warnings() const
 {
   std::lock_guard<std::mutex> l(warn_mutex_);
   return warnings_;
+}
+
+SchedulingReport RtLoop::schedulingReport() const
+{
+  SchedulingInput in;
+  in.lockstep = cfg_.lockstep;
+  in.fifo_requested = cfg_.sched_fifo;
+  in.fifo_granted = rt_granted_.load();
+  in.priority = cfg_.priority;
+  in.memory_locked = !cfg_.lock_memory || mem_locked_.load();
+  in.cpu = cfg_.cpu;
+  in.period = cfg_.period;
+  in.max_missed_frames = cfg_.link.max_missed;
+  if (!cfg_.lockstep)
+  {
+    const std::size_t n = startup_count_.load(std::memory_order_acquire);
+    if (startup_latency_.empty() || n < startup_latency_.size())
+    {
+      SchedulingReport r;
+      r.cycles = n;
+      r.text = startup_latency_.empty() ? "scheduling check: off (startup_check 0)" :
+                                          "scheduling check: measuring the first cycles";
+      return r;
+    }
+    in.wake_latency_ns.assign(startup_latency_.begin(), startup_latency_.begin() + n);
+  }
+  return assessScheduling(in);
+}
+
+namespace
+{
+std::string us(double v)
+{
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f us", v);
+  return b;
+}
+}  // namespace
+
+SchedulingReport assessScheduling(const SchedulingInput& in)
+{
+  SchedulingReport r;
+  r.ready = true;
+  const double hz = in.period > 0.0 ? 1.0 / in.period : 0.0;
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.0f Hz", hz);
+  if (in.lockstep)
+  {
+    r.text = "scheduling check: lockstep, paced by the box's answers: no real-time scheduling needed";
+    return r;
+  }
+  const int frames = std::max(1, in.max_missed_frames);
+  r.tolerated_us = frames * in.period * 1e6;
+  std::vector<int64_t> v = in.wake_latency_ns;
+  r.cycles = v.size();
+  uint64_t late = 0;
+  for (int64_t l : v)
+    if (l > static_cast<int64_t>(in.period * 1e9))
+      ++late;
+  if (!v.empty())
+  {
+    std::sort(v.begin(), v.end());
+    const std::size_t i99 = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * v.size())) - 1);
+    r.p99_us = std::max<int64_t>(0, v[i99]) * 1e-3;
+    r.max_us = std::max<int64_t>(0, v.back()) * 1e-3;
+    r.late_pct = 100.0 * late / v.size();
+  }
+  const bool fifo = in.fifo_requested && in.fifo_granted;
+  const bool slow = !v.empty() && (r.p99_us >= r.tolerated_us || r.max_us >= r.tolerated_us);
+  r.ok = fifo && !slow;
+  char fig[256];
+  std::snprintf(fig, sizeof fig,
+                "first %zu cycles: wake-up latency p99 %.0f us, max %.0f us, %.2f %% late; tolerated %.0f us "
+                "(safety/max_missed_frames %d x %.0f us)",
+                r.cycles, r.p99_us, r.max_us, r.late_pct, r.tolerated_us, frames, in.period * 1e6);
+  std::string sched = !in.fifo_requested ? "SCHED_FIFO not requested (~sched_fifo false)" :
+                      in.fifo_granted    ? "SCHED_FIFO " + std::to_string(in.priority) + " granted" :
+                                           "SCHED_FIFO " + std::to_string(in.priority) + " refused";
+  if (!in.memory_locked)
+    sched += ", mlockall refused";
+  if (in.cpu >= 0)
+    sched += ", pinned to cpu " + std::to_string(in.cpu);
+  if (r.ok)
+  {
+    r.text = "scheduling check: " + sched + "; " + fig + ": can hold " + rate;
+    return r;
+  }
+  std::string why, fix;
+  if (!fifo)
+  {
+    why += std::string(in.fifo_requested ? "SCHED_FIFO was refused" : "SCHED_FIFO was not requested") + " (under load "
+                                                                                                        "the default "
+                                                                                                        "scheduler "
+                                                                                                        "wakes the "
+                                                                                                        "loop "
+                                                                                                        "milliseconds "
+                                                                                                        "late)";
+    fix += in.fifo_requested ? "grant SCHED_FIFO: rtprio limits in /etc/security/limits.d (@realtime - rtprio 90, "
+                               "memlock unlimited) "
+                               "or setcap cap_sys_nice,cap_ipc_lock+ep on the driver binary (README \"Real time "
+                               "without root\")" :
+                               "set ~sched_fifo true";
+  }
+  if (slow)
+  {
+    if (!why.empty())
+      why += "; ";
+    why += std::string(r.max_us >= r.tolerated_us && r.p99_us < r.tolerated_us ? "a wake-up " + us(r.max_us) :
+                                                                                 "the p99 wake-up " + us(r.p99_us)) +
+           " late reached the " + us(r.tolerated_us) +
+           " the box's watchdog tolerates (it trips: box_fault, missing_frames)";
+    if (!fix.empty())
+      fix += "; ";
+    fix += in.cpu >= 0 ? "keep other work off cpu " + std::to_string(in.cpu) + " (isolcpus, fewer jobs)" :
+                         "give the loop a core of its own (~cpu N, with isolcpus=N or fewer other jobs)";
+    fix += "; a kernel that preempts its own code for the loop (boot a PREEMPT_DYNAMIC kernel with preempt=full, "
+           "or a PREEMPT_RT kernel)";
+    fix += "; or tolerate longer stalls: safety/max_missed_frames with the box's watchdog raised to match "
+           "(the simulator's ~watchdog_ms)";
+  }
+  fix += "; against the simulator, clock:=lockstep (sim and driver) cannot miss frames";
+  r.text = "scheduling check: cannot hold " + std::string(rate) + " reliably: " + why + ". " + sched + "; " + fig +
+           ". Fix: " + fix;
+  return r;
 }
 
 bool RtLoop::request(const Request& r)
@@ -358,6 +486,12 @@ int64_t RtLoop::waitDeadline(Pacing& p, int64_t& late_ns)
   const int64_t late = wake - p.next;
   late_ns = late;
   timing_.wake_latency.record(late);
+  const std::size_t k = startup_count_.load(std::memory_order_relaxed);
+  if (k < startup_latency_.size())
+  {
+    startup_latency_[k] = late;
+    startup_count_.store(k + 1, std::memory_order_release);
+  }
   if (p.last_wake)
     timing_.period.record(wake - p.last_wake);
   p.last_wake = wake;

@@ -268,3 +268,107 @@ TEST(RtLoop, RealTimeModePacesByTheClock)
   EXPECT_EQ(s.loop->timing().wake_latency.snapshot().count, n);
   EXPECT_FALSE(s.loop->rtGranted());  // not requested here
 }
+
+// ------------------------------------------------------------------ start-up scheduling check
+namespace
+{
+/// 2500 synthetic wake-up latencies: `base_us` each, with `outliers` of `outlier_us` among them.
+SchedulingInput samples(double base_us, int outliers = 0, double outlier_us = 0.0)
+{
+  SchedulingInput in;
+  in.fifo_granted = true;
+  in.period = 400e-6;
+  in.max_missed_frames = 5;
+  for (int i = 0; i < 2500; ++i)
+    in.wake_latency_ns.push_back(static_cast<int64_t>((i < outliers ? outlier_us : base_us + i % 7) * 1e3));
+  return in;
+}
+}  // namespace
+
+TEST(SchedulingCheck, FifoAndShortWakeUpsCanHoldTheLoop)
+{
+  const SchedulingReport r = assessScheduling(samples(20.0, 3, 500.0));
+  EXPECT_TRUE(r.ready);
+  EXPECT_TRUE(r.ok) << r.text;
+  EXPECT_EQ(r.cycles, 2500u);
+  EXPECT_DOUBLE_EQ(r.tolerated_us, 2000.0);
+  EXPECT_DOUBLE_EQ(r.max_us, 500.0);
+  EXPECT_NEAR(r.late_pct, 0.12, 1e-9);  // 3 of 2500 over one period
+  EXPECT_NE(r.text.find("can hold 2500 Hz"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("SCHED_FIFO 80 granted"), std::string::npos) << r.text;
+}
+
+TEST(SchedulingCheck, RefusedFifoNamesTheRightsThatGrantIt)
+{
+  SchedulingInput in = samples(20.0);
+  in.fifo_granted = false;
+  const SchedulingReport r = assessScheduling(in);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.text.find("SCHED_FIFO was refused"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("limits.d"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("setcap cap_sys_nice"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("clock:=lockstep"), std::string::npos) << r.text;
+  EXPECT_EQ(r.text.find("~cpu"), std::string::npos) << "the latencies were fine: " << r.text;
+
+  in.fifo_requested = false;
+  EXPECT_NE(assessScheduling(in).text.find("~sched_fifo true"), std::string::npos);
+}
+
+TEST(SchedulingCheck, OneWakeUpLateByTheWatchdogsToleranceIsEnough)
+{
+  // FIFO granted, p99 tiny, but one wake-up of 2.0 ms = 5 x 400 us: the box's watchdog would trip
+  const SchedulingReport r = assessScheduling(samples(20.0, 1, 2000.0));
+  EXPECT_FALSE(r.ok);
+  EXPECT_LT(r.p99_us, 100.0);
+  EXPECT_NE(r.text.find("a wake-up 2000 us late"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("~cpu"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("safety/max_missed_frames"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("clock:=lockstep"), std::string::npos) << r.text;
+  // just under the tolerance: fine
+  EXPECT_TRUE(assessScheduling(samples(20.0, 1, 1999.0)).ok);
+}
+
+TEST(SchedulingCheck, P99OverTheToleranceAndTheToleranceScalesWithMaxMissedFrames)
+{
+  SchedulingInput in = samples(30.0, 100, 3000.0);  // 4 % of the wake-ups 3 ms late
+  SchedulingReport r = assessScheduling(in);
+  EXPECT_FALSE(r.ok);
+  EXPECT_DOUBLE_EQ(r.p99_us, 3000.0);
+  EXPECT_NE(r.text.find("the p99 wake-up 3000 us late"), std::string::npos) << r.text;
+  in.max_missed_frames = 10;  // 4 ms tolerated
+  r = assessScheduling(in);
+  EXPECT_TRUE(r.ok) << r.text;
+  EXPECT_DOUBLE_EQ(r.tolerated_us, 4000.0);
+  in.cpu = 1;
+  in.max_missed_frames = 5;
+  EXPECT_NE(assessScheduling(in).text.find("keep other work off cpu 1"), std::string::npos);
+}
+
+TEST(SchedulingCheck, LockstepNeedsNoRealTimeScheduling)
+{
+  SchedulingInput in;
+  in.lockstep = true;
+  in.fifo_granted = false;
+  const SchedulingReport r = assessScheduling(in);
+  EXPECT_TRUE(r.ready);
+  EXPECT_TRUE(r.ok);
+  EXPECT_NE(r.text.find("lockstep"), std::string::npos);
+}
+
+TEST(SchedulingCheck, TheLoopReportsOnceItsFirstCyclesHaveRun)
+{
+  // the real-time loop keeps the first startup_check seconds of wake-ups (1 s by default); the
+  // verdict depends on this machine, only its presence is checked
+  LoopRig s(false, "rt_sched_check");
+  EXPECT_FALSE(s.loop->schedulingReport().ready);
+  s.loop->start();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!s.loop->schedulingReport().ready && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const SchedulingReport r = s.loop->schedulingReport();
+  s.loop->stop();
+  ASSERT_TRUE(r.ready);
+  EXPECT_EQ(r.cycles, 2500u);  // 1 s at 2500 Hz (the default startup_check)
+  EXPECT_FALSE(r.ok) << "SCHED_FIFO is not requested here";
+  EXPECT_NE(r.text.find("~sched_fifo true"), std::string::npos) << r.text;
+}

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace skater_driver
 {
@@ -41,7 +42,45 @@ struct LoopConfig
   bool gated = false;
   /// The driver side of doc/protocol.md (heartbeat timeout, encoder plausibility, ...).
   skater_can::DriverLinkConfig link;
+  /// [s] real time: the start-up scheduling check measures the wake-up latency of this much of
+  /// the first cycles (schedulingReport()); 0: no check
+  double startup_check = 1.0;
 };
+
+/// What the start-up scheduling check judges (real time): the scheduling the loop got and the
+/// wake-up latencies of its first cycles.
+struct SchedulingInput
+{
+  bool lockstep = false;                       ///< paced by the box's answers: nothing to check
+  bool fifo_requested = true;                  ///< LoopConfig::sched_fifo
+  bool fifo_granted = false;                   ///< RtLoop::rtGranted()
+  int priority = 80;                           ///< LoopConfig::priority
+  bool memory_locked = true;                   ///< RtLoop::memoryLocked() (or not requested)
+  int cpu = -1;                                ///< LoopConfig::cpu (-1: no affinity)
+  double period = skater_can::kCommandPeriod;  ///< [s]
+  /// safety/max_missed_frames: the consecutive cycles without a command the box's watchdog (and
+  /// the driver's missed-frame rule) tolerates; a wake-up later than this many periods faults
+  int max_missed_frames = 5;
+  std::vector<int64_t> wake_latency_ns;  ///< wake-up - deadline of each of the first cycles
+};
+
+/// The verdict of the start-up scheduling check.
+struct SchedulingReport
+{
+  bool ready = false;  ///< measured (real time: once the first startup_check seconds have run)
+  bool ok = true;      ///< the scheduling can hold the loop's rate without faulting
+  std::size_t cycles = 0;
+  double p99_us = 0.0, max_us = 0.0, late_pct = 0.0;  ///< of the first cycles' wake-ups
+  double tolerated_us = 0.0;                          ///< max_missed_frames x period
+  /// One line: the figures and, when !ok, what is wrong and the settings that fix it.
+  std::string text;
+};
+
+/// The start-up scheduling check's rule (doc/driver.md "Start-up scheduling check"): not ok when
+/// SCHED_FIFO was requested and refused (or not requested), or when the p99 or the maximum of the
+/// first cycles' wake-up latencies reaches max_missed_frames x period (a wake-up that late trips
+/// the box's watchdog: box_fault, missing_frames). Pure: no clock, no ROS.
+SchedulingReport assessScheduling(const SchedulingInput& in);
 
 /// The driver's fault:: bits for skater_can::link_fault bits (the missed-sensor rule is the
 /// SafetyMonitor's own, counted per cycle; the box's latched fault is fault::kBoxFault).
@@ -165,6 +204,10 @@ public:
   }
   /// One-time warnings (SCHED_FIFO / mlockall refused); set before the loop's first cycle.
   std::string warnings() const;
+  /// The start-up scheduling check (assessScheduling on the first LoopConfig::startup_check
+  /// seconds of wake-ups): ready = false until they have run; lockstep: ready and ok at once.
+  /// Any thread (allocates; the loop only stores the samples).
+  SchedulingReport schedulingReport() const;
   uint64_t cycles() const
   {
     return cycle_.load();
@@ -245,6 +288,9 @@ private:
   std::thread thread_;
   skater_can::DriverLink link_;
   double now_s_ = 0.0;  // loop time of the current cycle [s] (RT thread only)
+  // the start-up check's samples: sized before start, written by the loop, published by the count
+  std::vector<int64_t> startup_latency_;
+  std::atomic<std::size_t> startup_count_{ 0 };
   double cpu_seconds_at_stop_ = 0.0;
 };
 

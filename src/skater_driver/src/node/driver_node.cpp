@@ -191,6 +191,16 @@ private:
     ROS_INFO("skater_driver: %s mode at %.0f Hz on %s, SCHED_FIFO %s, mlockall %s",
              cfg_.loop.lockstep ? "lockstep" : "real-time", 1.0 / cfg_.loop.period, cfg_.bus.c_str(),
              loop_->rtGranted() ? "granted" : "refused", loop_->memoryLocked() ? "granted" : "refused");
+    // real time: the start-up scheduling check (RtLoop, the loop's first second), logged once
+    if (!cfg_.loop.lockstep)
+      sched_check_ = nh_.createWallTimer(ros::WallDuration(0.2), [this](const ros::WallTimerEvent&) {
+        const SchedulingReport r = loop_->schedulingReport();
+        if (!r.ready)
+          return;
+        sched_check_.stop();
+        ROS_LOG(r.ok ? ros::console::levels::Info : ros::console::levels::Warn, ROSCONSOLE_DEFAULT_NAME, "%s",
+                r.text.c_str());
+      });
   }
 
   /// The in-process rig: the box is another endpoint of the hub (the simulator's nodelet, loaded
@@ -700,6 +710,7 @@ private:
   std::unique_ptr<FollowServer> follow_;
   ros::Subscriber script_sub_;
   ros::Timer diag_timer_;
+  ros::WallTimer sched_check_;
   std::atomic<bool> running_{ false };
   std::thread pump_, starter_;
   std::mutex saves_mutex_;
