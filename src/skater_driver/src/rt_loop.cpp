@@ -109,6 +109,10 @@ SchedulingReport RtLoop::schedulingReport() const
 
 namespace
 {
+const char* const kGrantFifo = "grant SCHED_FIFO: rtprio limits in /etc/security/limits.d (@realtime - rtprio 90, "
+                               "memlock unlimited) or setcap "
+                               "cap_sys_nice,cap_ipc_lock+ep on the driver binary (README \"Real time without root\")";
+
 std::string us(double v)
 {
   char b[32];
@@ -168,18 +172,9 @@ SchedulingReport assessScheduling(const SchedulingInput& in)
   std::string why, fix;
   if (!fifo)
   {
-    why += std::string(in.fifo_requested ? "SCHED_FIFO was refused" : "SCHED_FIFO was not requested") + " (under load "
-                                                                                                        "the default "
-                                                                                                        "scheduler "
-                                                                                                        "wakes the "
-                                                                                                        "loop "
-                                                                                                        "milliseconds "
-                                                                                                        "late)";
-    fix += in.fifo_requested ? "grant SCHED_FIFO: rtprio limits in /etc/security/limits.d (@realtime - rtprio 90, "
-                               "memlock unlimited) "
-                               "or setcap cap_sys_nice,cap_ipc_lock+ep on the driver binary (README \"Real time "
-                               "without root\")" :
-                               "set ~sched_fifo true";
+    why += in.fifo_requested ? "SCHED_FIFO was refused" : "SCHED_FIFO was not requested";
+    why += " (under load the default scheduler wakes the loop milliseconds late)";
+    fix += in.fifo_requested ? kGrantFifo : "set ~sched_fifo true";
   }
   if (slow)
   {
