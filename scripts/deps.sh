@@ -7,7 +7,7 @@ export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 PKGS=(
   # build
   catkin python3-catkin-pkg python3-catkin catkin-lint cmake g++ make libgtest-dev googletest
-  libeigen3-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools liburdf-dev libyaml-cpp-dev
+  zlib1g-dev libeigen3-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools liburdf-dev libyaml-cpp-dev
   libedit-dev  # the monitor CLI's line editing and history (BSD licensed; GNU readline is GPL)
   # ROS core
   ros-core-dev libroscpp-dev python3-rospy rosbash python3-roslaunch python3-rostopic

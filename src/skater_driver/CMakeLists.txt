@@ -8,6 +8,7 @@ find_package(catkin REQUIRED COMPONENTS actionlib diagnostic_msgs diagnostic_upd
   skater_description skater_msgs skater_params std_srvs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)  # /proc/config.gz: the kernel preemption model (start-up scheduling check)
 find_package(Threads REQUIRED)
 
 catkin_package(
@@ -47,7 +48,7 @@ add_library(${PROJECT_NAME}_core
   src/sliding_mode.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${skater_description_LIBRARIES} ${skater_can_LIBRARIES} ${skater_params_LIBRARIES} yaml-cpp
-  Threads::Threads)
+  Threads::Threads ZLIB::ZLIB)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 

@@ -27,6 +27,7 @@
   <test_depend>rospy</test_depend>
   <depend>skater_sim</depend>
   <depend>yaml-cpp</depend>
+  <depend>zlib</depend>
   <depend>libedit-dev</depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

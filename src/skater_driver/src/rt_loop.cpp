@@ -6,13 +6,18 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/utsname.h>
 #include <time.h>
+#include <zlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace skater_driver
@@ -93,6 +98,7 @@ SchedulingReport RtLoop::schedulingReport() const
   in.max_missed_frames = cfg_.link.max_missed;
   if (!cfg_.lockstep)
   {
+    in.kernel_preemption = readKernelPreemption();
     const std::size_t n = startup_count_.load(std::memory_order_acquire);
     if (startup_latency_.empty() || n < startup_latency_.size())
     {
@@ -151,7 +157,8 @@ SchedulingReport assessScheduling(const SchedulingInput& in)
   }
   const bool fifo = in.fifo_requested && in.fifo_granted;
   const bool slow = !v.empty() && (r.p99_us >= r.tolerated_us || r.max_us >= r.tolerated_us);
-  r.ok = fifo && !slow;
+  const bool kernel = in.kernel_preemption == "none" || in.kernel_preemption == "voluntary";
+  r.ok = fifo && !slow && !kernel;
   char fig[256];
   std::snprintf(fig, sizeof fig,
                 "first %zu cycles: wake-up latency p99 %.0f us, max %.0f us, %.2f %% late; tolerated %.0f us "
@@ -164,6 +171,7 @@ SchedulingReport assessScheduling(const SchedulingInput& in)
     sched += ", mlockall refused";
   if (in.cpu >= 0)
     sched += ", pinned to cpu " + std::to_string(in.cpu);
+  sched += ", kernel preemption " + (in.kernel_preemption.empty() ? std::string("unknown") : in.kernel_preemption);
   if (r.ok)
   {
     r.text = "scheduling check: " + sched + "; " + fig + ": can hold " + rate;
@@ -192,6 +200,17 @@ SchedulingReport assessScheduling(const SchedulingInput& in)
            "or a PREEMPT_RT kernel)";
     fix += "; or tolerate longer stalls: safety/max_missed_frames with the box's watchdog raised to match "
            "(the simulator's ~watchdog_ms)";
+  }
+  if (kernel && !slow)
+  {
+    if (!why.empty())
+      why += "; ";
+    why += "this kernel does not preempt its own code (preemption " + in.kernel_preemption +
+           "): the loop waits out the kernel's work, stalls of milliseconds that a first second rarely shows";
+    if (!fix.empty())
+      fix += "; ";
+    fix += "a kernel that preempts its own code (boot a PREEMPT_DYNAMIC kernel with preempt=full, or a PREEMPT_RT "
+           "kernel); or tolerate longer stalls: safety/max_missed_frames with the box's watchdog raised to match";
   }
   fix += "; against the simulator, clock:=lockstep (sim and driver) cannot miss frames";
   r.text = "scheduling check: cannot hold " + std::string(rate) + " reliably: " + why + ". " + sched + "; " + fig +
@@ -611,6 +630,61 @@ void RtLoop::settleStep(uint64_t done_cycles, const CycleRecord& rec)
   {
     granted_.store(done_cycles + settle_step_, std::memory_order_release);
   }
+}
+
+std::string kernelPreemption(const std::string& uname_version, const std::string& cmdline, const std::string& debugfs,
+                             const std::string& config)
+{
+  const auto has = [](const std::string& s, const std::string& w) { return s.find(w) != std::string::npos; };
+  if (has(uname_version, "PREEMPT_RT") || has(config, "CONFIG_PREEMPT_RT=y"))
+    return "rt";
+  const auto word = [](const std::string& s, std::size_t from) {
+    std::size_t e = from;
+    while (e < s.size() && std::isalpha(static_cast<unsigned char>(s[e])))
+      ++e;
+    return s.substr(from, e - from);
+  };
+  const std::size_t open = debugfs.find('(');
+  if (open != std::string::npos)
+    return word(debugfs, open + 1);  // the active model of a dynamic kernel, as it is now
+  const std::size_t arg = cmdline.find("preempt=");
+  if (arg != std::string::npos && (arg == 0 || cmdline[arg - 1] == ' '))
+    return word(cmdline, arg + 8);
+  if (has(config, "CONFIG_PREEMPT_NONE=y"))
+    return "none";
+  if (has(config, "CONFIG_PREEMPT_VOLUNTARY=y"))
+    return "voluntary";
+  if (has(config, "CONFIG_PREEMPT_LAZY=y"))
+    return "lazy";
+  if (has(config, "CONFIG_PREEMPT=y"))
+    return "full";
+  if (has(uname_version, "PREEMPT_DYNAMIC"))
+    return "";  // a dynamic kernel whose build default this process cannot read
+  if (has(uname_version, " PREEMPT "))
+    return "full";
+  return "";
+}
+
+std::string readKernelPreemption()
+{
+  const auto slurp = [](const char* path) {
+    std::ifstream f(path);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  utsname u{};
+  const std::string version = uname(&u) == 0 ? u.version : "";
+  std::string config;
+  if (gzFile z = gzopen("/proc/config.gz", "rb"))
+  {
+    char buf[16384];
+    int n;
+    while ((n = gzread(z, buf, sizeof buf)) > 0)
+      config.append(buf, static_cast<std::size_t>(n));
+    gzclose(z);
+  }
+  return kernelPreemption(version + " ", slurp("/proc/cmdline"), slurp("/sys/kernel/debug/sched/preempt"), config);
 }
 
 }  // namespace skater_driver

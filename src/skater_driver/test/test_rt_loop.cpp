@@ -344,6 +344,41 @@ TEST(SchedulingCheck, P99OverTheToleranceAndTheToleranceScalesWithMaxMissedFrame
   EXPECT_NE(assessScheduling(in).text.find("keep other work off cpu 1"), std::string::npos);
 }
 
+TEST(SchedulingCheck, AKernelThatDoesNotPreemptItselfCannotHoldTheLoop)
+{
+  // the first second was fine, but a preempt=none kernel stalls the loop now and then (the soaks
+  // of doc/driver.md: every check said "can hold" and every soak faulted)
+  SchedulingInput in = samples(20.0, 3, 500.0);
+  in.kernel_preemption = "none";
+  const SchedulingReport r = assessScheduling(in);
+  EXPECT_FALSE(r.ok) << r.text;
+  EXPECT_NE(r.text.find("does not preempt its own code (preemption none)"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("preempt=full"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("clock:=lockstep"), std::string::npos) << r.text;
+  in.kernel_preemption = "full";
+  EXPECT_TRUE(assessScheduling(in).ok);
+  EXPECT_NE(assessScheduling(in).text.find("kernel preemption full"), std::string::npos);
+  in.kernel_preemption = "";
+  EXPECT_TRUE(assessScheduling(in).ok) << "unknown is not held against it";
+}
+
+TEST(SchedulingCheck, KernelPreemptionFromUnameCmdlineDebugfsAndConfig)
+{
+  const std::string dyn = "#1 SMP PREEMPT_DYNAMIC Debian 6.1 ";
+  EXPECT_EQ(kernelPreemption(dyn, "quiet", "", "CONFIG_PREEMPT_NONE=y\nCONFIG_PREEMPT_DYNAMIC=y\n"), "none");
+  EXPECT_EQ(kernelPreemption(dyn, "quiet preempt=full ro", "", "CONFIG_PREEMPT_NONE=y\n"), "full") << "the boot option "
+                                                                                                      "overrides the "
+                                                                                                      "build default";
+  EXPECT_EQ(kernelPreemption(dyn, "preempt=full", "none voluntary (full) lazy\n", ""), "full");
+  EXPECT_EQ(kernelPreemption(dyn, "", "(none) voluntary full\n", ""), "none") << "debugfs: what runs now";
+  EXPECT_EQ(kernelPreemption(dyn, "nopreempt=full", "", ""), "") << "not the option preempt=";
+  EXPECT_EQ(kernelPreemption(dyn, "", "", ""), "") << "dynamic, build default unreadable";
+  EXPECT_EQ(kernelPreemption("#1 SMP PREEMPT_RT Debian ", "", "", ""), "rt");
+  EXPECT_EQ(kernelPreemption("#1 SMP PREEMPT Debian ", "", "", ""), "full");
+  EXPECT_EQ(kernelPreemption("#1 SMP Debian ", "", "", "# CONFIG_PREEMPT is not set\nCONFIG_PREEMPT_VOLUNTARY=y\n"),
+            "voluntary");
+}
+
 TEST(SchedulingCheck, LockstepNeedsNoRealTimeScheduling)
 {
   SchedulingInput in;

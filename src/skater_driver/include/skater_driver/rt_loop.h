@@ -62,7 +62,20 @@ struct SchedulingInput
   /// the driver's missed-frame rule) tolerates; a wake-up later than this many periods faults
   int max_missed_frames = 5;
   std::vector<int64_t> wake_latency_ns;  ///< wake-up - deadline of each of the first cycles
+  /// The kernel's preemption model (kernelPreemption): "none" and "voluntary" finish their own
+  /// work before waking the loop (stalls of milliseconds however the loop is scheduled)
+  std::string kernel_preemption;
 };
+
+/// The kernel's preemption model from what the system shows: "rt" (PREEMPT_RT), "full", "lazy",
+/// "voluntary", "none", or "" when it cannot be told. uname_version: uname -v; cmdline:
+/// /proc/cmdline (preempt=...); debugfs: /sys/kernel/debug/sched/preempt ("none (voluntary) full",
+/// the active one in parentheses); config: the kernel's .config (/proc/config.gz, decompressed),
+/// for a PREEMPT_DYNAMIC kernel's build default. Any of them may be empty.
+std::string kernelPreemption(const std::string& uname_version, const std::string& cmdline, const std::string& debugfs,
+                             const std::string& config);
+/// kernelPreemption of this machine (reads uname, /proc/cmdline, debugfs if mounted, /proc/config.gz).
+std::string readKernelPreemption();
 
 /// The verdict of the start-up scheduling check.
 struct SchedulingReport
