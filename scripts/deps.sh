@@ -35,7 +35,17 @@ for p in "${PKGS[@]}"; do
 done
 if ((${#missing[@]})); then
   SUDO=; [ "$(id -u)" -eq 0 ] || SUDO=sudo
-  echo "deps: installing ${#missing[@]} Debian packages: ${missing[*]}"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # apt's own output goes to a log; on failure its tail is shown
+  log=${SKATER_DEPS_LOG:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/deps.log}
+  mkdir -p "$(dirname "$log")"
+  echo "deps: installing ${#missing[@]} Debian packages (log: $log): ${missing[*]}"
+  start=$SECONDS
+  if ! { $SUDO apt-get update -qq &&
+         DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"; } \
+       > "$log" 2>&1; then
+    tail -n 40 "$log"
+    echo "deps: apt-get failed (full log: $log)" >&2
+    exit 1
+  fi
+  echo "deps: installed ${#missing[@]} packages in $((SECONDS - start)) s"
 fi

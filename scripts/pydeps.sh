@@ -10,8 +10,16 @@ dest="$ws/.deps/python"
 stamp="$dest/.requirements.sha256"
 want=$(sha256sum "$req" | cut -d' ' -f1)
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then exit 0; fi
-echo "pydeps: installing $(grep -vc '^\s*#' "$req") pinned packages into $dest"
+log="$ws/build/pydeps.log"
+mkdir -p "$ws/build"
+n=$(grep -vc '^\s*#' "$req")
+echo "pydeps: installing $n pinned packages into $dest (log: $log)"
 rm -rf "$dest"; mkdir -p "$dest"
-/usr/bin/python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore --no-deps --no-compile \
-  --target "$dest" -r "$req"
+if ! /usr/bin/python3 -m pip install --disable-pip-version-check --root-user-action=ignore --no-deps --no-compile \
+  --target "$dest" -r "$req" > "$log" 2>&1; then
+  tail -n 40 "$log"
+  echo "pydeps: pip failed (full log: $log)" >&2
+  exit 1
+fi
 echo "$want" > "$stamp"
+echo "pydeps: installed $n packages"

@@ -104,6 +104,7 @@ SchedulingReport RtLoop::schedulingReport() const
     {
       SchedulingReport r;
       r.cycles = n;
+      r.ready = startup_latency_.empty();  // off: nothing to wait for
       r.text = startup_latency_.empty() ? "scheduling check: off (startup_check 0)" :
                                           "scheduling check: measuring the first cycles";
       return r;

@@ -18,7 +18,7 @@ import actionlib
 import rosbag
 import rospy
 import rostest
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 from actionlib_msgs.msg import GoalStatus
 from skater_msgs.msg import (
@@ -154,17 +154,24 @@ class DriverSimTest(unittest.TestCase):
         cs = rospy.wait_for_message(D + "controller_state", ControllerState, timeout=10.0)
         self.assertEqual(cs.mode, ControllerState.MODE_HOLD)
         names = set()
+        verdict = None  # the loop status that carries the start-up scheduling check's verdict
         deadline = time.time() + 10
-        while time.time() < deadline and not {"loop", "can", "safety", "calibration"} <= names:
+        while time.time() < deadline and not ({"loop", "can", "safety", "calibration"} <= names and verdict):
             d = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=10.0)
             for st in d.status:
                 if st.name.startswith("skater_driver"):
                     names.add(st.name.split(": ")[-1])
                     if st.name.endswith("loop"):
-                        keys = {kv.key for kv in st.values}
-                        self.assertIn("wake latency p99 [us]", keys)
-                        self.assertIn("sched_fifo", keys)
+                        values = {kv.key: kv.value for kv in st.values}
+                        self.assertIn("wake latency p99 [us]", values)
+                        self.assertIn("sched_fifo", values)
+                        if values.get("scheduling check", "").startswith("scheduling check:"):
+                            verdict = (st.level, st.message, values["scheduling check"])
         self.assertTrue({"loop", "can", "safety", "calibration"} <= names, names)
+        # lockstep: the verdict says no real-time scheduling is needed, and the loop is no warning
+        self.assertIsNotNone(verdict, "no scheduling check verdict on the loop's status")
+        self.assertIn("scheduling check: lockstep", verdict[2])
+        self.assertEqual(verdict[0], DiagnosticStatus.OK, verdict[1])
 
     def test_move_and_hold(self):
         target = (2.9, 3.1)

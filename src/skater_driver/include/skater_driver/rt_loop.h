@@ -80,7 +80,7 @@ std::string readKernelPreemption();
 /// The verdict of the start-up scheduling check.
 struct SchedulingReport
 {
-  bool ready = false;  ///< measured (real time: once the first startup_check seconds have run)
+  bool ready = false;  ///< measured (real time: once the first startup_check seconds have run; or the check is off)
   bool ok = true;      ///< the scheduling can hold the loop's rate without faulting
   std::size_t cycles = 0;
   double p99_us = 0.0, max_us = 0.0, late_pct = 0.0;  ///< of the first cycles' wake-ups
@@ -218,7 +218,8 @@ public:
   /// One-time warnings (SCHED_FIFO / mlockall refused); set before the loop's first cycle.
   std::string warnings() const;
   /// The start-up scheduling check (assessScheduling on the first LoopConfig::startup_check
-  /// seconds of wake-ups): ready = false until they have run; lockstep: ready and ok at once.
+  /// seconds of wake-ups): ready = false until they have run (ready and ok at once when startup_check
+  /// is 0: "off"); lockstep: ready and ok at once.
   /// Any thread (allocates; the loop only stores the samples).
   SchedulingReport schedulingReport() const;
   uint64_t cycles() const

@@ -18,8 +18,16 @@ void DriverDiagnostics::loop(diagnostic_updater::DiagnosticStatusWrapper& s)
   const TimingStats& t = loop_.timing();
   const auto w = t.wake_latency.snapshot();
   const auto c = t.compute.snapshot();
+  SchedulingReport sched;
+  {
+    std::lock_guard<std::mutex> l(sched_mutex_);
+    sched = sched_;
+  }
   if (!loop_.running())
     s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "loop not running");
+  else if (sched.ready && !sched.ok)
+    s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "scheduling cannot hold the loop's rate (see 'scheduling "
+                                                       "check')");
   else if (!cfg_.loop.lockstep && (!loop_.rtGranted() || !loop_.memoryLocked()))
     s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "SCHED_FIFO or mlockall refused");
   else
@@ -39,6 +47,13 @@ void DriverDiagnostics::loop(diagnostic_updater::DiagnosticStatusWrapper& s)
   s.add("compute max [us]", c.max_us);
   s.add("records dropped", loop_.counters().records_dropped.load());
   s.add("warnings", loop_.warnings());
+  s.add("scheduling check", sched.ready ? sched.text : std::string("measuring the first cycles"));
+}
+
+void DriverDiagnostics::setScheduling(const SchedulingReport& r)
+{
+  std::lock_guard<std::mutex> l(sched_mutex_);
+  sched_ = r;
 }
 
 void DriverDiagnostics::can(diagnostic_updater::DiagnosticStatusWrapper& s)

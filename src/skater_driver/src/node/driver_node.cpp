@@ -193,13 +193,17 @@ private:
     ROS_INFO("skater_driver: %s mode at %.0f Hz on %s, SCHED_FIFO %s, mlockall %s",
              cfg_.loop.lockstep ? "lockstep" : "real-time", 1.0 / cfg_.loop.period, cfg_.bus.c_str(),
              loop_->rtGranted() ? "granted" : "refused", loop_->memoryLocked() ? "granted" : "refused");
-    // real time: the start-up scheduling check (RtLoop, the loop's first second), logged once
-    if (!cfg_.loop.lockstep)
+    // the start-up scheduling check (RtLoop, the loop's first second in real time), logged once
+    // and shown on /diagnostics with the loop
+    if (cfg_.loop.lockstep)
+      diagnostics_->setScheduling(loop_->schedulingReport());
+    else
       sched_check_ = nh_.createWallTimer(ros::WallDuration(0.2), [this](const ros::WallTimerEvent&) {
         const SchedulingReport r = loop_->schedulingReport();
         if (!r.ready)
           return;
         sched_check_.stop();
+        diagnostics_->setScheduling(r);
         ROS_LOG(r.ok ? ros::console::levels::Info : ros::console::levels::Warn, ROSCONSOLE_DEFAULT_NAME, "%s",
                 r.text.c_str());
       });
