@@ -16,6 +16,17 @@ from typing import Dict, Mapping, Optional
 
 #: the file in this package's source tree (devel space) or its installed share directory
 _HERE = os.path.dirname(os.path.abspath(__file__))
+# the rig mode's parameters taken from the file as they are (rig_mode); the Coulomb and damping
+# torques come from the URDF, the break-away torque is static_ratio x the Coulomb torque
+_FROM_THE_FILE = (
+    "free_joint/stick_velocity",
+    "free_joint/tether_stiffness",
+    "free_joint/tether_neutral",
+    "free_joint/tilt_angle",
+    "free_joint/tilt_direction",
+    "motor/rotor_inertia",
+    "gravity",
+)
 
 
 class RigPhysicsError(ValueError):
@@ -105,15 +116,7 @@ class RigPhysics:
             "free_joint/static_torque": v["free_joint/static_ratio"] * float(friction),
             "free_joint/damping": float(damping),
         }
-        for key in (
-            "free_joint/stick_velocity",
-            "free_joint/tether_stiffness",
-            "free_joint/tether_neutral",
-            "free_joint/tilt_angle",
-            "free_joint/tilt_direction",
-            "motor/rotor_inertia",
-            "gravity",
-        ):
+        for key in _FROM_THE_FILE:
             out[key] = v[key]
         for key, val in out.items():
             self.check(key, val, out)
@@ -167,16 +170,7 @@ def load(path: Optional[str] = None) -> RigPhysics:
         if r.at_least and r.at_least not in ranges:
             raise RigPhysicsError(f"rig physics file '{path}': ranges/{key} at_least '{r.at_least}' has no range")
     out = RigPhysics({}, ranges, path)
-    need = (
-        "free_joint/static_ratio",
-        "free_joint/stick_velocity",
-        "free_joint/tether_stiffness",
-        "free_joint/tether_neutral",
-        "free_joint/tilt_angle",
-        "free_joint/tilt_direction",
-        "motor/rotor_inertia",
-        "gravity",
-    )
+    need = ("free_joint/static_ratio",) + _FROM_THE_FILE
     missing = [k for k in need if k not in data["rig"]]
     if missing:
         raise RigPhysicsError(f"rig physics file '{path}': rig lacks {missing}")

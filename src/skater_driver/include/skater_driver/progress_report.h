@@ -40,16 +40,12 @@ inline const char* progressStateName(ProgressReport::State s)
   return s <= ProgressReport::kAborted ? names[s] : "?";
 }
 
-/// Every field of a progress report from `from` to `to`, between ProgressReport and
-/// skater_msgs::ScriptProgress (the same names) either way.
+/// The run's tracking summary (elapsed, RMS/max error per arm, psi3 at the start and now) from
+/// `from` to `to`: ProgressReport, skater_msgs::ScriptProgress and FollowScriptResult share them.
 template <class From, class To>
-void copyProgress(const From& from, To& to)
+void copyTrackingSummary(const From& from, To& to)
 {
-  to.state = static_cast<decltype(to.state)>(from.state);
-  to.script_id = from.script_id;
   to.elapsed = from.elapsed;
-  to.duration = from.duration;
-  to.fraction = from.fraction;
   for (int j = 0; j < 2; ++j)
   {
     to.rms_error[j] = from.rms_error[j];
@@ -57,6 +53,18 @@ void copyProgress(const From& from, To& to)
   }
   to.psi3_start = from.psi3_start;
   to.psi3 = from.psi3;
+}
+
+/// Every field of a progress report from `from` to `to`, between ProgressReport and
+/// skater_msgs::ScriptProgress (the same names) either way.
+template <class From, class To>
+void copyProgress(const From& from, To& to)
+{
+  to.state = static_cast<decltype(to.state)>(from.state);
+  to.script_id = from.script_id;
+  to.duration = from.duration;
+  to.fraction = from.fraction;
+  copyTrackingSummary(from, to);
   to.message = from.message;
 }
 

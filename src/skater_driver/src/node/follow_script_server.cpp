@@ -59,16 +59,7 @@ void FollowScriptServer::execute(const skater_msgs::FollowScriptGoalConstPtr& go
     fb.progress = toMsg(p);
     server_->publishFeedback(fb);
     if (o != RunOutcome::kReplaced)  // the report is this run's
-    {
-      res.elapsed = p.elapsed;
-      for (int j = 0; j < 2; ++j)
-      {
-        res.rms_error[j] = p.rms_error[j];
-        res.max_error[j] = p.max_error[j];
-      }
-      res.psi3_start = p.psi3_start;
-      res.psi3 = p.psi3;
-    }
+      copyTrackingSummary(p, res);
     if (o == RunOutcome::kSucceeded)
     {
       res.success = true;

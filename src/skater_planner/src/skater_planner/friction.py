@@ -231,16 +231,7 @@ class BodyModel:
         momentum a1 psi1' + a3 psi2' going L0 -> L1 and the inertia I0 -> I1, the mass moment
         (xm, ym) at the midpoint; returns (psi, p, stuck, friction impulse [N m s]).  The
         definition of the scheme: `simulate` runs the same arithmetic inlined (the hot loop)."""
-        par = self.params
-        kt, qn, vs, ts_, tc, c = (
-            par.tether_stiffness,
-            par.tether_neutral,
-            par.stick_velocity,
-            par.static_torque,
-            par.coulomb_torque,
-            par.damping,
-        )
-        gs = par.gravity * math.sin(par.tilt_angle)
+        kt, qn, vs, ts_, tc, c, gs, dx, dy = self._loop_params()
         Im = 0.5 * (I0 + I1)
         Lm = 0.5 * (L0 + L1)
         w0 = (p - L0) / I0
@@ -248,9 +239,7 @@ class BodyModel:
         ext = -kt * (pm - qn)
         if gs > 0.0:  # tilt: g sin(alpha) (X x d)_z with X in the world frame
             cs, sn = math.cos(pm), math.sin(pm)
-            ext += gs * (
-                (cs * xm - sn * ym) * math.sin(par.tilt_direction) - (sn * xm + cs * ym) * math.cos(par.tilt_direction)
-            )
+            ext += gs * ((cs * xm - sn * ym) * dy - (sn * xm + cs * ym) * dx)
         tried = False
         if stuck or abs(w0) < vs:
             tried = True

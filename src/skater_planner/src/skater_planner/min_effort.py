@@ -27,6 +27,7 @@ import numpy as np
 
 from .curves import FourierLoop
 from .loops import Box
+from .optional import casadi_for
 
 
 class MinEffortError(RuntimeError):
@@ -34,13 +35,7 @@ class MinEffortError(RuntimeError):
 
 
 def _casadi():
-    try:
-        import casadi  # noqa: F401
-    except ImportError as e:  # pragma: no cover - installed by scripts/pydeps.sh
-        raise MinEffortError(
-            f"method min_effort needs casadi (scripts/pydeps.sh installs the pinned wheel into .deps/python): {e}"
-        ) from None
-    return casadi
+    return casadi_for("min_effort", MinEffortError)
 
 
 def skater_b_casadi(ca, k, p1, p2):

@@ -50,6 +50,7 @@ import numpy as np
 
 from .curves import Curve, Line
 from .loops import Box
+from .optional import casadi_for
 from .reconstruction import line_integral
 from .script import Script, Segment
 
@@ -59,13 +60,7 @@ class TimeOptimalError(ValueError):
 
 
 def _casadi():
-    try:
-        import casadi
-    except ImportError as e:  # pragma: no cover - installed by scripts/pydeps.sh
-        raise TimeOptimalError(
-            f"method time_optimal needs casadi (scripts/pydeps.sh installs the pinned wheel into .deps/python): {e}"
-        ) from None
-    return casadi
+    return casadi_for("time_optimal", TimeOptimalError)
 
 
 # ------------------------------------------------------------------------------------------------
