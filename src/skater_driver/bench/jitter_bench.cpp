@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -333,7 +334,8 @@ struct Summary
   std::string name;
   std::vector<double> bare_p99, drv_p99, ratio_p99, bare_late, drv_late, ratio_late, bare_max, drv_max;
   uint64_t bare_stalls = 0, drv_stalls = 0;
-  double bare_s = 0.0, drv_s = 0.0;  ///< measured seconds
+  uint64_t bare_late_n = 0, drv_late_n = 0, bare_cycles = 0, drv_cycles = 0;  ///< pooled over the pairs
+  double bare_s = 0.0, drv_s = 0.0;                                           ///< measured seconds
   int faulted_runs = 0;
   std::string faults;
 };
@@ -447,6 +449,10 @@ int main(int argc, char** argv)
         sum.drv_late.push_back(d.late_pct);
         sum.ratio_late.push_back(lateShare(d) / lateShare(b));
         sum.bare_max.push_back(b.max);
+        sum.bare_late_n += b.late;
+        sum.drv_late_n += d.late;
+        sum.bare_cycles += b.cycles;
+        sum.drv_cycles += d.cycles;
         sum.bare_stalls += b.stalls;
         sum.drv_stalls += d.stalls;
         sum.bare_s += b.cycles * period;
@@ -476,5 +482,21 @@ int main(int argc, char** argv)
   std::printf("(stalls = wake-ups late by %.0f us or more, the box watchdog's tolerance, per 10 min of measured "
               "time)\n",
               kStallUs);
+  // Late cycles are rare events (a few per run): pooled over the pairs, their ratio has a Poisson
+  // error that the per-pair median hides; 95 % interval of a ratio of two Poisson rates,
+  // exp(+-1.96 sqrt(1/x + 1/y)) (log-normal approximation; counts + 0.5 when one is small)
+  std::printf("\nlate cycles pooled over the pairs: floor, driver, ratio of the shares (95 %% interval)\n");
+  for (const auto& s : sums)
+  {
+    const double x = s.bare_late_n + 0.5, y = s.drv_late_n + 0.5;
+    const double ratio = (y / std::max<uint64_t>(1, s.drv_cycles)) / (x / std::max<uint64_t>(1, s.bare_cycles));
+    const double w = 1.96 * std::sqrt(1.0 / x + 1.0 / y);
+    std::printf("%-24s %6llu of %9llu (%.4f %%)  %6llu of %9llu (%.4f %%)  %.2f (%.2f .. %.2f)\n", s.name.c_str(),
+                static_cast<unsigned long long>(s.bare_late_n), static_cast<unsigned long long>(s.bare_cycles),
+                100.0 * s.bare_late_n / std::max<uint64_t>(1, s.bare_cycles),
+                static_cast<unsigned long long>(s.drv_late_n), static_cast<unsigned long long>(s.drv_cycles),
+                100.0 * s.drv_late_n / std::max<uint64_t>(1, s.drv_cycles), ratio, ratio * std::exp(-w),
+                ratio * std::exp(w));
+  }
   return 0;
 }
