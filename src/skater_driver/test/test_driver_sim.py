@@ -359,13 +359,27 @@ class DriverSimTest(unittest.TestCase):
         self.assertLess(abs(self.truth.psi2 - t0[1]), 3e-3)
 
     def test_estop_zeroes_within_one_cycle_and_latches(self):
+        # The e-stop comes while a long script drives both arms round 1 Hz circles (counts far from
+        # zero in every cycle), a second after it started: the lockstep runs as fast as the machine
+        # lets it, so a short move (or a wall-clock sleep) could be over before the e-stop, and in
+        # the quiet hold after it the motor commands may round to zero counts.
         s = self.state()
-        self.assertTrue(self.move(target=(s.desired[0] + 0.8, s.desired[1] - 0.8), duration=3.0, wait=False).success)
-        time.sleep(0.2)
+        r = self.load(script=self.script(s.desired[0], s.desired[1], amp=0.25, seconds=60.0))
+        self.assertTrue(r.success, r.message)
+        self.assertTrue(self.run_script().success)
+        deadline = time.time() + 60
+        while time.time() < deadline and not (
+            self.progress
+            and self.progress.script_id == r.script_id
+            and self.progress.state == ScriptProgress.STATE_RUNNING
+            and self.progress.elapsed >= 1.0
+        ):
+            time.sleep(0.005)
         self.assertTrue(self.estop().success)
         st = self.wait_fault(FAULT_ESTOP)
         self.assertIn("estop", st.fault_names)
         before = self.assert_zeroed_in_latching_cycle(FAULT_ESTOP)
+        self.assertEqual(before.mode, ControllerState.MODE_SCRIPT, "the script had ended before the e-stop")
         self.assertNotEqual(tuple(before.dac), (0, 0))  # the motors were driven the cycle before
         self.assertFalse(self.move(target=(2.5, 3.5), duration=1.0, wait=False).success)
         time.sleep(0.3)
