@@ -19,6 +19,7 @@ from skater_description.model import inertia_coefficients, load_rig
 from skater_planner.friction import BodyModel, FreeJointParams
 from skater_planner.models import default_urdf
 from skater_planner.planner import Planner, PlannerConfig
+from skater_planner.sim_check import inertia_min, stick_slip_bound
 from skater_planner.systems import SkaterSystem
 
 
@@ -79,21 +80,31 @@ class FrictionModelVsSimulator(unittest.TestCase):
             py = BodyModel(self.k, self.rig, params, step=1e-4).simulate(plan.script, 0.0)
             # the C++ body starts at psi3 = 0 and is held for 5 s after the script: compare at the
             # same times (the Python model holds on until the body sticks; past that it stays)
-            path = np.max(np.abs(py.at(cpp[:n, 0]) - cpp[:n, 1]))
-            final = abs(float(py.at(cpp[-1, 0])) - cpp[-1, 1])
+            # two first-order stick-slip integrators at the same step: each within the derived
+            # bound of its transitions (sim_check.stick_slip_bound) of the exact motion, on top of
+            # the smooth dynamics' tolerance (tol_final, tol_path: no friction, no transitions)
+            if params.coulomb_torque or params.static_torque:
+                slip = 2.0 * stick_slip_bound(py, params, inertia_min(self.k, plan.script), at=cpp[:, 0])
+            else:  # no friction: no transitions to misplace
+                slip = np.zeros(len(cpp))
+            diff = np.abs(py.at(cpp[:, 0]) - cpp[:, 1])
+            path = np.max(diff[:n] - slip[:n])
+            final = diff[-1]
             with self.subTest(mode=mode, options=options, delta=delta):
                 print(
                     f"{mode} {options} delta {delta:+.4f}: frictionless {plan.geometric_final_psi3:+.6f}, "
                     f"C++ {cpp[-1, 1]:+.7f}, Python {float(py.at(cpp[-1, 0])):+.7f} rad at {cpp[-1, 0]:.2f} s; "
-                    f"|diff| {final:.2e} there, max along the script {path:.2e}"
+                    f"|diff| {final:.2e} there (stick-slip bound {slip[-1]:.2e}), along the script max |diff| "
+                    f"{np.max(diff[:n]):.2e}, beyond the bound {path:+.2e}"
                 )
-                self.assertLess(final, tol_final)
+                self.assertLess(final, tol_final + slip[-1])
                 self.assertLess(path, tol_path)
                 if params.coulomb_torque and py.settle_time < 4.9:
                     self.assertEqual(cpp[-1, 3], 1, "the C++ body should be stuck at the end, as the Python one")
             if params.coulomb_torque:
-                # friction matters here: both move well away from the frictionless prediction
-                self.assertGreater(abs(cpp[-1, 1] - plan.geometric_final_psi3), 50 * tol_final)
+                # friction matters here: both move away from the frictionless prediction by more than
+                # ten times what they may differ by
+                self.assertGreater(abs(cpp[-1, 1] - plan.geometric_final_psi3), 10 * (tol_final + slip[-1]))
 
     def test_rig_physics(self):
         cases = [
@@ -102,7 +113,7 @@ class FrictionModelVsSimulator(unittest.TestCase):
             ([2.5, 2.5, 0.0], 0.01),
             ([3.1, 3.1, 0.0], -0.004),
         ]
-        self.compare("rig", [], cases, tol_final=2e-5, tol_path=3e-4)
+        self.compare("rig", [], cases, tol_final=1e-7, tol_path=1e-7)  # the smooth part: as memo-ideal
 
     def test_rig_physics_strong_tilt_and_tether(self):
         cases = [([2.0, 4.0, 0.0], 0.7), ([3.1, 3.1, 0.0], -0.05)]
@@ -115,9 +126,9 @@ class FrictionModelVsSimulator(unittest.TestCase):
                 "free_joint/tether_neutral=0.3",
             ],
             cases,
-            tol_final=5e-4,
-            tol_path=5e-4,
-        )  # the body swings ~1 rad on the tilt for seconds
+            tol_final=1e-7,
+            tol_path=1e-7,
+        )  # the body swings ~1 rad on the tilt for seconds; the smooth part as memo-ideal
 
     def test_memo_ideal(self):
         cases = [([3.1, 3.1, 0.0], math.pi / 2), ([2.5, 2.5, 0.0], -0.5)]

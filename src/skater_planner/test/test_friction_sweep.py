@@ -19,6 +19,7 @@ from skater_description.model import inertia_coefficients, load_rig
 from skater_planner.friction import BodyModel, FreeJointParams, FrictionAwarePlanner, Unreachable
 from skater_planner.models import default_urdf
 from skater_planner.planner import PlanError, Planner, PlannerConfig
+from skater_planner.sim_check import inertia_min, stick_slip_bound
 from skater_planner.systems import SkaterSystem
 
 N, SEED = 200, 16
@@ -164,9 +165,9 @@ class FrictionSweep(unittest.TestCase):
             # the model at the C++ integrator's own step (1e-4 s: 2500 Hz x 4 substeps)
             fine_run = BodyModel(K, RIG, RIGLIKE, step=1e-4).simulate(plan.script, psi30)
             fine = float(fine_run.at(t_end))
-            inertia = inertia_min(plan.script)
-            e_fine = transition_error_bound(fine_run, RIGLIKE, inertia)
-            e_plan = transition_error_bound(plan.prediction, RIGLIKE, inertia)
+            inertia = inertia_min(K, plan.script)
+            e_fine = stick_slip_bound(fine_run, RIGLIKE, inertia)
+            e_plan = stick_slip_bound(plan.prediction, RIGLIKE, inertia)
             print(
                 f"C++ check ({shape[0]:.3f}, {shape[1]:.3f}) psi3 {psi30:+.3f} -> {plan.target_psi3:+.4f} "
                 f"({plan.loop_count} loops, {plan.method}): model {model - plan.target_psi3:+.2e} (at the C++ step "
@@ -181,41 +182,6 @@ class FrictionSweep(unittest.TestCase):
             self.assertLessEqual(abs(cpp_final - plan.target_psi3), self.fa.tolerance + e_plan + e_fine)
             compared += 1
         self.assertGreaterEqual(compared, 3)
-
-
-def inertia_min(script, n=2001):
-    """The least inertia of the body about the free joint along the script, arms locked
-    (a1 + a2 + a3 of the pinned k_ij; the rotors only add to it)."""
-    pos = script.eval(np.linspace(0.0, script.duration, n))[0]
-    a1, a2, a3 = K.a(pos[0], pos[1])
-    return float(np.min(a1 + a2 + a3))
-
-
-def transition_error_bound(run, par, inertia):
-    """A bound of a stick-slip integrator's error in psi3 at the end of `run` (a BodyPrediction),
-    from the transitions it went through.  Between transitions the step (h) error is second order
-    and negligible here; a transition is placed at the step in which it happens, up to h from the
-    exact time.  A break-away placed h off leaves a velocity error of (static - Coulomb torque) /
-    I h, a reversal (slipping on the other way without sticking) one of 2 Coulomb / I h; either
-    lasts until the body sticks again, which removes it, and moves psi3 by that velocity x the
-    time until then.  A stick placed h off moves psi3 by at most stick_velocity x h.  Transitions
-    are read from the run itself: a step that keeps psi3 exactly is a stuck one (advance returns
-    psi unchanged), the sign of the step is the slip's way.  Worst case: every transition a full
-    step off, all the same way."""
-    h = float(np.max(np.diff(run.t)))
-    way = np.sign(np.diff(run.psi3))
-    t = run.t[1:]
-    break_away = (par.static_torque - par.coulomb_torque) / inertia
-    reversal = 2.0 * par.coulomb_torque / inertia
-    pending = []  # (time, velocity error per unit h) of the transitions since the last stick
-    total = 0.0
-    for i in np.nonzero(way[1:] != way[:-1])[0] + 1:
-        if way[i] == 0.0:  # sticks: the velocity error is gone
-            total += h * sum(dv * (t[i] - t0) for t0, dv in pending) + par.stick_velocity * h
-            pending = []
-        else:
-            pending.append((t[i], break_away if way[i - 1] == 0.0 else reversal))
-    return total + h * sum(dv * (t[-1] - t0) for t0, dv in pending)
 
 
 def sim_prescribed():

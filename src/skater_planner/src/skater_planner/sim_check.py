@@ -10,6 +10,9 @@
   Against the exact increment over the arc: (Green) the arc minus its chord encloses an area
   <= (2/3) |dpsi| (|psi''| h^2 / 8) (a parabola's segment), weighted by at most max|xi|; and the
   midpoint rule on the chord errs by <= |dpsi|^3 max|D^2 b| / 24.  Summed over the substeps.
+* `stick_slip_bound`: how far a first-order stick-slip integrator of the free joint (the
+  planner's BodyModel, the simulator's Karnopp stick-slip) may be from the exact motion, from the
+  transitions of a run; `inertia_min` is the I it needs.
 * `lagrangian_torques`: arm torques from L = 1/2 q'^T Mq q' (q = (psi3, psi1, psi2),
   Mq = S^T M_theta S from skater_description's mass matrix) by finite differences of L: d/dt of
   dL/dq' (in time, along the path) minus dL/dq (in q) - shares no code with
@@ -119,6 +122,49 @@ def chord_rule_bound(system, box, script: Script, substep: float, grid: int = 12
     ds = vmax * substep + 0.5 * amax * substep**2  # chord length bound
     area = (2.0 / 3.0) * ds * amax * substep**2 / 8.0
     return float(np.sum(xi_max * area + ds**3 * d2b / 24.0))
+
+
+def inertia_min(k, script: Script, n: int = 2001) -> float:
+    """The least inertia of the body about the free joint along the script, arms locked:
+    a1 + a2 + a3 of the k_ij (the rotors only add to it) [kg m^2]."""
+    pos = script.eval(np.linspace(0.0, script.duration, n))[0]
+    a1, a2, a3 = k.a(pos[0], pos[1])
+    return float(np.min(a1 + a2 + a3))
+
+
+def stick_slip_bound(run, par, inertia: float, at: Optional[np.ndarray] = None):
+    """A bound of a stick-slip integrator's error in psi3 [rad] along `run` (a friction
+    BodyPrediction at step h), at its end or at the times `at`.
+
+    Between transitions the error of one step is second order, negligible here.  A transition is
+    placed at the step in which it happens: up to h from the exact time.  A break-away placed h off
+    leaves a velocity error of (static - Coulomb torque) / I h, a reversal (slipping the other way
+    without sticking) one of 2 Coulomb / I h; either lasts until the body sticks again, which
+    removes it, and moves psi3 by that velocity times the time it lasts.  A stick placed h off
+    moves psi3 by at most stick_velocity h.  The transitions are read from the run itself: a step
+    that keeps psi3 exactly is a stuck one (BodyModel.advance returns psi unchanged), the sign of
+    a step is the slip's way.  Worst case: every transition a full step off, all the same way.
+    `par`: FreeJointParams; `inertia`: a lower bound of I (inertia_min)."""
+    h = float(np.max(np.diff(run.t)))
+    way = np.sign(np.diff(run.psi3))
+    t = run.t[1:]
+    end = float(t[-1])
+    times = np.array([end]) if at is None else np.asarray(at, dtype=float)
+    break_away = (par.static_torque - par.coulomb_torque) / inertia
+    reversal = 2.0 * par.coulomb_torque / inertia
+    bound = np.zeros_like(times)
+    pending = []  # (time, velocity error per unit h) of the transitions since the last stick
+    for i in np.nonzero(way[1:] != way[:-1])[0] + 1:
+        if way[i] == 0.0:  # sticks: the velocity errors end here
+            for t0, dv in pending:
+                bound += h * dv * np.clip(times - t0, 0.0, t[i] - t0)
+            bound += np.where(times >= t[i], par.stick_velocity * h, 0.0)
+            pending = []
+        else:
+            pending.append((t[i], break_away if way[i - 1] == 0.0 else reversal))
+    for t0, dv in pending:
+        bound += h * dv * np.clip(times - t0, 0.0, end - t0)
+    return float(bound[0]) if at is None else bound
 
 
 def mass_q(k, psi1: np.ndarray, psi2: np.ndarray) -> np.ndarray:
