@@ -24,5 +24,6 @@
   </include>
   <include file="$(find skater_bringup)/launch/view.launch">
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="load_description" value="false"/>
   </include>
 </launch>

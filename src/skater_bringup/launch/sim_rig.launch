@@ -90,6 +90,7 @@
     <include if="$(arg diagnostics)" file="$(find skater_bringup)/launch/diagnostics.launch"/>
     <include file="$(find skater_bringup)/launch/view.launch">
       <arg name="rviz" value="$(arg rviz)"/>
+      <arg name="load_description" value="false"/>
     </include>
   </group>
 </launch>

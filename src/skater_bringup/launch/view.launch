@@ -8,6 +8,10 @@
   <arg name="rviz" default="false" doc="true: open rviz with rviz_config (needs a display)"/>
   <arg name="rviz_config" default="$(find skater_bringup)/rviz/skater_bringup.rviz" doc="rviz config file"/>
   <arg name="script_topic" default="/planner/script" doc="skater_msgs/JointScript topic view_helpers draws the ghost and predicted heading from"/>
+  <arg name="load_description" default="true" doc="true: set robot_description from skater_description's URDF (false: already set)"/>
+  <!-- set here too: robot_state_publisher reads it once at start, and in the README's by-hand path
+       this file may start before the sim, driver or planner launch files have set it -->
+  <param if="$(arg load_description)" name="robot_description" textfile="$(find skater_description)/urdf/skater.urdf"/>
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
     <!-- rsp drops joint states arriving faster than this; /joint_states comes at 250 Hz -->
     <param name="publish_frequency" value="1000.0"/>
