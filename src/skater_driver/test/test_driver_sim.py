@@ -122,6 +122,18 @@ class DriverSimTest(unittest.TestCase):
             time.sleep(0.01)
         self.assertEqual(self.state().faults, 0, "faults %s after an accepted reset" % self.state().fault_names)
 
+    def wait_progress(self, script_id, state, min_elapsed=0.0, timeout=60.0):
+        """Until the progress of run `script_id` is in `state` with at least `min_elapsed` s of it
+        (a state of the run, polled; the caller asserts what it found)."""
+        deadline = time.time() + timeout
+        while time.time() < deadline and not (
+            self.progress
+            and self.progress.script_id == script_id
+            and self.progress.state == state
+            and self.progress.elapsed >= min_elapsed
+        ):
+            time.sleep(0.005)
+
     def wait_fault(self, bit, timeout=20.0):
         deadline = time.time() + timeout
         while time.time() < deadline:
@@ -225,13 +237,7 @@ class DriverSimTest(unittest.TestCase):
         self.assertTrue(r.success, r.message)
         self.assertAlmostEqual(r.duration, 3.0, places=6)
         self.assertTrue(self.run_script().success)
-        deadline = time.time() + 60
-        while time.time() < deadline and not (
-            self.progress
-            and self.progress.state == ScriptProgress.STATE_DONE
-            and self.progress.script_id == r.script_id
-        ):
-            time.sleep(0.05)
+        self.wait_progress(r.script_id, ScriptProgress.STATE_DONE)
         self.assertEqual(self.progress.state, ScriptProgress.STATE_DONE, self.progress.message)
         rms = list(self.progress.rms_error)
         rospy.loginfo("script RMS tracking error %s rad, max %s", rms, list(self.progress.max_error))
@@ -367,14 +373,8 @@ class DriverSimTest(unittest.TestCase):
         r = self.load(script=self.script(s.desired[0], s.desired[1], amp=0.25, seconds=60.0))
         self.assertTrue(r.success, r.message)
         self.assertTrue(self.run_script().success)
-        deadline = time.time() + 60
-        while time.time() < deadline and not (
-            self.progress
-            and self.progress.script_id == r.script_id
-            and self.progress.state == ScriptProgress.STATE_RUNNING
-            and self.progress.elapsed >= 1.0
-        ):
-            time.sleep(0.005)
+        self.wait_progress(r.script_id, ScriptProgress.STATE_RUNNING, min_elapsed=1.0)
+        self.assertEqual(self.progress.state, ScriptProgress.STATE_RUNNING, self.progress.message)
         self.assertTrue(self.estop().success)
         st = self.wait_fault(FAULT_ESTOP)
         self.assertIn("estop", st.fault_names)
